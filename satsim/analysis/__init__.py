@@ -1,0 +1,1 @@
+"""Analysis stage: harmonic fits, FRF tables and summary figures from simulated signals."""

@@ -1,0 +1,126 @@
+"""Command line: ``python -m satsim {run,validate,modes,generate} FILE``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import yaml
+from tqdm import tqdm
+
+from satsim.errors import SatsimError
+from satsim.scenario import load_raw, study_cases, validate
+
+
+def _add_common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", type=Path, help="scenario YAML file")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario field, value parsed as YAML "
+                        "(e.g. --set analysis.timestep_s=5e-5); repeatable")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="satsim", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("run", help="simulate and write a run folder (FRF table, summary, plot)")
+    _add_common(p)
+    p.add_argument("--out", type=Path, help="run folder (default runs/<name>/)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p = sub.add_parser("validate", help="check a scenario and exit")
+    _add_common(p)
+    p = sub.add_parser("modes", help="modal frequencies of the generated MuJoCo model")
+    _add_common(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--count", type=int, default=None, help="number of modes (default all)")
+    p = sub.add_parser("generate", help="write the generated MJCF only")
+    _add_common(p)
+    p.add_argument("--out", type=Path, required=True, help="MJCF file to write")
+    return parser
+
+
+def _load(args):
+    raw = load_raw(args.scenario, args.overrides)
+    scenario = validate(raw, source=str(args.scenario))
+    return raw, scenario, study_cases(raw, scenario)
+
+
+def cmd_validate(args) -> int:
+    _, scenario, cases = _load(args)
+    print(f"{args.scenario}: ok ({scenario.name}, {len(cases)} case(s), "
+          f"{len(scenario.analysis.frequencies())} frequencies)")
+    return 0
+
+
+def cmd_modes(args) -> int:
+    from satsim.pipeline import build
+    from satsim.simulation.linear import modes
+
+    _, scenario, _ = _load(args)
+    _, _, lin = build(scenario)
+    result = modes(lin, args.count)
+    if args.json:
+        print(json.dumps({
+            "scenario": scenario.name,
+            "frequencies_hz": result.frequencies_hz.tolist(),
+            "damping_ratios": result.damping_ratios.tolist(),
+            "damped_frequencies_hz": result.damped_frequencies_hz.tolist(),
+        }, indent=2))
+    else:
+        print(f"{'mode':>4}  {'f_undamped (Hz)':>16}  {'damping ratio':>13}  {'f_damped (Hz)':>14}")
+        for i, (f, z, fd) in enumerate(zip(result.frequencies_hz, result.damping_ratios,
+                                           result.damped_frequencies_hz), 1):
+            print(f"{i:>4}  {f:>16.6g}  {z:>13.4g}  {fd:>14.6g}")
+    return 0
+
+
+def cmd_generate(args) -> int:
+    from satsim.modelgen import generate
+
+    _, scenario, _ = _load(args)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(generate(scenario).xml)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from satsim.outputs.plots import plot_frf
+    from satsim.outputs.run_folder import atomic_directory
+    from satsim.outputs.summary import build_summary, write_summary
+    from satsim.outputs.tables import write_frf_csv
+    from satsim.pipeline import run_case
+
+    raw, scenario, cases = _load(args)
+    out = args.out or Path("runs") / scenario.name
+    total = sum(len(c.analysis.frequencies()) for _, c in cases)
+    t0 = time.perf_counter()
+    with atomic_directory(out) as tmp, tqdm(total=total, unit="freq", disable=args.quiet,
+                                             desc=scenario.name, file=sys.stderr) as bar:
+        results = [run_case(case, study_value=value, progress=bar.update) for value, case in cases]
+        bar.close()
+        (tmp / "model.xml").write_text(results[0].generated.xml)
+        (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
+        sweeps = [(r.study_value, r.frf) for r in results]
+        study_col = scenario.study.parameter if scenario.study else None
+        write_frf_csv(tmp / "frf.csv", sweeps, study_col)
+        if scenario.outputs.plot:
+            label = (scenario.study.label or scenario.study.parameter) if scenario.study else None
+            plot_frf(tmp / "frf.png", sweeps, title=scenario.name, study_label=label)
+        summary = build_summary(results, wall_time_s=time.perf_counter() - t0)
+        write_summary(tmp / "summary.json", summary)
+    print(f"wrote {out}/ ({summary['wall_time_s']:.1f} s)")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    handler = {"run": cmd_run, "validate": cmd_validate, "modes": cmd_modes,
+               "generate": cmd_generate}[args.command]
+    try:
+        return handler(args)
+    except SatsimError as err:
+        print(f"satsim {args.command}: error: {err}", file=sys.stderr)
+        return err.exit_code

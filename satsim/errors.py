@@ -1,0 +1,23 @@
+"""Exceptions that carry a user-facing message and a process exit code."""
+
+
+class SatsimError(Exception):
+    """Base class: ``str(err)`` is the message shown to the user."""
+
+    exit_code = 1
+
+
+class ScenarioError(SatsimError):
+    """The scenario (YAML or ``--set`` overrides) is invalid; nothing has been written."""
+
+    exit_code = 2
+
+    def __init__(self, problems: list[str] | str):
+        self.problems = [problems] if isinstance(problems, str) else list(problems)
+        super().__init__("\n".join(self.problems))
+
+
+class SimulationDiverged(SatsimError):
+    """A time-domain simulation produced non-finite or exploding values."""
+
+    exit_code = 3

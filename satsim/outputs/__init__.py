@@ -1,0 +1,1 @@
+"""Output stage: run folders, FRF tables, summaries and plots."""

@@ -1,0 +1,77 @@
+"""summary.json: the scenario's key numbers (natural frequencies, peaks, error measures)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+import satsim
+from satsim.analysis.frf import max_abs_error_db, peaks
+from satsim.outputs.tables import column_units
+from satsim.pipeline import CaseResult
+
+
+def _finite(values: np.ndarray) -> list[float | None]:
+    return [float(v) if np.isfinite(v) else None for v in np.asarray(values, dtype=float)]
+
+
+def case_summary(case: CaseResult) -> dict[str, Any]:
+    """Per-case numbers."""
+    sweep = case.frf
+    out: dict[str, Any] = {
+        "natural_frequencies_hz": _finite(case.modes.frequencies_hz),
+        "damping_ratios": _finite(case.modes.damping_ratios),
+        "peaks": {o.name: peaks(sweep.freqs_hz, o.response) for o in sweep.outputs},
+    }
+    exact = {o.name: max_abs_error_db(o.response, o.exact)
+             for o in sweep.outputs if o.exact is not None}
+    if exact:
+        out["max_abs_error_db_vs_exact"] = exact
+    if sweep.method != "frequency_domain":
+        out["max_abs_error_db_vs_linear"] = {
+            o.name: max_abs_error_db(o.response, o.linear) for o in sweep.outputs}
+        out["max_residual_transient_db"] = float(
+            max(np.max(o.transient_db) for o in sweep.outputs))
+        out["time_steps"] = sweep.extra.get("steps")
+    return out
+
+
+def build_summary(cases: list[CaseResult], *, wall_time_s: float) -> dict[str, Any]:
+    """The summary of a run (one case, or a study of several)."""
+    first = cases[0]
+    sc = first.scenario
+    summary: dict[str, Any] = {
+        "scenario": sc.name,
+        "description": sc.description,
+        "satsim_version": satsim.__version__,
+        "mujoco_version": mujoco.__version__,
+        "method": sc.analysis.method.value,
+        "integrator": sc.analysis.integrator.value,
+        "timestep_s": sc.analysis.timestep_s,
+        "force_amplitude_n": sc.analysis.force_amplitude_n,
+        "model_file": "model.xml",
+        "units": column_units(first.frf),
+        "wall_time_s": round(wall_time_s, 3),
+    }
+    if sc.study is None:
+        summary.update(case_summary(first))
+    else:
+        per_case = [{"value": c.study_value, **case_summary(c)} for c in cases]
+        summary["study"] = {"parameter": sc.study.parameter, "label": sc.study.label,
+                            "values": [c.study_value for c in cases]}
+        summary["cases"] = per_case
+        worst: dict[str, float] = {}
+        for c in per_case:
+            for name, v in c.get("max_abs_error_db_vs_exact", {}).items():
+                worst[name] = max(worst.get(name, 0.0), v)
+        if worst:
+            summary["max_abs_error_db_vs_exact"] = worst
+    return summary
+
+
+def write_summary(path: Path, summary: dict[str, Any]) -> None:
+    path.write_text(json.dumps(summary, indent=2) + "\n")

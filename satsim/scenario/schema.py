@@ -1,0 +1,204 @@
+"""Scenario schema: the validated, typed form of a scenario YAML (SI units, Hz)."""
+
+from __future__ import annotations
+
+import enum
+from typing import Annotated, Any, Literal, Union
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+
+# Numbers are strict: a YAML string such as "8" is a type error, not a silent conversion.
+PositiveFloat = Annotated[float, Field(strict=True, gt=0)]
+NonNegativeFloat = Annotated[float, Field(strict=True, ge=0)]
+
+#: Fewest time steps per period of the highest drive frequency. Below ~20 the zero-order-hold
+#: of the drive and the integrator's phase error exceed 0.1 dB (see bench/integrator_error.py).
+MIN_STEPS_PER_PERIOD = 20
+
+
+class Strict(BaseModel):
+    """Base for every scenario section: unknown keys are errors, records are frozen."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Integrator(str, enum.Enum):
+    """MuJoCo integrators satsim allows (flex elasticity needs Euler, RK4 or discrete)."""
+
+    EULER = "Euler"
+    RK4 = "RK4"
+    IMPLICIT = "implicit"
+    IMPLICITFAST = "implicitfast"
+    DISCRETE = "discrete"
+
+
+class Method(str, enum.Enum):
+    """How the FRF is computed."""
+
+    SINE_DWELL = "sine_dwell"
+    FREQUENCY_DOMAIN = "frequency_domain"
+
+
+class InitialState(str, enum.Enum):
+    """Where each dwell starts."""
+
+    LINEAR_STEADY_STATE = "linear_steady_state"
+    REST = "rest"
+
+
+class Axis(str, enum.Enum):
+    X = "x"
+    Y = "y"
+    Z = "z"
+
+
+# ----------------------------------------------------------------------------------- model
+
+
+class Stage(Strict):
+    """One stage of a lumped chain: a mass on a spring-dashpot to the stage below."""
+
+    name: Annotated[str, Field(strict=True, pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+    mass: PositiveFloat  # kg
+    stiffness: PositiveFloat  # N/m
+    damping: NonNegativeFloat  # N s/m
+
+
+class LumpedModel(Strict):
+    """A chain of stages from the fixed base outward; the force acts on the last mass."""
+
+    kind: Literal["lumped"]
+    chain: Annotated[list[Stage], Field(min_length=1)]
+    axis: Axis = Axis.Y  # direction of motion (paper: Y = plate normal)
+
+    @model_validator(mode="after")
+    def _unique_names(self) -> LumpedModel:
+        names = [s.name for s in self.chain]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"@chain: stage names must be unique; repeated: {', '.join(dup)}")
+        return self
+
+
+Model = Annotated[Union[LumpedModel], Field(discriminator="kind")]
+
+# -------------------------------------------------------------------------------- analysis
+
+
+class FrequencyGrid(Strict):
+    """A linear or logarithmic grid of drive frequencies (Hz), both ends included."""
+
+    spacing: Literal["linear", "log"]
+    start_hz: PositiveFloat
+    stop_hz: PositiveFloat
+    count: Annotated[int, Field(strict=True, ge=1, le=100_000)]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> FrequencyGrid:
+        if self.stop_hz < self.start_hz:
+            raise ValueError(
+                f"@stop_hz: stop_hz ({self.stop_hz}) must be >= start_hz ({self.start_hz})"
+            )
+        return self
+
+    def values(self) -> np.ndarray:
+        if self.spacing == "linear":
+            return np.linspace(self.start_hz, self.stop_hz, self.count)
+        return np.geomspace(self.start_hz, self.stop_hz, self.count)
+
+
+def _frequencies_tag(value: Any) -> str | None:
+    if isinstance(value, (list, tuple)):
+        return "list"
+    if isinstance(value, dict):
+        return "grid"
+    return None
+
+
+Frequencies = Annotated[
+    Union[
+        Annotated[Annotated[list[PositiveFloat], Field(min_length=1)], Tag("list")],
+        Annotated[FrequencyGrid, Tag("grid")],
+    ],
+    Discriminator(
+        _frequencies_tag,
+        custom_error_type="frequencies_type",
+        custom_error_message="expected a list of frequencies in Hz or a grid "
+        "{spacing: linear|log, start_hz, stop_hz, count}",
+    ),
+]
+
+
+class Settle(Strict):
+    """Settling before the measured window: the larger of ``cycles`` periods and ``min_time_s``."""
+
+    initial_state: InitialState = InitialState.LINEAR_STEADY_STATE
+    cycles: NonNegativeFloat = 4.0
+    min_time_s: NonNegativeFloat = 0.02
+
+
+class Dwell(Strict):
+    """Measured window: the larger of ``cycles`` periods and ``min_time_s``."""
+
+    cycles: PositiveFloat = 8.0
+    min_time_s: NonNegativeFloat = 0.02
+
+
+class Analysis(Strict):
+    """How the frequency response is computed."""
+
+    method: Method = Method.SINE_DWELL
+    frequencies_hz: Frequencies
+    timestep_s: Annotated[float, Field(strict=True, gt=0, le=0.01)] = 1e-4
+    integrator: Integrator = Integrator.RK4
+    force_amplitude_n: PositiveFloat = 1.0
+    settle: Settle = Settle()
+    dwell: Dwell = Dwell()
+    threads: Annotated[int, Field(strict=True, ge=0, le=256)] = 0  # 0 = all cores
+
+    def frequencies(self) -> np.ndarray:
+        """Drive frequencies in Hz, sorted, duplicates removed."""
+        f = self.frequencies_hz
+        values = f.values() if isinstance(f, FrequencyGrid) else np.asarray(f, dtype=float)
+        return np.unique(values)
+
+    @model_validator(mode="after")
+    def _resolvable(self) -> Analysis:
+        fmax = float(np.max(self.frequencies()))
+        limit = 1.0 / (MIN_STEPS_PER_PERIOD * self.timestep_s)
+        if self.method is Method.SINE_DWELL and fmax > limit:
+            raise ValueError(
+                f"@frequencies_hz: frequency {fmax:g} Hz cannot be resolved with timestep_s = {self.timestep_s:g}: "
+                f"allowed frequencies are <= 1/({MIN_STEPS_PER_PERIOD} * timestep_s) = "
+                f"{limit:g} Hz; lower the frequency or the timestep"
+            )
+        return self
+
+
+# --------------------------------------------------------------------------------- outputs
+
+
+class Outputs(Strict):
+    """What a run writes besides frf.csv and summary.json."""
+
+    plot: bool = True
+
+
+class Study(Strict):
+    """A one-parameter study: the run repeats for each value and overlays the curves."""
+
+    parameter: Annotated[str, Field(strict=True, min_length=1)]  # key path, e.g. model.chain.0.damping
+    values: Annotated[list[Any], Field(min_length=1)]
+    label: str | None = None  # legend title, e.g. "C_plate (N s/m)"
+
+
+class Scenario(Strict):
+    """A complete scenario."""
+
+    name: Annotated[str, Field(strict=True, pattern=r"^[A-Za-z0-9_.-]+$")]
+    description: str = ""
+    model: Model
+    analysis: Analysis
+    outputs: Outputs = Outputs()
+    study: Study | None = None

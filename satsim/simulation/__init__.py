@@ -1,0 +1,1 @@
+"""Simulation stage: compiled plant, linearisation, and time-domain sine dwells."""

@@ -1,0 +1,226 @@
+"""Time-domain sine dwell: drive each frequency, step MuJoCo, keep the outputs of the window.
+
+All frequencies run as one batch through ``mujoco.rollout`` (native threads, GIL released),
+in chunks of steps so memory stays bounded; frequencies that finish drop out of the batch.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from satsim.analysis.harmonic import HarmonicFit, fit_harmonic
+from satsim.errors import SimulationDiverged
+from satsim.scenario.schema import Analysis, InitialState
+from satsim.simulation import linear
+from satsim.simulation.plant import Plant
+
+#: Bytes of rollout output buffers per chunk (state + sensordata over the active batch).
+CHUNK_BUDGET_BYTES = 64 * 2**20
+
+
+@dataclass(frozen=True)
+class DwellPlan:
+    """Step counts of one dwell: ``settle`` steps discarded, then ``window`` steps fitted."""
+
+    freq_hz: float
+    settle: int
+    window: int
+
+    @property
+    def total(self) -> int:
+        return self.settle + self.window
+
+
+def plan_dwell(freq_hz: float, analysis: Analysis) -> DwellPlan:
+    """Settle for max(settle.cycles periods, settle.min_time_s); fit max(dwell.cycles, ...)."""
+    h = analysis.timestep_s
+    period = 1.0 / freq_hz
+    settle_t = max(analysis.settle.cycles * period, analysis.settle.min_time_s)
+    # Whole periods in the window keep the sin/cos columns orthogonal.
+    window_t = max(analysis.dwell.cycles * period, analysis.dwell.min_time_s)
+    window_t = math.ceil(window_t / period - 1e-9) * period
+    return DwellPlan(freq_hz, int(round(settle_t / h)), max(int(round(window_t / h)), 4))
+
+
+@dataclass(frozen=True)
+class DwellResult:
+    """Steady-state responses from the time domain.
+
+    Attributes:
+      freqs_hz: (n_freqs,)
+      response: (n_freqs x n_outputs) complex output amplitude per unit drive amplitude,
+        convention y(t) = Im(response * F e^{i 2 pi f t}).
+      transient_db: (n_freqs x n_outputs) |dB(first half of window) - dB(second half)|, the
+        residual transient the window still contains.
+      steps: (n_freqs,) time steps simulated per frequency.
+    """
+
+    freqs_hz: np.ndarray
+    response: np.ndarray
+    transient_db: np.ndarray
+    steps: np.ndarray
+
+
+def drive_samples(omega: np.ndarray, t_start: np.ndarray, h: float) -> np.ndarray:
+    """Control held over each step [t, t+h]: the sine sampled at the step midpoint.
+
+    MuJoCo holds ctrl constant over a step (zero-order hold). Sampling at the midpoint centres
+    each hold on its sample, so the held staircase has no delay; its fundamental is
+    sinc(f h) sin(wt) (see ``drive_fundamental``).
+    """
+    return np.sin(omega * (t_start + 0.5 * h))
+
+
+def drive_fundamental(freq_hz: float, h: float) -> float:
+    """Amplitude of the held drive's fundamental per unit amplitude: sin(pi f h) / (pi f h)."""
+    return float(np.sinc(freq_hz * h))
+
+
+def initial_states(plant: Plant, lin: linear.LinearModel, plans: list[DwellPlan],
+                   analysis: Analysis, input_index: int) -> np.ndarray:
+    """Full-physics initial state per frequency (n_freqs x nstate).
+
+    ``linear_steady_state``: q(0) = Im(X), qdot(0) = w Re(X), the steady state of the
+    linearised model under F sin(wt), so only the (small) difference between the MuJoCo
+    integrator's response and the linear one has to decay.
+    """
+    m = plant.model
+    d = mujoco.MjData(m)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    out = np.zeros((len(plans), mujoco.mj_stateSize(m, spec)))
+    force = np.zeros(lin.B.shape[1])
+    force[input_index] = analysis.force_amplitude_n
+    for i, plan in enumerate(plans):
+        mujoco.mj_resetData(m, d)
+        if analysis.settle.initial_state is InitialState.LINEAR_STEADY_STATE:
+            X = linear.steady_state(lin, plan.freq_hz, force)
+            mujoco.mj_integratePos(m, d.qpos, X.imag.copy(), 1.0)
+            d.qvel[:] = 2 * np.pi * plan.freq_hz * X.real
+        mujoco.mj_getState(m, d, out[i], spec)
+    return out
+
+
+def _diverged_message(plant: Plant, lin: linear.LinearModel, analysis: Analysis,
+                      plan: DwellPlan, step: int, last_state: np.ndarray) -> str:
+    m = plant.model
+    nq = m.nq
+    qvel = last_state[1 + nq: 1 + nq + m.nv]
+    dof = int(np.nanargmax(np.abs(np.nan_to_num(qvel, nan=np.inf))))
+    jnt = int(m.dof_jntid[dof])
+    body = int(m.dof_bodyid[dof])
+    jname = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, jnt) or f"#{jnt}"
+    bname = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, body) or f"#{body}"
+    wmax = linear.max_angular_frequency(lin)
+    h = analysis.timestep_s
+    hint = (f"the highest natural frequency of the model is {wmax / (2 * np.pi):.4g} Hz, so an "
+            f"explicit integrator needs analysis.timestep_s < 2/omega_max = {2 / wmax:.3g} s "
+            f"(now {h:g} s): reduce analysis.timestep_s") if wmax > 0 else "reduce the timestep"
+    return (f"simulation diverged at drive frequency {plan.freq_hz:g} Hz, step {step} "
+            f"(t = {step * h:.6g} s): largest velocity in DOF {dof} (joint '{jname}', body "
+            f"'{bname}'); {hint}, or use analysis.integrator: implicitfast where the model "
+            f"allows it")
+
+
+def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, analysis: Analysis,
+               *, input_index: int = 0,
+               progress: Callable[[int], None] | None = None) -> DwellResult:
+    """Run one sine dwell per frequency and fit the steady-state amplitude and phase.
+
+    Args:
+      plant: compiled model with output maps.
+      lin: its linearisation (initial states, divergence hints).
+      freqs_hz: (n_freqs,) drive frequencies.
+      analysis: timestep, settling, dwell and thread settings.
+      input_index: which drive input is excited.
+      progress: called with the number of frequencies finished since the last call.
+    """
+    m = plant.model
+    h = analysis.timestep_s
+    plans = [plan_dwell(float(f), analysis) for f in freqs_hz]
+    states = initial_states(plant, lin, plans, analysis, input_index)
+    nstate = states.shape[1]
+    nthread = analysis.threads or os.cpu_count() or 1
+    datas = [mujoco.MjData(m) for _ in range(min(nthread, len(plans)))]
+    act = int(plant.actuator_ids[input_index])
+    windows = [np.empty((p.window, len(plant.output_names))) for p in plans]
+    done_steps = np.zeros(len(plans), dtype=int)
+    omega = 2 * np.pi * np.array([p.freq_hz for p in plans])
+    bytes_per_step = (nstate + m.nsensordata) * 8
+    feed = feedthrough(plant, lin, input_index)
+    fundamental = np.array([drive_fundamental(p.freq_hz, h) for p in plans])
+
+    with rollout.Rollout(nthread=len(datas)) as pool:
+        active = list(range(len(plans)))
+        while active:
+            chunk = max(64, CHUNK_BUDGET_BYTES // (bytes_per_step * len(active)))
+            chunk = int(min(chunk, min(plans[i].total - done_steps[i] for i in active)))
+            idx = np.array(active)
+            t = (done_steps[idx, None] + np.arange(chunk)[None, :]) * h  # step start times
+            control = np.zeros((len(idx), chunk, m.nu))
+            control[:, :, act] = analysis.force_amplitude_n * drive_samples(omega[idx, None], t, h)
+            out_state, sens = pool.rollout([m] * len(idx), datas, states[idx], control)
+            for row, i in enumerate(idx):
+                _check_finite(plant, lin, analysis, plans[i], done_steps[i], out_state[row],
+                              sens[row])
+                # Sensors read the held sample u_k at t_k; replace it by the drive's
+                # fundamental at t_k so direct-feedthrough outputs share the states' timing.
+                u = control[row, :, act]
+                u_fund = analysis.force_amplitude_n * fundamental[i] * np.sin(omega[i] * t[row])
+                y = plant.outputs_from_sensors(sens[row]) + np.outer(u_fund - u, feed)
+                lo = plans[i].settle - done_steps[i]  # first window sample in this chunk
+                take = slice(max(lo, 0), chunk)
+                start = max(-lo, 0)
+                n = take.stop - take.start
+                if n > 0:
+                    windows[i][start:start + n] = y[take]
+                states[i] = out_state[row, -1]
+                done_steps[i] += chunk
+            finished = [i for i in active if done_steps[i] >= plans[i].total]
+            active = [i for i in active if done_steps[i] < plans[i].total]
+            if progress and finished:
+                progress(len(finished))
+
+    response = np.empty((len(plans), len(plant.output_names)), dtype=complex)
+    transient = np.empty_like(response, dtype=float)
+    for i, plan in enumerate(plans):
+        t = (plan.settle + np.arange(plan.window)) * h
+        fit = fit_harmonic(t, windows[i], plan.freq_hz)
+        response[i] = fit.amplitude / (analysis.force_amplitude_n * drive_fundamental(plan.freq_hz, h))
+        transient[i] = _transient_db(t, windows[i], plan.freq_hz)
+    return DwellResult(np.array([p.freq_hz for p in plans]), response, transient,
+                       np.array([p.total for p in plans]))
+
+
+def feedthrough(plant: Plant, lin: linear.LinearModel, input_index: int) -> np.ndarray:
+    """Direct feedthrough of the drive into each output, dy/du = W Sa M^-1 B, (n_outputs,).
+
+    Non-zero for accelerations of driven bodies: their sensor reads the force of the same step.
+    """
+    return plant.weights @ (lin.Sa @ np.linalg.solve(lin.M, lin.B[:, input_index]))
+
+
+def _transient_db(t: np.ndarray, y: np.ndarray, freq_hz: float) -> np.ndarray:
+    half = len(t) // 2
+    a: HarmonicFit = fit_harmonic(t[:half], y[:half], freq_hz)
+    b: HarmonicFit = fit_harmonic(t[half:], y[half:], freq_hz)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        db = 20 * np.log10(np.abs(a.amplitude) / np.abs(b.amplitude))
+    return np.abs(np.nan_to_num(db, nan=0.0))
+
+
+def _check_finite(plant, lin, analysis, plan, step0, state, sens) -> None:
+    ok_rows = np.isfinite(state).all(axis=1) & np.isfinite(sens).all(axis=1)
+    # A rollout that hit a MuJoCo divergence repeats its last state: time stops advancing.
+    time_ok = np.diff(np.concatenate([[step0 * analysis.timestep_s - 1], state[:, 0]])) > 0
+    bad = np.flatnonzero(~(ok_rows & time_ok))
+    if bad.size:
+        k = int(bad[0])
+        last = state[max(k - 1, 0)]
+        raise SimulationDiverged(_diverged_message(plant, lin, analysis, plan, step0 + k, last))

@@ -1,0 +1,1 @@
+"""Independent references (closed forms, plate theory) that the MuJoCo models are checked against."""
