@@ -109,7 +109,7 @@ def cmd_run(args) -> int:
         if scenario.outputs.plot:
             label = (scenario.study.label or scenario.study.parameter) if scenario.study else None
             plot_frf(tmp / "frf.png", sweeps, title=scenario.name, study_label=label)
-        summary = build_summary(results, wall_time_s=time.perf_counter() - t0)
+        summary = build_summary(scenario, results, wall_time_s=time.perf_counter() - t0)
         write_summary(tmp / "summary.json", summary)
     print(f"wrote {out}/ ({summary['wall_time_s']:.1f} s)")
     return 0

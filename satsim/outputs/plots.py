@@ -26,22 +26,24 @@ def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
             o = sweep.output(name)
             f = sweep.freqs_hz
             c = colors[k % len(colors)]
-            tag = "" if value is None else f"{study_label or 'value'} = {value:g}  "
+            case = None if value is None else f"{study_label or 'value'} = {value:g}"
             if sweep.method == "frequency_domain":
-                ax.semilogx(f, o.db, "-", color=c, label=f"{tag}linearised MuJoCo")
+                ax.semilogx(f, o.db, "-", color=c, label=case or "linearised MuJoCo")
             else:
                 ax.semilogx(f, to_db(o.linear), "-", color=c, lw=1, alpha=0.6,
-                            label=f"{tag}linearised MuJoCo")
-                ax.semilogx(f, o.db, "o", color=c, ms=3, label=f"{tag}MuJoCo sine dwell")
+                            label=None if case else "linearised MuJoCo")
+                ax.semilogx(f, o.db, "o", color=c, ms=3, label=case or "MuJoCo sine dwell")
             if o.exact is not None:
-                ax.semilogx(f, to_db(o.exact), "--", color="k" if len(sweeps) == 1 else c,
-                            lw=1, label=f"{tag}exact" if len(sweeps) == 1 or k == 0 else None)
+                ax.semilogx(f, to_db(o.exact), "--", color="k" if case is None else c, lw=1,
+                            label=None if case else "exact (closed form)")
         unit = sweeps[0][1].output(name).unit
         ax.set_ylabel(f"{name}\n(dB re 1 {unit})")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7, loc="best")
     axes[-1, 0].set_xlabel("frequency (Hz)")
-    fig.suptitle(title)
+    if len(sweeps) > 1:
+        title += "\nmarkers: MuJoCo sine dwell, thin line: linearised MuJoCo, dashed: exact"
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

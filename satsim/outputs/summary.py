@@ -13,6 +13,7 @@ import satsim
 from satsim.analysis.frf import max_abs_error_db, peaks
 from satsim.outputs.tables import column_units
 from satsim.pipeline import CaseResult
+from satsim.scenario.schema import Scenario
 
 
 def _finite(values: np.ndarray) -> list[float | None]:
@@ -40,10 +41,11 @@ def case_summary(case: CaseResult) -> dict[str, Any]:
     return out
 
 
-def build_summary(cases: list[CaseResult], *, wall_time_s: float) -> dict[str, Any]:
-    """The summary of a run (one case, or a study of several)."""
+def build_summary(scenario: Scenario, cases: list[CaseResult], *,
+                  wall_time_s: float) -> dict[str, Any]:
+    """The summary of a run (one case, or a study of several cases of ``scenario``)."""
     first = cases[0]
-    sc = first.scenario
+    sc = scenario
     summary: dict[str, Any] = {
         "scenario": sc.name,
         "description": sc.description,

@@ -81,7 +81,97 @@ class LumpedModel(Strict):
         return self
 
 
-Model = Annotated[Union[LumpedModel], Field(discriminator="kind")]
+class Ply(Strict):
+    """An orthotropic ply (the paper's CFRP by default; Pa, kg/m^3, m)."""
+
+    e1: PositiveFloat = 160e9
+    e2: PositiveFloat = 9.0e9
+    g12: PositiveFloat = 8.0e9
+    g13: PositiveFloat = 4.8e9
+    g23: PositiveFloat = 4.8e9
+    nu12: Annotated[float, Field(strict=True, gt=-1, lt=0.5)] = 0.36
+    density: PositiveFloat = 1600.0
+    thickness: PositiveFloat = 0.15e-3
+
+
+class Core(Strict):
+    """Honeycomb core (the paper's aluminium honeycomb by default; Pa, kg/m^3, m)."""
+
+    e1: PositiveFloat = 1.57e5
+    e2: PositiveFloat = 1.57e5
+    g12: PositiveFloat = 2.954e4
+    g13: PositiveFloat = 0.0738e9
+    g23: PositiveFloat = 0.1107e9
+    nu12: Annotated[float, Field(strict=True, gt=-1, lt=0.5)] = 0.33
+    density: PositiveFloat = 42.0
+    thickness: PositiveFloat = 28.8e-3
+
+
+class Laminate(Strict):
+    """Sandwich: ``face_layup_deg`` plies, core, then the mirror image (paper: [0/45/-45/90])."""
+
+    ply: Ply = Ply()
+    core: Core = Core()
+    face_layup_deg: Annotated[list[float], Field(min_length=1)] = [0.0, 45.0, -45.0, 90.0]
+
+
+class Boundary(str, enum.Enum):
+    """Plate edge condition."""
+
+    FREE = "free"
+    SIMPLY_SUPPORTED = "simply_supported"
+    CLAMPED = "clamped"
+    ELASTIC = "elastic"
+
+
+class ElasticEdges(Strict):
+    """Spring-dashpots from the plate edges to the ground (paper, Sec. 5): totals over all points.
+
+    ``normal_points`` plate-normal elements (each gets total / normal_points) and
+    ``inplane_points`` support points shared by the two in-plane directions (each gets
+    total / (inplane_points / 2), as the paper's 64 elements with K/32).
+    """
+
+    normal_stiffness: PositiveFloat = 340_000.0  # N/m, total
+    normal_damping: NonNegativeFloat = 2000.0  # N s/m, total
+    inplane_stiffness: PositiveFloat = 600_000.0  # N/m, total per in-plane direction
+    inplane_damping: NonNegativeFloat = 2000.0  # N s/m, total per in-plane direction
+    normal_points: Annotated[int, Field(strict=True, ge=4)] = 60
+    inplane_points: Annotated[int, Field(strict=True, ge=4)] = 64
+
+
+class PlateDamping(Strict):
+    """Stiffness-proportional flex damping set by a modal damping ratio at a reference frequency.
+
+    zeta(f) = ratio * f / reference_hz (stiffness-proportional damping grows linearly with f).
+    """
+
+    ratio: NonNegativeFloat = 0.005
+    reference_hz: PositiveFloat = 50.0
+
+
+class Plate(Strict):
+    """A rectangular honeycomb plate in the x-z plane, normal +y (the paper's Y)."""
+
+    size: Annotated[list[PositiveFloat], Field(min_length=2, max_length=2)]  # [a (x), b (z)] m
+    mass: PositiveFloat  # kg, total (structure + uniform non-structural mass)
+    mesh: Annotated[list[Annotated[int, Field(strict=True, ge=2, le=200)]],
+                    Field(min_length=2, max_length=2)]  # [nx, ny] cells along a and b
+    boundary: Boundary
+    elastic: ElasticEdges = ElasticEdges()
+    laminate: Laminate = Laminate()
+    damping: PlateDamping = PlateDamping()
+
+
+class PlateModel(Strict):
+    """A single plate; a unit normal force at ``drive_point`` (plate coordinates, m)."""
+
+    kind: Literal["plate"]
+    plate: Plate
+    drive_point: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # centre
+
+
+Model = Annotated[Union[LumpedModel, PlateModel], Field(discriminator="kind")]
 
 # -------------------------------------------------------------------------------- analysis
 
@@ -98,7 +188,7 @@ class FrequencyGrid(Strict):
     def _ordered(self) -> FrequencyGrid:
         if self.stop_hz < self.start_hz:
             raise ValueError(
-                f"@stop_hz: stop_hz ({self.stop_hz}) must be >= start_hz ({self.start_hz})"
+                f"@stop_hz: stop_hz ({self.stop_hz:g}) must be >= start_hz ({self.start_hz:g})"
             )
         return self
 

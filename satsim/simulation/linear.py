@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg
 
 from satsim.simulation.plant import Plant
 
@@ -38,6 +40,7 @@ class LinearModel:
     Sv: np.ndarray
     Sa: np.ndarray
     W: np.ndarray
+    translation: np.ndarray  # (3 x nv) generalised displacement of a unit rigid x/y/z shift
 
     @property
     def nv(self) -> int:
@@ -67,7 +70,33 @@ def linearize(plant: Plant) -> LinearModel:
         mujoco.mj_forward(m, d)
         B[:, j] = d.qfrc_actuator
     return LinearModel(M=M, K=DfDq.T.copy(), C=DfDv.T.copy(), B=B,
-                       Sq=DsDq.T.copy(), Sv=DsDv.T.copy(), Sa=DsDa.T.copy(), W=plant.weights)
+                       Sq=DsDq.T.copy(), Sv=DsDv.T.copy(), Sa=DsDa.T.copy(), W=plant.weights,
+                       translation=rigid_translations(m, d))
+
+
+def rigid_translations(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
+    """(3 x nv): for each world axis, the q-increment that shifts every moving body by 1 m.
+
+    Least squares over the COM Jacobians of all bodies that have DOFs in their chain; this is
+    the influence vector r of base-excitation analysis (effective mass = (phi^T M r)^2).
+    Bodies held by the ground (pinned vertices) cannot move and are left out.
+    """
+    mujoco.mj_forward(m, d)
+    rows = []
+    jac = np.zeros((3, m.nv))
+    for b in range(1, m.nbody):
+        mujoco.mj_jacBodyCom(m, d, jac, None, b)
+        if np.any(jac):
+            rows.append(jac.copy())
+    if not rows:
+        return np.zeros((3, m.nv))
+    J = np.vstack(rows)
+    out = np.zeros((3, m.nv))
+    for axis in range(3):
+        target = np.zeros(J.shape[0])
+        target[axis::3] = 1.0
+        out[axis] = np.linalg.lstsq(J, target, rcond=None)[0]
+    return out
 
 
 def steady_state(lin: LinearModel, freq_hz: float, force: np.ndarray) -> np.ndarray:
@@ -99,25 +128,56 @@ class Modes:
       damping_ratios: (n,) from the complex eigenvalues of the damped system (-Re s / |s|),
         paired with the undamped modes in order of |s|.
       damped_frequencies_hz: (n,) |Im s| / 2 pi of the same poles.
+      effective_mass_kg: (n x 3) effective modal mass for base motion along x, y, z,
+        (phi^T M r)^2 with r the rigid translation; sums to the moving mass over all modes.
     """
 
     frequencies_hz: np.ndarray
     shapes: np.ndarray
     damping_ratios: np.ndarray
     damped_frequencies_hz: np.ndarray
+    effective_mass_kg: np.ndarray
 
 
 def _symmetric(A: np.ndarray) -> np.ndarray:
     return 0.5 * (A + A.T)
 
 
+#: Above this many DOFs, modes use a sparse shift-invert eigensolver and modal damping.
+DENSE_MODES_MAX_NV = 400
+#: Default number of modes for large models.
+DEFAULT_SPARSE_MODES = 30
+
+
 def modes(lin: LinearModel, count: int | None = None) -> Modes:
-    """Undamped modes and damping ratios of the linearised model (dense; small models)."""
-    n = lin.nv if count is None else min(count, lin.nv)
-    lam, phi = scipy.linalg.eigh(_symmetric(lin.K), _symmetric(lin.M), subset_by_index=[0, n - 1])
+    """Undamped modes, damping ratios and effective masses of the linearised model.
+
+    Small models (nv <= DENSE_MODES_MAX_NV): all modes, damping from the exact complex poles.
+    Large models: the lowest ``count`` modes (default DEFAULT_SPARSE_MODES) by shift-invert
+    Lanczos, damping ratios as modal projections phi^T C phi / (2 w) (exact for
+    proportional damping, which flex stiffness damping is).
+    """
+    K, M = _symmetric(lin.K), _symmetric(lin.M)
+    if lin.nv <= DENSE_MODES_MAX_NV:
+        n = lin.nv if count is None else min(count, lin.nv)
+        lam, phi = scipy.linalg.eigh(K, M, subset_by_index=[0, n - 1])
+        zeta, fd = _damping(lin, n)
+    else:
+        n = min(count or DEFAULT_SPARSE_MODES, lin.nv - 2)
+        Ks, Ms = scipy.sparse.csc_matrix(K), scipy.sparse.csc_matrix(M)
+        # A small negative shift keeps rigid-body (zero) modes away from the pole.
+        sigma = -1e-3 * abs(Ks.diagonal()).mean() / abs(Ms.diagonal()).mean()
+        lam, phi = scipy.sparse.linalg.eigsh(Ks, k=n, M=Ms, sigma=sigma, which="LM")
+        order = np.argsort(lam)
+        lam, phi = lam[order], phi[:, order]
+        w = np.sqrt(np.clip(lam, 0.0, None))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            zeta = np.einsum("ij,ik,kj->j", phi, lin.C, phi) / (2 * w)
+        fd = w * np.sqrt(np.clip(1 - zeta**2, 0, None)) / (2 * np.pi)
     freqs = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
-    zeta, fd = _damping(lin, n)
-    return Modes(frequencies_hz=freqs, shapes=phi, damping_ratios=zeta, damped_frequencies_hz=fd)
+    gamma = phi.T @ (lin.M @ lin.translation.T)  # (n x 3) participation factors
+    return Modes(frequencies_hz=freqs, shapes=phi, damping_ratios=zeta, damped_frequencies_hz=fd,
+                 effective_mass_kg=gamma**2)
 
 
 def _damping(lin: LinearModel, n: int) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,18 @@
+name: fig05b_2stage_ciso
+description: >
+  Kong et al. 2023 Fig. 5b: 2-stage model, isolator damping C_iso varied, C_plate = 60 N s/m.
+model:
+  kind: lumped
+  axis: y
+  chain:
+    - {name: plate, mass: 31.7, stiffness: 3378239.0, damping: 60.0}
+    - {name: flywheel, mass: 8.0, stiffness: 56321.0, damping: 600.0}
+analysis:
+  method: sine_dwell
+  frequencies_hz: {spacing: log, start_hz: 1.0, stop_hz: 200.0, count: 60}
+  timestep_s: 1.0e-4
+  integrator: RK4
+study:
+  parameter: model.chain.1.damping
+  values: [100.0, 600.0, 1000.0, 10000.0, 100000.0]
+  label: "C_iso (N s/m)"

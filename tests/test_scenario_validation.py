@@ -1,0 +1,103 @@
+"""Scenario loading: every bad-input class gives one pinned message, exit code 2, no output."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from satsim.cli import main
+from satsim.scenario.load import parse_override, set_path, split_path
+
+from conftest import SCENARIOS
+
+BASE = SCENARIOS / "lumped_2stage.yaml"
+
+BAD_INPUTS = [
+    # (overrides, first line of the message)
+    (["model.chain.0.mass=-1"], "model.chain[0].mass: -1 is out of range; allowed: > 0.0 (kg)"),
+    (["model.chain.1.stiffness=0"],
+     "model.chain[1].stiffness: 0 is out of range; allowed: > 0.0 (N/m)"),
+    (["model.chain.0.damping=-3"],
+     "model.chain[0].damping: -3 is out of range; allowed: >= 0.0 (N s/m)"),
+    (["model.chain.0.mas=1"],
+     "model.chain[0].mas: unknown key; allowed keys here: name, mass, stiffness, damping"),
+    (["analysis.foo=1"],
+     "analysis.foo: unknown key; allowed keys here: method, frequencies_hz, timestep_s, "
+     "integrator, force_amplitude_n, settle, dwell, threads"),
+    (["model.chain.0.damping=x"], "model.chain[0].damping: expected a number, got str 'x'"),
+    (["model.chain.0.mass='8'"], "model.chain[0].mass: expected a number, got str '8'"),
+    (["analysis.threads=1.5"], "analysis.threads: expected an integer, got float 1.5"),
+    (["model={kind: lumped}"], "model.chain: required field is missing"),
+    (["model.chain=[]"], "model.chain: must have at least 1 item(s), got 0"),
+    (["model.kind=beam"], "model.kind: 'beam' is not allowed; allowed: 'lumped', 'plate'"),
+    (["analysis.integrator=Verlet"],
+     "analysis.integrator: 'Verlet' is not allowed; allowed: 'Euler', 'RK4', 'implicit', "
+     "'implicitfast' or 'discrete'"),
+    (["analysis.timestep_s=1e-3"],
+     "analysis.frequencies_hz: frequency 200 Hz cannot be resolved with timestep_s = 0.001: "
+     "allowed frequencies are <= 1/(20 * timestep_s) = 50 Hz; lower the frequency or the "
+     "timestep"),
+    (["analysis.frequencies_hz=[1, -5]"],
+     "analysis.frequencies_hz[1]: -5 is out of range; allowed: > 0.0 (Hz)"),
+    (["analysis.frequencies_hz={spacing: log, start_hz: 50, stop_hz: 5, count: 3}"],
+     "analysis.frequencies_hz.stop_hz: stop_hz (5) must be >= start_hz (50)"),
+    (["analysis.frequencies_hz=7"],
+     "analysis.frequencies_hz: expected a list of frequencies in Hz or a grid {spacing: "
+     "linear|log, start_hz, stop_hz, count} (got 7)"),
+    (["model.chain.1.name=plate"],
+     "model.chain: stage names must be unique; repeated: plate"),
+    (["name=null"], "name: expected a string, got NoneType None"),
+]
+
+
+@pytest.mark.parametrize("overrides,message", BAD_INPUTS)
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_bad_input_message_exit_code_and_no_output(tmp_path, capsys, overrides, message,
+                                                   command):
+    out = tmp_path / "runs" / "x"
+    args = [command, str(BASE)] + [a for o in overrides for a in ("--set", o)]
+    if command == "run":
+        args += ["--out", str(out), "--quiet"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"satsim {command}: error: {message}\n"), err
+    assert not (tmp_path / "runs").exists()
+
+
+def test_missing_file_and_bad_yaml(tmp_path, capsys):
+    assert main(["validate", str(tmp_path / "nope.yaml")]) == 2
+    assert "nope.yaml: cannot read scenario file (No such file or directory)" in \
+        capsys.readouterr().err
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("a: [\n")
+    assert main(["validate", str(bad)]) == 2
+    assert "bad.yaml: not valid YAML" in capsys.readouterr().err
+
+
+def test_set_parses_values_as_yaml():
+    assert parse_override("model.chain=[{mass: 8, name: a}]") == (
+        "model.chain", [{"mass": 8, "name": "a"}])
+    assert parse_override("analysis.timestep_s=5e-5") == ("analysis.timestep_s", 5e-5)
+    assert split_path("model.chain[0].mass") == ["model", "chain", 0, "mass"]
+    assert set_path({"a": [{"b": 1}]}, "a.0.b", 2) == {"a": [{"b": 2}]}
+
+
+def test_set_replaces_whole_chain(tmp_path, capsys):
+    chain = "[{name: m, mass: 8, stiffness: 56321, damping: 600}]"
+    assert main(["modes", str(BASE), "--json", "--set", f"model.chain={chain}"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["frequencies_hz"]) == 1
+    assert out["frequencies_hz"][0] == pytest.approx(13.354, rel=1e-4)
+
+
+def test_bad_study_value_names_the_case(capsys):
+    scenario = SCENARIOS / "fig08b_3stage_cboundary.yaml"
+    assert main(["validate", str(scenario), "--set", "study.values=[100, -1]"]) == 2
+    assert ("study.values[1] (model.chain.0.damping = -1): model.chain[0].damping: -1 is out "
+            "of range; allowed: >= 0.0 (N s/m)") in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("path", sorted(SCENARIOS.glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_scenario_validates(path, capsys):
+    assert main(["validate", str(path)]) == 0

@@ -1,0 +1,78 @@
+"""Every shipped scenario runs end to end (shortened) and writes the promised files."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from satsim.cli import main
+from satsim.scenario import load_scenario
+
+from conftest import SCENARIOS
+
+ALL = sorted(SCENARIOS.glob("*.yaml"))
+
+
+def shortened(path):
+    """Overrides that keep a run short: two frequencies, short settle and dwell."""
+    scenario = load_scenario(path)
+    hi = min(150.0, 1.0 / (25 * scenario.analysis.timestep_s))
+    return ["--set", f"analysis.frequencies_hz=[10.0, {hi}]",
+            "--set", "analysis.settle={cycles: 2, min_time_s: 0.0}",
+            "--set", "analysis.dwell={cycles: 3, min_time_s: 0.0}"]
+
+
+@pytest.mark.parametrize("path", ALL, ids=lambda p: p.stem)
+def test_shortened_run(tmp_path, path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(out), "--quiet", *shortened(path)]) == 0
+    scenario = load_scenario(path)
+    for name in ("model.xml", "frf.csv", "summary.json", "scenario.yaml"):
+        assert (out / name).is_file(), name
+    if scenario.outputs.plot:
+        assert (out / "frf.png").stat().st_size > 1000
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["scenario"] == scenario.name
+    with (out / "frf.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    header = list(rows[0])
+    assert header[0] == "frequency_hz"
+    ncases = 1 if scenario.study is None else len(scenario.study.values)
+    assert len(rows) == 2 * ncases
+    for col in header[1:]:
+        if col.endswith(("_mag", "_db", "_phase_deg")):
+            assert col in summary["units"], col
+    if scenario.study is None:
+        assert "natural_frequencies_hz" in summary and "peaks" in summary
+    else:
+        assert header[-1] == scenario.study.parameter
+        assert len(summary["cases"]) == ncases
+    if scenario.model.kind == "lumped":
+        assert "max_abs_error_db_vs_exact" in summary
+        assert "transmissibility_exact_db" in header
+    assert not list(tmp_path.glob(".run.*")), "scratch folder left behind"
+
+
+def test_summary_of_full_2stage_run(tmp_path):
+    """The acceptance run: peaks near the two modes, error vs exact reported and small."""
+    out = tmp_path / "run"
+    assert main(["run", str(SCENARIOS / "lumped_2stage.yaml"), "--out", str(out), "--quiet",
+                 "--set", "analysis.frequencies_hz={spacing: log, start_hz: 5, stop_hz: 100, "
+                 "count: 40}"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["max_abs_error_db_vs_exact"]["transmissibility"] < 0.1
+    peaks = [p["frequency_hz"] for p in summary["peaks"]["transmissibility"]]
+    # Exact peak frequencies of this chain lie within one grid step of the modes.
+    assert any(abs(p - 52.4) < 52.4 * 0.08 for p in peaks), peaks
+    assert summary["max_residual_transient_db"] < 0.05
+
+
+def test_frequency_domain_method(tmp_path):
+    out = tmp_path / "run"
+    assert main(["run", str(SCENARIOS / "lumped_3stage_y.yaml"), "--out", str(out), "--quiet",
+                 "--set", "analysis.method=frequency_domain"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["method"] == "frequency_domain"
+    assert summary["max_abs_error_db_vs_exact"]["transmissibility"] < 1e-6
