@@ -91,11 +91,13 @@ def cmd_run(args) -> int:
     from satsim.outputs.run_folder import atomic_directory
     from satsim.outputs.summary import build_summary, write_summary
     from satsim.outputs.tables import write_frf_csv
+    from satsim.modelgen import generate
     from satsim.pipeline import run_case
 
     raw, scenario, cases = _load(args)
     out = args.out or Path("runs") / scenario.name
-    total = sum(len(c.analysis.frequencies()) for _, c in cases)
+    n_inputs = len({r.input for r in generate(scenario).report_list()})
+    total = n_inputs * sum(len(c.analysis.frequencies()) for _, c in cases)
     t0 = time.perf_counter()
     with atomic_directory(out) as tmp, tqdm(total=total, unit="freq", disable=args.quiet,
                                              desc=scenario.name, file=sys.stderr) as bar:

@@ -50,31 +50,51 @@ def exact_outputs(scenario: Scenario, freqs_hz: np.ndarray) -> dict[str, np.ndar
     return {}
 
 
+def _resultant(h: np.ndarray) -> np.ndarray:
+    """(n_freqs x n_components) -> (n_freqs,) magnitude sqrt(sum |h_c|^2), phase of h_0."""
+    if h.shape[1] == 1:
+        return h[:, 0]
+    return np.sqrt(np.sum(np.abs(h) ** 2, axis=1)) * np.exp(1j * np.angle(h[:, 0]))
+
+
 def run_case(scenario: Scenario, *, study_value: Any = None,
              progress: Callable[[int], None] | None = None) -> CaseResult:
-    """Run one scenario case: linear FRF always, sine dwell unless method is frequency_domain."""
+    """Run one scenario case: linear FRF always, sine dwell unless method is frequency_domain.
+
+    Each drive input that a report uses is swept on its own (one sweep per input).
+    """
     generated, plant, lin = build(scenario)
     freqs = scenario.analysis.frequencies()
-    lin_h = linear.frf(lin, freqs)
+    reports = generated.report_list()
     exact = exact_outputs(scenario, freqs)
-    extra: dict[str, Any] = {}
-    if scenario.analysis.method is Method.SINE_DWELL:
-        result = dwell.sine_dwell(plant, lin, freqs, scenario.analysis, progress=progress)
-        main, transient = result.response, result.transient_db
-        extra["steps"] = int(result.steps.sum())
-    else:
-        main, transient = lin_h, None
-        if progress:
-            progress(len(freqs))
-    outputs = tuple(
-        OutputFrf(
-            name=name, unit=unit, response=main[:, j], linear=lin_h[:, j],
-            exact=exact.get(name),
-            transient_db=None if transient is None else transient[:, j],
-        )
-        for j, (name, unit) in enumerate(zip(plant.output_names, plant.output_units))
-    )
-    sweep = SweepFrf(freqs_hz=freqs, outputs=outputs, method=scenario.analysis.method.value,
-                     extra=extra)
+    dwell_on = scenario.analysis.method is Method.SINE_DWELL
+    per_input: dict[str, tuple[np.ndarray, np.ndarray | None, np.ndarray | None]] = {}
+    steps = 0
+    for name in dict.fromkeys(r.input for r in reports):
+        j = plant.input_index(name)
+        lin_h = linear.frf(lin, freqs, j)
+        if dwell_on:
+            result = dwell.sine_dwell(plant, lin, freqs, scenario.analysis, input_index=j,
+                                      progress=progress)
+            per_input[name] = (lin_h, result.response, result.transient_db)
+            steps += int(result.steps.sum())
+        else:
+            per_input[name] = (lin_h, None, None)
+            if progress:
+                progress(len(freqs))
+    outputs = []
+    for rep in reports:
+        lin_h, dwell_h, transient = per_input[rep.input]
+        cols = [plant.output_index(c) for c in rep.components]
+        linear_r = _resultant(lin_h[:, cols])
+        outputs.append(OutputFrf(
+            name=rep.name, unit=rep.unit,
+            response=linear_r if dwell_h is None else _resultant(dwell_h[:, cols]),
+            linear=linear_r, exact=exact.get(rep.name),
+            transient_db=None if transient is None else np.max(transient[:, cols], axis=1),
+        ))
+    sweep = SweepFrf(freqs_hz=freqs, outputs=tuple(outputs),
+                     method=scenario.analysis.method.value,
+                     extra={"steps": steps, "inputs": len(per_input)})
     return CaseResult(scenario=scenario, study_value=study_value, generated=generated,
                       frf=sweep, modes=linear.modes(lin))

@@ -7,11 +7,27 @@ from dataclasses import dataclass, field
 
 @dataclass(frozen=True)
 class SensorTerm:
-    """``weight * sensordata[sensor][component]``."""
+    """``weight * sensordata[sensor][component]``, or its time derivative if ``rate``."""
 
     sensor: str
     component: int = 0
     weight: float = 1.0
+    rate: bool = False
+
+
+@dataclass(frozen=True)
+class GroundReactionTerm:
+    """Component ``axis`` (0, 1, 2 = x, y, z) of the total force into the ground, times ``weight``.
+
+    By Newton's law for everything that moves: drive force - d/dt(total momentum). The drive
+    directions and the total mass are read from the compiled model; the momentum comes from a
+    ``subtreelinvel`` sensor on the world body that the generator must add, named
+    ``momentum_sensor``. Works for any support (pins, springs, legs) without knowing it.
+    """
+
+    axis: int
+    weight: float = 1.0
+    momentum_sensor: str = "world_com_vel"
 
 
 @dataclass(frozen=True)
@@ -35,7 +51,22 @@ class OutputSpec:
 
     name: str
     unit: str  # unit of the FRF, e.g. "N/N" or "m/s^2/N"
-    terms: tuple[SensorTerm | SpringForceTerm, ...]
+    terms: tuple[SensorTerm | SpringForceTerm | GroundReactionTerm, ...]
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Report:
+    """An FRF column group of the run: output(s) under one drive input.
+
+    ``components`` has one output name (a scalar FRF) or several (their resultant magnitude
+    sqrt(sum |H_c|^2), phase of the first component).
+    """
+
+    name: str
+    input: str
+    components: tuple[str, ...]
+    unit: str
     description: str = ""
 
 
@@ -50,4 +81,11 @@ class GeneratedModel:
     xml: str
     inputs: tuple[str, ...]
     outputs: tuple[OutputSpec, ...]
+    reports: tuple[Report, ...] = ()  # default: every output under the first input
     notes: dict[str, str] = field(default_factory=dict)
+
+    def report_list(self) -> tuple[Report, ...]:
+        if self.reports:
+            return self.reports
+        return tuple(Report(o.name, self.inputs[0], (o.name,), o.unit, o.description)
+                     for o in self.outputs)

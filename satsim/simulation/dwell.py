@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from satsim.analysis.harmonic import HarmonicFit, fit_harmonic
+from satsim.analysis.harmonic import fit_harmonic
 from satsim.errors import SimulationDiverged
 from satsim.scenario.schema import Analysis, InitialState
 from satsim.simulation import linear
@@ -149,7 +149,12 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
     nthread = analysis.threads or os.cpu_count() or 1
     datas = [mujoco.MjData(m) for _ in range(min(nthread, len(plans)))]
     act = int(plant.actuator_ids[input_index])
-    windows = [np.empty((p.window, len(plant.output_names))) for p in plans]
+    n_out = len(plant.output_names)
+    # Per sample: the sensor part W0 s + offset and the rate part W1 s (differentiated after
+    # the fit, exactly, as i w times its amplitude).
+    W = np.vstack([plant.W0, plant.W1])
+    offsets = np.concatenate([plant.offsets, np.zeros(n_out)])
+    windows = [np.empty((p.window, 2 * n_out)) for p in plans]
     done_steps = np.zeros(len(plans), dtype=int)
     omega = 2 * np.pi * np.array([p.freq_hz for p in plans])
     bytes_per_step = (nstate + m.nsensordata) * 8
@@ -173,7 +178,7 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
                 # fundamental at t_k so direct-feedthrough outputs share the states' timing.
                 u = control[row, :, act]
                 u_fund = analysis.force_amplitude_n * fundamental[i] * np.sin(omega[i] * t[row])
-                y = plant.outputs_from_sensors(sens[row]) + np.outer(u_fund - u, feed)
+                y = sens[row] @ W.T + offsets + np.outer(u_fund - u, feed)
                 lo = plans[i].settle - done_steps[i]  # first window sample in this chunk
                 take = slice(max(lo, 0), chunk)
                 start = max(-lo, 0)
@@ -187,32 +192,38 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
             if progress and finished:
                 progress(len(finished))
 
-    response = np.empty((len(plans), len(plant.output_names)), dtype=complex)
+    response = np.empty((len(plans), n_out), dtype=complex)
     transient = np.empty_like(response, dtype=float)
     for i, plan in enumerate(plans):
         t = (plan.settle + np.arange(plan.window)) * h
-        fit = fit_harmonic(t, windows[i], plan.freq_hz)
-        response[i] = fit.amplitude / (analysis.force_amplitude_n * drive_fundamental(plan.freq_hz, h))
-        transient[i] = _transient_db(t, windows[i], plan.freq_hz)
+        scale = analysis.force_amplitude_n * fundamental[i]
+        combine = _combiner(plant, plan.freq_hz, scale, input_index)
+        response[i] = combine(fit_harmonic(t, windows[i], plan.freq_hz).amplitude)
+        half = plan.window // 2
+        first = combine(fit_harmonic(t[:half], windows[i][:half], plan.freq_hz).amplitude)
+        second = combine(fit_harmonic(t[half:], windows[i][half:], plan.freq_hz).amplitude)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            db = 20 * np.log10(np.abs(first) / np.abs(second))
+        transient[i] = np.abs(np.nan_to_num(db, nan=0.0))
     return DwellResult(np.array([p.freq_hz for p in plans]), response, transient,
                        np.array([p.total for p in plans]))
 
 
 def feedthrough(plant: Plant, lin: linear.LinearModel, input_index: int) -> np.ndarray:
-    """Direct feedthrough of the drive into each output, dy/du = W Sa M^-1 B, (n_outputs,).
+    """Direct feedthrough of the drive into [W0 s, W1 s], W Sa M^-1 B, (2 n_outputs,).
 
     Non-zero for accelerations of driven bodies: their sensor reads the force of the same step.
     """
-    return plant.weights @ (lin.Sa @ np.linalg.solve(lin.M, lin.B[:, input_index]))
+    acc = lin.Sa @ np.linalg.solve(lin.M, lin.B[:, input_index])
+    return np.concatenate([plant.W0 @ acc, plant.W1 @ acc])
 
 
-def _transient_db(t: np.ndarray, y: np.ndarray, freq_hz: float) -> np.ndarray:
-    half = len(t) // 2
-    a: HarmonicFit = fit_harmonic(t[:half], y[:half], freq_hz)
-    b: HarmonicFit = fit_harmonic(t[half:], y[half:], freq_hz)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        db = 20 * np.log10(np.abs(a.amplitude) / np.abs(b.amplitude))
-    return np.abs(np.nan_to_num(db, nan=0.0))
+def _combiner(plant: Plant, freq_hz: float, scale: float, input_index: int):
+    """Amplitudes of [W0 s, W1 s] -> output per unit drive: (Z0 + i w Z1) / scale + Wu u."""
+    n = len(plant.output_names)
+    w = 2 * np.pi * freq_hz
+    direct = plant.Wu[:, input_index]
+    return lambda Z: (Z[:n] + 1j * w * Z[n:]) / scale + direct
 
 
 def _check_finite(plant, lin, analysis, plan, step0, state, sens) -> None:

@@ -26,10 +26,10 @@ FD_EPS = 1e-6
 
 @dataclass(frozen=True)
 class LinearModel:
-    """M qdd + C qd + K q = B u;  y = W (Sq q + Sv qd + Sa qdd).
+    """M qdd + C qd + K q = B u;  s = Sq q + Sv qd + Sa qdd;  y = W0 s + W1 ds/dt + Wu u.
 
-    Shapes: M, K, C (nv x nv); B (nv x nu); Sq, Sv, Sa (nsensordata x nv);
-    W (n_outputs x nsensordata).
+    Shapes: M, K, C (nv x nv); B (nv x n_inputs); Sq, Sv, Sa (nsensordata x nv);
+    W0, W1 (n_outputs x nsensordata); Wu (n_outputs x n_inputs).
     """
 
     M: np.ndarray
@@ -39,7 +39,9 @@ class LinearModel:
     Sq: np.ndarray
     Sv: np.ndarray
     Sa: np.ndarray
-    W: np.ndarray
+    W0: np.ndarray
+    W1: np.ndarray
+    Wu: np.ndarray
     translation: np.ndarray  # (3 x nv) generalised displacement of a unit rigid x/y/z shift
 
     @property
@@ -70,7 +72,8 @@ def linearize(plant: Plant) -> LinearModel:
         mujoco.mj_forward(m, d)
         B[:, j] = d.qfrc_actuator
     return LinearModel(M=M, K=DfDq.T.copy(), C=DfDv.T.copy(), B=B,
-                       Sq=DsDq.T.copy(), Sv=DsDv.T.copy(), Sa=DsDa.T.copy(), W=plant.weights,
+                       Sq=DsDq.T.copy(), Sv=DsDv.T.copy(), Sa=DsDa.T.copy(),
+                       W0=plant.W0, W1=plant.W1, Wu=plant.Wu,
                        translation=rigid_translations(m, d))
 
 
@@ -108,13 +111,14 @@ def steady_state(lin: LinearModel, freq_hz: float, force: np.ndarray) -> np.ndar
 
 def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndarray:
     """Output per unit input, complex, (n_freqs x n_outputs)."""
-    out = np.empty((len(freqs_hz), lin.W.shape[0]), dtype=complex)
+    out = np.empty((len(freqs_hz), lin.W0.shape[0]), dtype=complex)
     u = np.zeros(lin.B.shape[1])
     u[input_index] = 1.0
     for i, f in enumerate(freqs_hz):
         w = 2 * np.pi * f
         X = steady_state(lin, f, u)
-        out[i] = lin.W @ ((lin.Sq + 1j * w * lin.Sv - w**2 * lin.Sa) @ X)
+        s = (lin.Sq + 1j * w * lin.Sv - w**2 * lin.Sa) @ X
+        out[i] = (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu @ u
     return out
 
 

@@ -7,32 +7,42 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from satsim.modelgen.types import GeneratedModel, SensorTerm, SpringForceTerm
+from satsim.modelgen.types import (GeneratedModel, GroundReactionTerm, SensorTerm,
+                                   SpringForceTerm)
 
 
 @dataclass(frozen=True)
 class Plant:
     """A compiled model with linear output maps.
 
+    An output is y = W0 s + W1 ds/dt + Wu u + offset, s = sensordata, u = drive inputs.
+
     Attributes:
       model: the compiled MjModel.
+      input_names: (n_inputs,) drive input (actuator) names.
       actuator_ids: (n_inputs,) actuator index of each drive input.
       output_names, output_units: (n_outputs,) names and FRF units.
-      weights: (n_outputs x nsensordata) y = weights @ sensordata + offsets.
+      W0, W1: (n_outputs x nsensordata) weights of sensor values and of their rates.
+      Wu: (n_outputs x n_inputs) direct weights of the drive inputs.
       offsets: (n_outputs,) constant part (spring reference terms).
     """
 
     source: GeneratedModel
     model: mujoco.MjModel
+    input_names: tuple[str, ...]
     actuator_ids: np.ndarray
     output_names: tuple[str, ...]
     output_units: tuple[str, ...]
-    weights: np.ndarray
+    W0: np.ndarray
+    W1: np.ndarray
+    Wu: np.ndarray
     offsets: np.ndarray
 
-    def outputs_from_sensors(self, sensordata: np.ndarray) -> np.ndarray:
-        """(... x nsensordata) sensor readings -> (... x n_outputs) outputs."""
-        return sensordata @ self.weights.T + self.offsets
+    def input_index(self, name: str) -> int:
+        return self.input_names.index(name)
+
+    def output_index(self, name: str) -> int:
+        return self.output_names.index(name)
 
 
 def _sensor_slice(model: mujoco.MjModel, name: str) -> tuple[int, int]:
@@ -62,29 +72,56 @@ def _spring_terms(model: mujoco.MjModel, term: SpringForceTerm) -> tuple[list[Se
     return terms, -w * k * ref
 
 
+def drive_directions(model: mujoco.MjModel, actuator_ids: np.ndarray) -> np.ndarray:
+    """(n_inputs x 3) world force per unit ctrl of each site force actuator, at qpos0."""
+    d = mujoco.MjData(model)
+    mujoco.mj_forward(model, d)
+    out = np.zeros((len(actuator_ids), 3))
+    for j, act in enumerate(actuator_ids):
+        if model.actuator_trntype[act] != mujoco.mjtTrn.mjTRN_SITE:
+            raise ValueError("ground reaction outputs need site force actuators as drives")
+        site = model.actuator_trnid[act, 0]
+        out[j] = d.site_xmat[site].reshape(3, 3) @ model.actuator_gear[act, :3]
+    return out
+
+
 def compile_plant(generated: GeneratedModel) -> Plant:
-    """Compile the MJCF and build the output weight matrix from the compiled model."""
+    """Compile the MJCF and build the output maps from the compiled model."""
     model = mujoco.MjModel.from_xml_string(generated.xml)
     actuator_ids = np.array([model.actuator(n).id for n in generated.inputs], dtype=int)
-    weights = np.zeros((len(generated.outputs), model.nsensordata))
-    offsets = np.zeros(len(generated.outputs))
+    n_out = len(generated.outputs)
+    W0 = np.zeros((n_out, model.nsensordata))
+    W1 = np.zeros_like(W0)
+    Wu = np.zeros((n_out, len(actuator_ids)))
+    offsets = np.zeros(n_out)
+    directions = None
     for row, spec in enumerate(generated.outputs):
         for term in spec.terms:
             expanded = [term]
             if isinstance(term, SpringForceTerm):
                 expanded, const = _spring_terms(model, term)
                 offsets[row] += const
+            elif isinstance(term, GroundReactionTerm):
+                if directions is None:
+                    directions = drive_directions(model, actuator_ids)
+                Wu[row] += term.weight * directions[:, term.axis]
+                total_mass = float(model.body_subtreemass[0])
+                expanded = [SensorTerm(term.momentum_sensor, term.axis,
+                                       -term.weight * total_mass, rate=True)]
             for t in expanded:
                 adr, dim = _sensor_slice(model, t.sensor)
                 if not 0 <= t.component < dim:
                     raise ValueError(f"sensor {t.sensor!r} has {dim} components, not {t.component}")
-                weights[row, adr + t.component] += t.weight
+                (W1 if t.rate else W0)[row, adr + t.component] += t.weight
     return Plant(
         source=generated,
         model=model,
+        input_names=tuple(generated.inputs),
         actuator_ids=actuator_ids,
         output_names=tuple(o.name for o in generated.outputs),
         output_units=tuple(o.unit for o in generated.outputs),
-        weights=weights,
+        W0=W0,
+        W1=W1,
+        Wu=Wu,
         offsets=offsets,
     )
