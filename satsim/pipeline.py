@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from satsim.analysis.frf import OutputFrf, SweepFrf
+from satsim.analysis.frf import OutputFrf, SweepFrf, to_db
 from satsim.modelgen import GeneratedModel, generate
 from satsim.scenario.schema import LumpedModel, Method, Scenario
 from satsim.simulation import dwell, linear
@@ -68,7 +68,7 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     reports = generated.report_list()
     exact = exact_outputs(scenario, freqs)
     dwell_on = scenario.analysis.method is Method.SINE_DWELL
-    per_input: dict[str, tuple[np.ndarray, np.ndarray | None, np.ndarray | None]] = {}
+    per_input: dict[str, tuple[np.ndarray, np.ndarray | None, tuple | None]] = {}
     steps = 0
     for name in dict.fromkeys(r.input for r in reports):
         j = plant.input_index(name)
@@ -76,7 +76,7 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
         if dwell_on:
             result = dwell.sine_dwell(plant, lin, freqs, scenario.analysis, input_index=j,
                                       progress=progress)
-            per_input[name] = (lin_h, result.response, result.transient_db)
+            per_input[name] = (lin_h, result.response, (result.first_half, result.second_half))
             steps += int(result.steps.sum())
         else:
             per_input[name] = (lin_h, None, None)
@@ -84,14 +84,18 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
                 progress(len(freqs))
     outputs = []
     for rep in reports:
-        lin_h, dwell_h, transient = per_input[rep.input]
+        lin_h, dwell_h, halves = per_input[rep.input]
         cols = [plant.output_index(c) for c in rep.components]
         linear_r = _resultant(lin_h[:, cols])
+        transient = None
+        if halves is not None:
+            a, b = (_resultant(x[:, cols]) for x in halves)
+            transient = np.abs(to_db(a) - to_db(b))
         outputs.append(OutputFrf(
             name=rep.name, unit=rep.unit,
             response=linear_r if dwell_h is None else _resultant(dwell_h[:, cols]),
             linear=linear_r, exact=exact.get(rep.name),
-            transient_db=None if transient is None else np.max(transient[:, cols], axis=1),
+            transient_db=transient,
         ))
     sweep = SweepFrf(freqs_hz=freqs, outputs=tuple(outputs),
                      method=scenario.analysis.method.value,

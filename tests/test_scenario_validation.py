@@ -30,7 +30,8 @@ BAD_INPUTS = [
     (["analysis.threads=1.5"], "analysis.threads: expected an integer, got float 1.5"),
     (["model={kind: lumped}"], "model.chain: required field is missing"),
     (["model.chain=[]"], "model.chain: must have at least 1 item(s), got 0"),
-    (["model.kind=beam"], "model.kind: 'beam' is not allowed; allowed: 'lumped', 'plate'"),
+    (["model.kind=beam"],
+     "model.kind: 'beam' is not allowed; allowed: 'lumped', 'plate', 'isolator'"),
     (["analysis.integrator=Verlet"],
      "analysis.integrator: 'Verlet' is not allowed; allowed: 'Euler', 'RK4', 'implicit', "
      "'implicitfast' or 'discrete'"),

@@ -1,8 +1,9 @@
 """Model generation stage: a validated scenario in, MJCF plus input/output names out."""
 
+from satsim.modelgen.isolator import isolator_mjcf
 from satsim.modelgen.lumped import chain_mjcf
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm, SpringForceTerm
-from satsim.scenario.schema import LumpedModel, Scenario
+from satsim.scenario.schema import IsolatorModel, LumpedModel, Scenario
 
 
 def generate(scenario: Scenario) -> GeneratedModel:
@@ -10,6 +11,8 @@ def generate(scenario: Scenario) -> GeneratedModel:
     model = scenario.model
     if isinstance(model, LumpedModel):
         return chain_mjcf(model, scenario.analysis, name=scenario.name)
+    if isinstance(model, IsolatorModel) and model.plate is None:
+        return isolator_mjcf(model, scenario.analysis, name=scenario.name)
     raise TypeError(f"no generator for model kind {model.kind!r}")  # schema prevents this
 
 

@@ -109,7 +109,7 @@ _UNITS = {"mass": "kg", "stiffness": "N/m", "damping": "N s/m", "timestep_s": "s
           "min_time_s": "s"}
 
 #: Model kinds: pydantic puts the discriminator tag into error locations; we drop it.
-_MODEL_KINDS = ("lumped", "plate")
+_MODEL_KINDS = ("lumped", "plate", "isolator")
 
 
 def _describe(err: dict[str, Any], allowed_keys: dict[tuple, list[str]]) -> str:
@@ -188,8 +188,13 @@ def _model_keys(data: Any) -> dict[tuple, list[str]]:
         chain = model.get("chain")
         for i in range(len(chain) if isinstance(chain, list) else 0):
             table[("model", "chain", i)] = list(schema.Stage.model_fields)
-    if kind == "plate":
-        table[("model",)] = list(schema.PlateModel.model_fields)
+    if kind == "isolator":
+        table[("model",)] = list(schema.IsolatorModel.model_fields)
+        table[("model", "isolator")] = list(schema.Hexapod.model_fields)
+        table[("model", "flywheel")] = list(schema.Flywheel.model_fields)
+    if kind in ("plate", "isolator"):
+        if kind == "plate":
+            table[("model",)] = list(schema.PlateModel.model_fields)
         table[("model", "plate")] = list(schema.Plate.model_fields)
         table[("model", "plate", "elastic")] = list(schema.ElasticEdges.model_fields)
         table[("model", "plate", "laminate")] = list(schema.Laminate.model_fields)

@@ -171,7 +171,51 @@ class PlateModel(Strict):
     drive_point: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # centre
 
 
-Model = Annotated[Union[LumpedModel, PlateModel], Field(discriminator="kind")]
+class Hexapod(Strict):
+    """Six axial spring-dashpot legs between a base and a rigid platform (Gough-Stewart layout).
+
+    Base points in three pairs centred at 0, 120, 240 deg (``base_pair_angle_deg`` apart within
+    a pair), platform points in pairs centred at 60, 180, 300 deg; each leg joins a base point
+    to the nearer platform point of the neighbouring pair. Angles about the plate normal.
+    """
+
+    leg_stiffness: PositiveFloat = 50_000.0  # N/m, each leg
+    leg_damping: NonNegativeFloat = 100.0  # N s/m, each leg
+    base_radius: PositiveFloat = 0.16  # m
+    platform_radius: PositiveFloat = 0.10  # m
+    height: PositiveFloat = 0.08  # m, between base and platform attachment planes
+    base_pair_angle_deg: Annotated[float, Field(strict=True, ge=0, lt=120)] = 20.0
+    platform_pair_angle_deg: Annotated[float, Field(strict=True, ge=0, lt=120)] = 20.0
+    platform_mass: PositiveFloat = 1.5  # kg (paper: < 2 kg)
+    platform_thickness: PositiveFloat = 0.012  # m (a disk of platform_radius)
+
+
+class Flywheel(Strict):
+    """A reaction wheel as a solid cylinder on a hinge about its spin axis.
+
+    ``mount_angle_deg`` tilts the spin axis away from the plate normal, about ``mount_axis``
+    (right-hand rule): 0 = spin axis along +y (normal), 90 = in the plate plane.
+    """
+
+    mass: PositiveFloat = 8.0  # kg
+    radius: PositiveFloat = 0.12  # m
+    thickness: PositiveFloat = 0.06  # m
+    mount_angle_deg: Annotated[float, Field(strict=True, ge=-180, le=180)] = 0.0
+    mount_axis: Axis = Axis.X
+    clearance: NonNegativeFloat = 0.01  # m between platform top and the wheel's lowest point
+
+
+class IsolatorModel(Strict):
+    """Flywheel on a hexapod isolator, on rigid ground (``plate`` absent) or on a plate."""
+
+    kind: Literal["isolator"]
+    isolator: Hexapod = Hexapod()
+    flywheel: Flywheel = Flywheel()
+    plate: Plate | None = None
+    position: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # [x, z]
+
+
+Model = Annotated[Union[LumpedModel, PlateModel, IsolatorModel], Field(discriminator="kind")]
 
 # -------------------------------------------------------------------------------- analysis
 

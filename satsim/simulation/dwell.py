@@ -57,14 +57,15 @@ class DwellResult:
       freqs_hz: (n_freqs,)
       response: (n_freqs x n_outputs) complex output amplitude per unit drive amplitude,
         convention y(t) = Im(response * F e^{i 2 pi f t}).
-      transient_db: (n_freqs x n_outputs) |dB(first half of window) - dB(second half)|, the
-        residual transient the window still contains.
+      first_half, second_half: (n_freqs x n_outputs) the same fitted on each half of the
+        window; their difference is the residual transient the window still contains.
       steps: (n_freqs,) time steps simulated per frequency.
     """
 
     freqs_hz: np.ndarray
     response: np.ndarray
-    transient_db: np.ndarray
+    first_half: np.ndarray
+    second_half: np.ndarray
     steps: np.ndarray
 
 
@@ -193,19 +194,16 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
                 progress(len(finished))
 
     response = np.empty((len(plans), n_out), dtype=complex)
-    transient = np.empty_like(response, dtype=float)
+    first, second = np.empty_like(response), np.empty_like(response)
     for i, plan in enumerate(plans):
         t = (plan.settle + np.arange(plan.window)) * h
         scale = analysis.force_amplitude_n * fundamental[i]
         combine = _combiner(plant, plan.freq_hz, scale, input_index)
         response[i] = combine(fit_harmonic(t, windows[i], plan.freq_hz).amplitude)
         half = plan.window // 2
-        first = combine(fit_harmonic(t[:half], windows[i][:half], plan.freq_hz).amplitude)
-        second = combine(fit_harmonic(t[half:], windows[i][half:], plan.freq_hz).amplitude)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            db = 20 * np.log10(np.abs(first) / np.abs(second))
-        transient[i] = np.abs(np.nan_to_num(db, nan=0.0))
-    return DwellResult(np.array([p.freq_hz for p in plans]), response, transient,
+        first[i] = combine(fit_harmonic(t[:half], windows[i][:half], plan.freq_hz).amplitude)
+        second[i] = combine(fit_harmonic(t[half:], windows[i][half:], plan.freq_hz).amplitude)
+    return DwellResult(np.array([p.freq_hz for p in plans]), response, first, second,
                        np.array([p.total for p in plans]))
 
 

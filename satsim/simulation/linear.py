@@ -18,9 +18,10 @@ import scipy.sparse.linalg
 
 from satsim.simulation.plant import Plant
 
-#: Finite-difference step for mjd_inverseFD (m or rad). The passive forces of springs are
-#: linear, so the step only trades truncation of geometric nonlinearity (O(eps)) against
-#: round-off (O(1e-16/eps)); 1e-6 keeps both below 1e-8 relative.
+#: Finite-difference step for mjd_inverseFD (m or rad). Joint springs are linear; tendon
+#: legs are geometrically nonlinear, so a one-sided difference errs by O(eps / leg length)
+#: (1e-5 measured on the isolator). Centred differences (see linearize) cut that to
+#: O((eps / L)^2) while round-off stays O(1e-16 / eps).
 FD_EPS = 1e-6
 
 
@@ -60,10 +61,16 @@ def linearize(plant: Plant) -> LinearModel:
     nv, ns = m.nv, m.nsensordata
     M = np.zeros((nv, nv))
     mujoco.mj_fullM(m, d, M)
-    DfDq, DfDv, DfDa = (np.zeros((nv, nv)) for _ in range(3))
-    DsDq, DsDv, DsDa = (np.zeros((nv, ns)) for _ in range(3))
-    d.qacc[:] = 0
-    mujoco.mjd_inverseFD(m, d, FD_EPS, True, DfDq, DfDv, DfDa, DsDq, DsDv, DsDa, None)
+    # mjd_inverseFD differences forward; the mean of a forward (+eps) and a backward (-eps)
+    # call is the centred difference, second-order accurate in eps.
+    jac = [np.zeros((nv, nv)) for _ in range(3)] + [np.zeros((nv, ns)) for _ in range(3)]
+    for eps in (FD_EPS, -FD_EPS):
+        part = [np.zeros_like(a) for a in jac]
+        d.qacc[:] = 0
+        mujoco.mjd_inverseFD(m, d, eps, True, *part, None)
+        for a, b in zip(jac, part):
+            a += 0.5 * b
+    DfDq, DfDv, DfDa, DsDq, DsDv, DsDa = jac
     # Generalised force per unit control of each drive input (unit-gain force actuators).
     B = np.zeros((nv, len(plant.actuator_ids)))
     for j, act in enumerate(plant.actuator_ids):

@@ -58,10 +58,10 @@ def _spring_terms(model: mujoco.MjModel, term: SpringForceTerm) -> tuple[list[Se
         c = float(model.dof_damping[joint.dofadr[0]])
         ref = float(model.qpos_spring[joint.qposadr[0]])
     elif term.element_type == "tendon":
-        tendon = model.tendon(term.element)
-        k = float(tendon.stiffness[0])
-        c = float(tendon.damping[0])
-        lo, hi = tendon.lengthspring
+        t = model.tendon(term.element).id
+        k = float(model.tendon_stiffness[t])
+        c = float(model.tendon_damping[t])
+        lo, hi = model.tendon_lengthspring[t]
         if lo != hi:
             raise ValueError(f"tendon {term.element!r} has a dead band; satsim needs one length")
         ref = float(lo)
