@@ -35,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     _add_common(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--count", type=int, default=None, help="number of modes (default all)")
+    p = sub.add_parser("replay", help="open a run's recording.rrd in the Rerun viewer")
+    p.add_argument("run_dir", type=Path, help="run folder written by `satsim run`")
     p = sub.add_parser("generate", help="write the generated MJCF only")
     _add_common(p)
     p.add_argument("--out", type=Path, required=True, help="MJCF file to write")
@@ -111,16 +113,27 @@ def cmd_run(args) -> int:
         if scenario.outputs.plot:
             label = (scenario.study.label or scenario.study.parameter) if scenario.study else None
             plot_frf(tmp / "frf.png", sweeps, title=scenario.name, study_label=label)
+        if scenario.outputs.log.mcap or scenario.outputs.log.rerun:
+            from satsim.outputs.logs import write_logs
+
+            write_logs(tmp, scenario_text=(tmp / "scenario.yaml").read_text(),
+                       scenario=scenario, results=results)
         summary = build_summary(scenario, results, wall_time_s=time.perf_counter() - t0)
         write_summary(tmp / "summary.json", summary)
     print(f"wrote {out}/ ({summary['wall_time_s']:.1f} s)")
     return 0
 
 
+def cmd_replay(args) -> int:
+    from satsim.outputs.replay import replay
+
+    return replay(args.run_dir)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     handler = {"run": cmd_run, "validate": cmd_validate, "modes": cmd_modes,
-               "generate": cmd_generate}[args.command]
+               "generate": cmd_generate, "replay": cmd_replay}[args.command]
     try:
         return handler(args)
     except SatsimError as err:

@@ -28,6 +28,7 @@ class CaseResult:
     generated: GeneratedModel
     frf: SweepFrf
     modes: linear.Modes
+    traces: tuple[dwell.Trace, ...] = ()  # decimated dwell samples, when logs are on
 
 
 def build(scenario: Scenario) -> tuple[GeneratedModel, Plant, linear.LinearModel]:
@@ -70,12 +71,17 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     dwell_on = scenario.analysis.method is Method.SINE_DWELL
     per_input: dict[str, tuple[np.ndarray, np.ndarray | None, tuple | None]] = {}
     steps = 0
+    traces: list[dwell.Trace] = []
+    log = scenario.outputs.log
+    record = (dwell.Recording(log.frames_per_period, log.periods)
+              if dwell_on and (log.mcap or log.rerun) else None)
     for name in dict.fromkeys(r.input for r in reports):
         j = plant.input_index(name)
         lin_h = linear.frf(lin, freqs, j)
         if dwell_on:
             result = dwell.sine_dwell(plant, lin, freqs, scenario.analysis, input_index=j,
-                                      progress=progress)
+                                      progress=progress, record=record)
+            traces.extend(result.traces)
             per_input[name] = (lin_h, result.response, (result.first_half, result.second_half))
             steps += int(result.steps.sum())
         else:
@@ -101,4 +107,4 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
                      method=scenario.analysis.method.value,
                      extra={"steps": steps, "inputs": len(per_input)})
     return CaseResult(scenario=scenario, study_value=study_value, generated=generated,
-                      frf=sweep, modes=linear.modes(lin))
+                      frf=sweep, modes=linear.modes(lin), traces=tuple(traces))

@@ -173,6 +173,7 @@ def _allowed_keys() -> dict[tuple, list[str]]:
     table[("analysis", "dwell")] = list(schema.Dwell.model_fields)
     table[("analysis", "frequencies_hz")] = list(schema.FrequencyGrid.model_fields)
     table[("outputs",)] = list(schema.Outputs.model_fields)
+    table[("outputs", "log")] = list(schema.Log.model_fields)
     table[("study",)] = list(schema.Study.model_fields)
     return table
 

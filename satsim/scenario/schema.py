@@ -313,10 +313,26 @@ class Analysis(Strict):
 # --------------------------------------------------------------------------------- outputs
 
 
+class Log(Strict):
+    """Time-domain logs: log.mcap (MCAP, JSON-schema channels) and recording.rrd (Rerun).
+
+    Of each dwell the last ``periods`` periods are kept, ``frames_per_period`` frames each.
+    ``magnify`` scales deformations in the Rerun view (default: automatic, so the largest
+    displacement shows as ~5 % of the model's size).
+    """
+
+    mcap: bool = True
+    rerun: bool = True
+    frames_per_period: Annotated[int, Field(strict=True, ge=2, le=1000)] = 16
+    periods: Annotated[float, Field(strict=True, gt=0, le=100)] = 2.0
+    magnify: PositiveFloat | None = None
+
+
 class Outputs(Strict):
     """What a run writes besides frf.csv and summary.json."""
 
     plot: bool = True
+    log: Log = Log()
 
 
 class Study(Strict):

@@ -50,6 +50,36 @@ def plan_dwell(freq_hz: float, analysis: Analysis) -> DwellPlan:
 
 
 @dataclass(frozen=True)
+class Recording:
+    """What to keep of each dwell for logs: the last ``periods`` periods of the window,
+    ``frames_per_period`` samples per period (decimated from the time steps)."""
+
+    frames_per_period: int = 16
+    periods: float = 2.0
+
+
+@dataclass(frozen=True)
+class Trace:
+    """Decimated samples of one dwell (for MCAP / Rerun logs).
+
+    Attributes:
+      freq_hz: drive frequency; input_name: the driven input.
+      time_s: (n,) step start times; drive_n: (n,) ctrl held over that step (N);
+      sensordata: (n x nsensordata) sensors at time_s (computed with that step's ctrl).
+      state_time_s: (n,) time after the step; qpos (n x nq), qvel (n x nv) at state_time_s.
+    """
+
+    freq_hz: float
+    input_name: str
+    time_s: np.ndarray
+    drive_n: np.ndarray
+    sensordata: np.ndarray
+    state_time_s: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+
+
+@dataclass(frozen=True)
 class DwellResult:
     """Steady-state responses from the time domain.
 
@@ -60,6 +90,7 @@ class DwellResult:
       first_half, second_half: (n_freqs x n_outputs) the same fitted on each half of the
         window; their difference is the residual transient the window still contains.
       steps: (n_freqs,) time steps simulated per frequency.
+      traces: one Trace per frequency when a Recording was asked for, else empty.
     """
 
     freqs_hz: np.ndarray
@@ -67,6 +98,7 @@ class DwellResult:
     first_half: np.ndarray
     second_half: np.ndarray
     steps: np.ndarray
+    traces: tuple[Trace, ...] = ()
 
 
 def drive_samples(omega: np.ndarray, t_start: np.ndarray, h: float) -> np.ndarray:
@@ -131,7 +163,8 @@ def _diverged_message(plant: Plant, lin: linear.LinearModel, analysis: Analysis,
 
 def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, analysis: Analysis,
                *, input_index: int = 0,
-               progress: Callable[[int], None] | None = None) -> DwellResult:
+               progress: Callable[[int], None] | None = None,
+               record: Recording | None = None) -> DwellResult:
     """Run one sine dwell per frequency and fit the steady-state amplitude and phase.
 
     Args:
@@ -141,6 +174,7 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
       analysis: timestep, settling, dwell and thread settings.
       input_index: which drive input is excited.
       progress: called with the number of frequencies finished since the last call.
+      record: keep decimated traces of the end of each dwell (for logs).
     """
     m = plant.model
     h = analysis.timestep_s
@@ -161,6 +195,8 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
     bytes_per_step = (nstate + m.nsensordata) * 8
     feed = feedthrough(plant, lin, input_index)
     fundamental = np.array([drive_fundamental(p.freq_hz, h) for p in plans])
+    keep = [_record_steps(p, h, record) for p in plans] if record else None
+    kept: list[list[tuple]] = [[] for _ in plans]
 
     with rollout.Rollout(nthread=len(datas)) as pool:
         active = list(range(len(plans)))
@@ -186,6 +222,12 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
                 n = take.stop - take.start
                 if n > 0:
                     windows[i][start:start + n] = y[take]
+                if keep is not None:
+                    steps = np.arange(done_steps[i], done_steps[i] + chunk)
+                    sel = np.flatnonzero(np.isin(steps, keep[i]))
+                    if sel.size:
+                        kept[i].append((t[row, sel], control[row, sel, act], sens[row, sel],
+                                        out_state[row, sel]))
                 states[i] = out_state[row, -1]
                 done_steps[i] += chunk
             finished = [i for i in active if done_steps[i] >= plans[i].total]
@@ -203,8 +245,27 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
         half = plan.window // 2
         first[i] = combine(fit_harmonic(t[:half], windows[i][:half], plan.freq_hz).amplitude)
         second[i] = combine(fit_harmonic(t[half:], windows[i][half:], plan.freq_hz).amplitude)
+    traces = ()
+    if keep is not None:
+        traces = tuple(_trace(m, plans[i].freq_hz, plant.input_names[input_index], kept[i])
+                       for i in range(len(plans)))
     return DwellResult(np.array([p.freq_hz for p in plans]), response, first, second,
-                       np.array([p.total for p in plans]))
+                       np.array([p.total for p in plans]), traces)
+
+
+def _record_steps(plan: DwellPlan, h: float, record: Recording) -> np.ndarray:
+    steps_per_period = 1.0 / (plan.freq_hz * h)
+    decim = max(1, int(round(steps_per_period / record.frames_per_period)))
+    count = int(round(record.periods * steps_per_period))
+    start = max(plan.settle, plan.total - count)
+    return np.arange(start, plan.total, decim)
+
+
+def _trace(m: mujoco.MjModel, freq_hz: float, input_name: str, parts: list[tuple]) -> Trace:
+    t, u, s, x = (np.concatenate([p[k] for p in parts]) for k in range(4))
+    nq, nv = m.nq, m.nv
+    return Trace(freq_hz=freq_hz, input_name=input_name, time_s=t, drive_n=u, sensordata=s,
+                 state_time_s=x[:, 0], qpos=x[:, 1:1 + nq], qvel=x[:, 1 + nq:1 + nq + nv])
 
 
 def feedthrough(plant: Plant, lin: linear.LinearModel, input_index: int) -> np.ndarray:
