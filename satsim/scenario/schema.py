@@ -34,10 +34,11 @@ class Integrator(str, enum.Enum):
 
 
 class Method(str, enum.Enum):
-    """How the FRF is computed."""
+    """How the response is computed."""
 
     SINE_DWELL = "sine_dwell"
     FREQUENCY_DOMAIN = "frequency_domain"
+    RUN_UP = "run_up"  # wheel speed sweep with imbalance excitation (analysis.run_up)
 
 
 class InitialState(str, enum.Enum):
@@ -279,8 +280,61 @@ class Dwell(Strict):
     min_time_s: NonNegativeFloat = 0.02
 
 
+class ImbalanceMethod(str, enum.Enum):
+    """How imbalance loads are made."""
+
+    APPLIED = "applied"  # forces/torques computed each step from the wheel's angle and speed
+    PHYSICAL = "physical"  # rotor with an offset mass and a product of inertia; MuJoCo makes them
+
+
+class Harmonic(Strict):
+    """One Masterson-Miller harmonic: amplitude C * Omega^2 at h times the wheel speed."""
+
+    harmonic: PositiveFloat  # h_i (1 = imbalance)
+    radial_force: NonNegativeFloat = 0.0  # C_i, N / (rad/s)^2
+    axial_force: NonNegativeFloat = 0.0  # N / (rad/s)^2
+    radial_torque: NonNegativeFloat = 0.0  # N m / (rad/s)^2
+
+
+class Imbalance(Strict):
+    """Wheel disturbance model. Defaults: Honeywell HR12 (12 N m s) as tabulated in Basilisk's
+    reaction-wheel library: U_s = 1.5e-6 kg m (static), U_d = 2.2e-7 kg m^2 (dynamic)."""
+
+    static: NonNegativeFloat = 1.5e-6  # U_s, kg m: radial force U_s Omega^2
+    dynamic: NonNegativeFloat = 2.2e-7  # U_d, kg m^2: radial torque U_d Omega^2
+    harmonics: list[Harmonic] = []
+    seed: Annotated[int, Field(strict=True, ge=0)] = 0  # phases of the harmonics
+    method: ImbalanceMethod = ImbalanceMethod.APPLIED
+    source: str = "Honeywell HR12, Basilisk simulation framework reaction wheel table"
+
+
+class Excitation(Strict):
+    """What drives the model: the paper's unit forces, or wheel imbalance."""
+
+    kind: Literal["unit_force", "imbalance"] = "unit_force"
+    imbalance: Imbalance = Imbalance()
+
+
+class SpeedProfile(Strict):
+    """Wheel speed against time for a run-up."""
+
+    kind: Literal["linear", "stepped"] = "linear"
+    start_rpm: PositiveFloat = 1000.0
+    stop_rpm: PositiveFloat = 8000.0
+    duration_s: PositiveFloat = 20.0
+    steps: Annotated[int, Field(strict=True, ge=1)] = 8  # plateaus, for kind: stepped
+    control: Literal["prescribed", "torque"] = "prescribed"
+
+
+class RunUp(Strict):
+    """A run-up sweep: wheel speed profile and order tracking settings."""
+
+    profile: SpeedProfile = SpeedProfile()
+    orders: Annotated[list[PositiveFloat], Field(min_length=1)] = [1.0]
+
+
 class Analysis(Strict):
-    """How the frequency response is computed."""
+    """How the response is computed."""
 
     method: Method = Method.SINE_DWELL
     frequencies_hz: Frequencies
@@ -289,6 +343,7 @@ class Analysis(Strict):
     force_amplitude_n: PositiveFloat = 1.0
     settle: Settle = Settle()
     dwell: Dwell = Dwell()
+    run_up: RunUp = RunUp()  # used when method is run_up
     threads: Annotated[int, Field(strict=True, ge=0, le=256)] = 0  # 0 = all cores
 
     def frequencies(self) -> np.ndarray:
@@ -350,5 +405,6 @@ class Scenario(Strict):
     description: str = ""
     model: Model
     analysis: Analysis
+    excitation: Excitation = Excitation()
     outputs: Outputs = Outputs()
     study: Study | None = None
