@@ -74,13 +74,16 @@ class Report:
 class GeneratedModel:
     """An MJCF model plus the names of its drive inputs and measured outputs.
 
-    Every input is a force actuator with unit gain (ctrl in N) and no bias.
+    Actuators are force actuators with unit gain (ctrl in N) and no bias. An input is one
+    actuator of that name, or a pattern in ``input_patterns``: {actuator: weight}, driven
+    together by one signal (e.g. 1 N in X, Y and Z at every wheel at once).
     """
 
     name: str
     xml: str
     inputs: tuple[str, ...]
     outputs: tuple[OutputSpec, ...]
+    input_patterns: dict[str, dict[str, float]] = field(default_factory=dict)
     reports: tuple[Report, ...] = ()  # default: every output under the first input
     notes: dict[str, str] = field(default_factory=dict)
 

@@ -1,28 +1,23 @@
 """Time-domain sine dwell: drive each frequency, step MuJoCo, keep the outputs of the window.
 
-All frequencies run as one batch through ``mujoco.rollout`` (native threads, GIL released),
-in chunks of steps so memory stays bounded; frequencies that finish drop out of the batch.
+All frequencies run as one batch (``stepping.run_chunked``: mujoco.rollout on native threads,
+in chunks of steps so memory stays bounded; frequencies that finish drop out of the batch).
 """
 
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-from mujoco import rollout
 
 from satsim.analysis.harmonic import fit_harmonic
-from satsim.errors import SimulationDiverged
 from satsim.scenario.schema import Analysis, InitialState
 from satsim.simulation import linear
 from satsim.simulation.plant import Plant
-
-#: Bytes of rollout output buffers per chunk (state + sensordata over the active batch).
-CHUNK_BUDGET_BYTES = 64 * 2**20
+from satsim.simulation.stepping import run_chunked, state_at
 
 
 @dataclass(frozen=True)
@@ -124,20 +119,16 @@ def initial_states(plant: Plant, lin: linear.LinearModel, plans: list[DwellPlan]
     linearised model under F sin(wt), so only the (small) difference between the MuJoCo
     integrator's response and the linear one has to decay.
     """
-    m = plant.model
-    d = mujoco.MjData(m)
-    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    out = np.zeros((len(plans), mujoco.mj_stateSize(m, spec)))
     force = np.zeros(lin.B.shape[1])
     force[input_index] = analysis.force_amplitude_n
-    for i, plan in enumerate(plans):
-        mujoco.mj_resetData(m, d)
+    out = []
+    for plan in plans:
         if analysis.settle.initial_state is InitialState.LINEAR_STEADY_STATE:
             X = linear.steady_state(lin, plan.freq_hz, force)
-            mujoco.mj_integratePos(m, d.qpos, X.imag.copy(), 1.0)
-            d.qvel[:] = 2 * np.pi * plan.freq_hz * X.real
-        mujoco.mj_getState(m, d, out[i], spec)
-    return out
+            out.append(state_at(plant.model, X.imag, 2 * np.pi * plan.freq_hz * X.real))
+        else:
+            out.append(state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv)))
+    return np.array(out)
 
 
 def _diverged_message(plant: Plant, lin: linear.LinearModel, analysis: Analysis,
@@ -179,68 +170,53 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
     m = plant.model
     h = analysis.timestep_s
     plans = [plan_dwell(float(f), analysis) for f in freqs_hz]
-    states = initial_states(plant, lin, plans, analysis, input_index)
-    nstate = states.shape[1]
-    nthread = analysis.threads or os.cpu_count() or 1
-    datas = [mujoco.MjData(m) for _ in range(min(nthread, len(plans)))]
-    act = int(plant.actuator_ids[input_index])
+    pattern = plant.G[input_index]  # ctrl per unit drive, (nu,)
     n_out = len(plant.output_names)
     # Per sample: the sensor part W0 s + offset and the rate part W1 s (differentiated after
     # the fit, exactly, as i w times its amplitude).
     W = np.vstack([plant.W0, plant.W1])
     offsets = np.concatenate([plant.offsets, np.zeros(n_out)])
     windows = [np.empty((p.window, 2 * n_out)) for p in plans]
-    done_steps = np.zeros(len(plans), dtype=int)
     omega = 2 * np.pi * np.array([p.freq_hz for p in plans])
-    bytes_per_step = (nstate + m.nsensordata) * 8
+    amp = analysis.force_amplitude_n
     feed = feedthrough(plant, lin, input_index)
     fundamental = np.array([drive_fundamental(p.freq_hz, h) for p in plans])
     keep = [_record_steps(p, h, record) for p in plans] if record else None
     kept: list[list[tuple]] = [[] for _ in plans]
 
-    with rollout.Rollout(nthread=len(datas)) as pool:
-        active = list(range(len(plans)))
-        while active:
-            chunk = max(64, CHUNK_BUDGET_BYTES // (bytes_per_step * len(active)))
-            chunk = int(min(chunk, min(plans[i].total - done_steps[i] for i in active)))
-            idx = np.array(active)
-            t = (done_steps[idx, None] + np.arange(chunk)[None, :]) * h  # step start times
-            control = np.zeros((len(idx), chunk, m.nu))
-            control[:, :, act] = analysis.force_amplitude_n * drive_samples(omega[idx, None], t, h)
-            out_state, sens = pool.rollout([m] * len(idx), datas, states[idx], control)
-            for row, i in enumerate(idx):
-                _check_finite(plant, lin, analysis, plans[i], done_steps[i], out_state[row],
-                              sens[row])
-                # Sensors read the held sample u_k at t_k; replace it by the drive's
-                # fundamental at t_k so direct-feedthrough outputs share the states' timing.
-                u = control[row, :, act]
-                u_fund = analysis.force_amplitude_n * fundamental[i] * np.sin(omega[i] * t[row])
-                y = sens[row] @ W.T + offsets + np.outer(u_fund - u, feed)
-                lo = plans[i].settle - done_steps[i]  # first window sample in this chunk
-                take = slice(max(lo, 0), chunk)
-                start = max(-lo, 0)
-                n = take.stop - take.start
-                if n > 0:
-                    windows[i][start:start + n] = y[take]
-                if keep is not None:
-                    steps = np.arange(done_steps[i], done_steps[i] + chunk)
-                    sel = np.flatnonzero(np.isin(steps, keep[i]))
-                    if sel.size:
-                        kept[i].append((t[row, sel], control[row, sel, act], sens[row, sel],
-                                        out_state[row, sel]))
-                states[i] = out_state[row, -1]
-                done_steps[i] += chunk
-            finished = [i for i in active if done_steps[i] >= plans[i].total]
-            active = [i for i in active if done_steps[i] < plans[i].total]
-            if progress and finished:
-                progress(len(finished))
+    def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
+        drive = amp * drive_samples(omega[idx, None], t, h)
+        return drive[:, :, None] * pattern[None, None, :]
+
+    def on_chunk(i, step0, t, ctrl, state, sens) -> None:
+        drive = amp * drive_samples(omega[i], t, h)
+        # Sensors read the held sample u_k at t_k; replace it by the drive's fundamental at
+        # t_k so direct-feedthrough outputs share the states' timing.
+        u_fund = amp * fundamental[i] * np.sin(omega[i] * t)
+        y = sens @ W.T + offsets + np.outer(u_fund - drive, feed)
+        lo = plans[i].settle - step0  # index of the first window sample in this chunk
+        take = slice(max(lo, 0), len(t))
+        start = max(-lo, 0)
+        n = take.stop - take.start
+        if n > 0:
+            windows[i][start:start + n] = y[take]
+        if keep is not None:
+            sel = np.flatnonzero(np.isin(np.arange(step0, step0 + len(t)), keep[i]))
+            if sel.size:
+                kept[i].append((t[sel], drive[sel], sens[sel], state[sel]))
+
+    def diverged(i: int, step: int, last: np.ndarray) -> str:
+        return _diverged_message(plant, lin, analysis, plans[i], step, last)
+
+    run_chunked(m, initial_states(plant, lin, plans, analysis, input_index),
+                np.array([p.total for p in plans]), control, on_chunk, timestep=h,
+                nthread=analysis.threads, diverged=diverged, progress=progress)
 
     response = np.empty((len(plans), n_out), dtype=complex)
     first, second = np.empty_like(response), np.empty_like(response)
     for i, plan in enumerate(plans):
         t = (plan.settle + np.arange(plan.window)) * h
-        scale = analysis.force_amplitude_n * fundamental[i]
-        combine = _combiner(plant, plan.freq_hz, scale, input_index)
+        combine = _combiner(plant, plan.freq_hz, amp * fundamental[i], input_index)
         response[i] = combine(fit_harmonic(t, windows[i], plan.freq_hz).amplitude)
         half = plan.window // 2
         first[i] = combine(fit_harmonic(t[:half], windows[i][:half], plan.freq_hz).amplitude)
@@ -283,14 +259,3 @@ def _combiner(plant: Plant, freq_hz: float, scale: float, input_index: int):
     w = 2 * np.pi * freq_hz
     direct = plant.Wu[:, input_index]
     return lambda Z: (Z[:n] + 1j * w * Z[n:]) / scale + direct
-
-
-def _check_finite(plant, lin, analysis, plan, step0, state, sens) -> None:
-    ok_rows = np.isfinite(state).all(axis=1) & np.isfinite(sens).all(axis=1)
-    # A rollout that hit a MuJoCo divergence repeats its last state: time stops advancing.
-    time_ok = np.diff(np.concatenate([[step0 * analysis.timestep_s - 1], state[:, 0]])) > 0
-    bad = np.flatnonzero(~(ok_rows & time_ok))
-    if bad.size:
-        k = int(bad[0])
-        last = state[max(k - 1, 0)]
-        raise SimulationDiverged(_diverged_message(plant, lin, analysis, plan, step0 + k, last))

@@ -71,11 +71,10 @@ def linearize(plant: Plant) -> LinearModel:
         for a, b in zip(jac, part):
             a += 0.5 * b
     DfDq, DfDv, DfDa, DsDq, DsDv, DsDa = jac
-    # Generalised force per unit control of each drive input (unit-gain force actuators).
-    B = np.zeros((nv, len(plant.actuator_ids)))
-    for j, act in enumerate(plant.actuator_ids):
-        d.ctrl[:] = 0
-        d.ctrl[act] = 1.0
+    # Generalised force per unit of each drive input (actuators are linear in ctrl).
+    B = np.zeros((nv, plant.G.shape[0]))
+    for j, pattern in enumerate(plant.G):
+        d.ctrl[:] = pattern
         mujoco.mj_forward(m, d)
         B[:, j] = d.qfrc_actuator
     return LinearModel(M=M, K=DfDq.T.copy(), C=DfDv.T.copy(), B=B,

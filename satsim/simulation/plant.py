@@ -19,8 +19,8 @@ class Plant:
 
     Attributes:
       model: the compiled MjModel.
-      input_names: (n_inputs,) drive input (actuator) names.
-      actuator_ids: (n_inputs,) actuator index of each drive input.
+      input_names: (n_inputs,) drive input names.
+      G: (n_inputs x nu) actuator controls per unit of each input (ctrl = G[j] u_j(t)).
       output_names, output_units: (n_outputs,) names and FRF units.
       W0, W1: (n_outputs x nsensordata) weights of sensor values and of their rates.
       Wu: (n_outputs x n_inputs) direct weights of the drive inputs.
@@ -30,7 +30,7 @@ class Plant:
     source: GeneratedModel
     model: mujoco.MjModel
     input_names: tuple[str, ...]
-    actuator_ids: np.ndarray
+    G: np.ndarray
     output_names: tuple[str, ...]
     output_units: tuple[str, ...]
     W0: np.ndarray
@@ -72,27 +72,37 @@ def _spring_terms(model: mujoco.MjModel, term: SpringForceTerm) -> tuple[list[Se
     return terms, -w * k * ref
 
 
-def drive_directions(model: mujoco.MjModel, actuator_ids: np.ndarray) -> np.ndarray:
-    """(n_inputs x 3) world force per unit ctrl of each site force actuator, at qpos0."""
+def drive_directions(model: mujoco.MjModel, G: np.ndarray) -> np.ndarray:
+    """(n_inputs x 3) total world force per unit of each input (site force actuators), at qpos0."""
     d = mujoco.MjData(model)
     mujoco.mj_forward(model, d)
-    out = np.zeros((len(actuator_ids), 3))
-    for j, act in enumerate(actuator_ids):
+    per_actuator = np.zeros((model.nu, 3))
+    for act in np.flatnonzero(np.any(G != 0, axis=0)):
         if model.actuator_trntype[act] != mujoco.mjtTrn.mjTRN_SITE:
             raise ValueError("ground reaction outputs need site force actuators as drives")
         site = model.actuator_trnid[act, 0]
-        out[j] = d.site_xmat[site].reshape(3, 3) @ model.actuator_gear[act, :3]
-    return out
+        per_actuator[act] = d.site_xmat[site].reshape(3, 3) @ model.actuator_gear[act, :3]
+    return G @ per_actuator
+
+
+def input_matrix(model: mujoco.MjModel, generated: GeneratedModel) -> np.ndarray:
+    """(n_inputs x nu) G: an input is an actuator of its name or a weighted pattern."""
+    G = np.zeros((len(generated.inputs), model.nu))
+    for j, name in enumerate(generated.inputs):
+        pattern = generated.input_patterns.get(name, {name: 1.0})
+        for act, weight in pattern.items():
+            G[j, model.actuator(act).id] += weight
+    return G
 
 
 def compile_plant(generated: GeneratedModel) -> Plant:
     """Compile the MJCF and build the output maps from the compiled model."""
     model = mujoco.MjModel.from_xml_string(generated.xml)
-    actuator_ids = np.array([model.actuator(n).id for n in generated.inputs], dtype=int)
+    G = input_matrix(model, generated)
     n_out = len(generated.outputs)
     W0 = np.zeros((n_out, model.nsensordata))
     W1 = np.zeros_like(W0)
-    Wu = np.zeros((n_out, len(actuator_ids)))
+    Wu = np.zeros((n_out, G.shape[0]))
     offsets = np.zeros(n_out)
     directions = None
     for row, spec in enumerate(generated.outputs):
@@ -103,7 +113,7 @@ def compile_plant(generated: GeneratedModel) -> Plant:
                 offsets[row] += const
             elif isinstance(term, GroundReactionTerm):
                 if directions is None:
-                    directions = drive_directions(model, actuator_ids)
+                    directions = drive_directions(model, G)
                 Wu[row] += term.weight * directions[:, term.axis]
                 total_mass = float(model.body_subtreemass[0])
                 expanded = [SensorTerm(term.momentum_sensor, term.axis,
@@ -117,7 +127,7 @@ def compile_plant(generated: GeneratedModel) -> Plant:
         source=generated,
         model=model,
         input_names=tuple(generated.inputs),
-        actuator_ids=actuator_ids,
+        G=G,
         output_names=tuple(o.name for o in generated.outputs),
         output_units=tuple(o.unit for o in generated.outputs),
         W0=W0,
