@@ -14,7 +14,7 @@ import numpy as np
 from satsim.analysis.frf import OutputFrf, SweepFrf, to_db
 from satsim.modelgen import GeneratedModel, generate
 from satsim.scenario.schema import LumpedModel, Method, Scenario
-from satsim.simulation import dwell, linear
+from satsim.simulation import dwell, linear, multisine
 from satsim.simulation.plant import Plant, compile_plant
 from satsim.theory.chain import chain_response
 
@@ -65,10 +65,13 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     Each drive input that a report uses is swept on its own (one sweep per input).
     """
     generated, plant, lin = build(scenario)
+    method = scenario.analysis.method
     freqs = scenario.analysis.frequencies()
+    if method is Method.MULTISINE:
+        freqs = multisine.design(freqs, scenario.analysis).freqs_hz
     reports = generated.report_list()
     exact = exact_outputs(scenario, freqs)
-    dwell_on = scenario.analysis.method is Method.SINE_DWELL
+    dwell_on = method in (Method.SINE_DWELL, Method.MULTISINE)
     per_input: dict[str, tuple[np.ndarray, np.ndarray | None, tuple | None]] = {}
     steps = 0
     traces: list[dwell.Trace] = []
@@ -78,7 +81,13 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     for name in dict.fromkeys(r.input for r in reports):
         j = plant.input_index(name)
         lin_h = linear.frf(lin, freqs, j)
-        if dwell_on:
+        if method is Method.MULTISINE:
+            res = multisine.run_multisine(plant, lin, freqs, scenario.analysis, input_index=j,
+                                          progress=progress, record=record)
+            traces.extend(res.traces)
+            per_input[name] = (lin_h, res.response, (res.previous, res.response))
+            steps += res.steps
+        elif dwell_on:
             result = dwell.sine_dwell(plant, lin, freqs, scenario.analysis, input_index=j,
                                       progress=progress, record=record)
             traces.extend(result.traces)

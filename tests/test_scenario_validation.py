@@ -24,7 +24,7 @@ BAD_INPUTS = [
      "model.chain[0].mas: unknown key; allowed keys here: name, mass, stiffness, damping"),
     (["analysis.foo=1"],
      "analysis.foo: unknown key; allowed keys here: method, frequencies_hz, timestep_s, "
-     "integrator, force_amplitude_n, settle, dwell, run_up, threads"),
+     "integrator, force_amplitude_n, settle, dwell, multisine, run_up, threads"),
     (["model.chain.0.damping=x"], "model.chain[0].damping: expected a number, got str 'x'"),
     (["model.chain.0.mass='8'"], "model.chain[0].mass: expected a number, got str '8'"),
     (["analysis.threads=1.5"], "analysis.threads: expected an integer, got float 1.5"),

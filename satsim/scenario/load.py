@@ -172,6 +172,7 @@ def _allowed_keys() -> dict[tuple, list[str]]:
     table[("analysis", "settle")] = list(schema.Settle.model_fields)
     table[("analysis", "dwell")] = list(schema.Dwell.model_fields)
     table[("analysis", "frequencies_hz")] = list(schema.FrequencyGrid.model_fields)
+    table[("analysis", "multisine")] = list(schema.Multisine.model_fields)
     table[("analysis", "run_up")] = list(schema.RunUp.model_fields)
     table[("analysis", "run_up", "profile")] = list(schema.SpeedProfile.model_fields)
     table[("excitation",)] = list(schema.Excitation.model_fields)

@@ -38,6 +38,7 @@ class Method(str, enum.Enum):
 
     SINE_DWELL = "sine_dwell"
     FREQUENCY_DOMAIN = "frequency_domain"
+    MULTISINE = "multisine"  # all lines at once, periodic (analysis.multisine)
     RUN_UP = "run_up"  # wheel speed sweep with imbalance excitation (analysis.run_up)
 
 
@@ -280,6 +281,18 @@ class Dwell(Strict):
     min_time_s: NonNegativeFloat = 0.02
 
 
+class Multisine(Strict):
+    """Periodic multisine: lines at multiples of ``resolution_hz`` nearest the requested
+    frequencies; ``settle_periods`` discarded, then ``periods`` measured (the last gives the
+    FRF; with two or more, the change between the last two is the residual transient)."""
+
+    resolution_hz: PositiveFloat = 1.0
+    periods: Annotated[int, Field(strict=True, ge=1, le=100)] = 2
+    settle_periods: Annotated[int, Field(strict=True, ge=0, le=100)] = 0
+    phases: Literal["schroeder", "random"] = "schroeder"
+    seed: Annotated[int, Field(strict=True, ge=0)] = 0
+
+
 class ImbalanceMethod(str, enum.Enum):
     """How imbalance loads are made."""
 
@@ -343,6 +356,7 @@ class Analysis(Strict):
     force_amplitude_n: PositiveFloat = 1.0
     settle: Settle = Settle()
     dwell: Dwell = Dwell()
+    multisine: Multisine = Multisine()  # used when method is multisine
     run_up: RunUp = RunUp()  # used when method is run_up
     threads: Annotated[int, Field(strict=True, ge=0, le=256)] = 0  # 0 = all cores
 
@@ -356,7 +370,7 @@ class Analysis(Strict):
     def _resolvable(self) -> Analysis:
         fmax = float(np.max(self.frequencies()))
         limit = 1.0 / (MIN_STEPS_PER_PERIOD * self.timestep_s)
-        if self.method is Method.SINE_DWELL and fmax > limit:
+        if self.method in (Method.SINE_DWELL, Method.MULTISINE) and fmax > limit:
             raise ValueError(
                 f"@frequencies_hz: frequency {fmax:g} Hz cannot be resolved with timestep_s = {self.timestep_s:g}: "
                 f"allowed frequencies are <= 1/({MIN_STEPS_PER_PERIOD} * timestep_s) = "

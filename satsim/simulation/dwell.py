@@ -214,13 +214,15 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
 
     response = np.empty((len(plans), n_out), dtype=complex)
     first, second = np.empty_like(response), np.empty_like(response)
+    model_poles = linear.poles(lin)
     for i, plan in enumerate(plans):
         t = (plan.settle + np.arange(plan.window)) * h
         combine = _combiner(plant, plan.freq_hz, amp * fundamental[i], input_index)
-        response[i] = combine(fit_harmonic(t, windows[i], plan.freq_hz).amplitude)
+        f = plan.freq_hz
+        response[i] = combine(fit_harmonic(t, windows[i], f, model_poles).amplitude)
         half = plan.window // 2
-        first[i] = combine(fit_harmonic(t[:half], windows[i][:half], plan.freq_hz).amplitude)
-        second[i] = combine(fit_harmonic(t[half:], windows[i][half:], plan.freq_hz).amplitude)
+        first[i] = combine(fit_harmonic(t[:half], windows[i][:half], f, model_poles).amplitude)
+        second[i] = combine(fit_harmonic(t[half:], windows[i][half:], f, model_poles).amplitude)
     traces = ()
     if keep is not None:
         traces = tuple(_trace(m, plans[i].freq_hz, plant.input_names[input_index], kept[i])

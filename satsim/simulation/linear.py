@@ -8,6 +8,7 @@ numbers copied from the scenario.
 from __future__ import annotations
 
 import copy
+import functools
 from dataclasses import dataclass
 
 import mujoco
@@ -48,6 +49,11 @@ class LinearModel:
     @property
     def nv(self) -> int:
         return self.M.shape[0]
+
+    @functools.cached_property
+    def sparse(self) -> tuple[scipy.sparse.csc_matrix, ...]:
+        """(K, M, C) as sparse matrices (the linearisation is mostly zeros on meshes)."""
+        return tuple(scipy.sparse.csc_matrix(A) for A in (self.K, self.M, self.C))
 
 
 def linearize(plant: Plant) -> LinearModel:
@@ -108,23 +114,38 @@ def rigid_translations(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
     return out
 
 
+#: Above this many DOFs, complex solves use sparse LU.
+DENSE_SOLVE_MAX_NV = 300
+
+
+def solve_dynamic(lin: LinearModel, freq_hz: float, rhs: np.ndarray) -> np.ndarray:
+    """X solving (K - w^2 M + i w C) X = rhs; rhs (nv,) or (nv x n)."""
+    w = 2 * np.pi * freq_hz
+    if lin.nv <= DENSE_SOLVE_MAX_NV:
+        return np.linalg.solve(lin.K - w**2 * lin.M + 1j * w * lin.C, rhs)
+    K, M, C = lin.sparse
+    Z = (K - w**2 * M + 1j * w * C).tocsc()
+    return scipy.sparse.linalg.splu(Z).solve(np.asarray(rhs, dtype=complex))
+
+
 def steady_state(lin: LinearModel, freq_hz: float, force: np.ndarray) -> np.ndarray:
     """Complex displacement amplitudes X (nv,) for drive u(t) = Im(force e^{iwt})."""
-    w = 2 * np.pi * freq_hz
-    Z = lin.K - w**2 * lin.M + 1j * w * lin.C
-    return np.linalg.solve(Z, lin.B @ np.asarray(force, dtype=complex))
+    return solve_dynamic(lin, freq_hz, lin.B @ np.asarray(force, dtype=complex))
+
+
+def steady_state_unit(lin: LinearModel, freq_hz: float, input_index: int) -> np.ndarray:
+    """X (nv,) per unit amplitude of input ``input_index``."""
+    return solve_dynamic(lin, freq_hz, lin.B[:, input_index].astype(complex))
 
 
 def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndarray:
     """Output per unit input, complex, (n_freqs x n_outputs)."""
     out = np.empty((len(freqs_hz), lin.W0.shape[0]), dtype=complex)
-    u = np.zeros(lin.B.shape[1])
-    u[input_index] = 1.0
     for i, f in enumerate(freqs_hz):
         w = 2 * np.pi * f
-        X = steady_state(lin, f, u)
+        X = steady_state_unit(lin, f, input_index)
         s = (lin.Sq + 1j * w * lin.Sv - w**2 * lin.Sa) @ X
-        out[i] = (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu @ u
+        out[i] = (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu[:, input_index]
     return out
 
 
@@ -208,6 +229,24 @@ def _damping(lin: LinearModel, n: int) -> tuple[np.ndarray, np.ndarray]:
     zeta = np.array([p[1] for p in pairs])
     fd = np.array([p[2] for p in pairs]) / (2 * np.pi)
     return zeta, fd
+
+
+def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:
+    """Complex poles s (rad/s) with Im s >= 0 of the damped linearised model.
+
+    Small models: exact state-space eigenvalues. Large models: the lowest ``count`` modes
+    with modal damping, s = -zeta w + i w sqrt(1 - zeta^2).
+    """
+    if lin.nv <= DENSE_MODES_MAX_NV:
+        nv = lin.nv
+        A = np.block([[np.zeros((nv, nv)), np.eye(nv)],
+                      [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
+        s = np.linalg.eigvals(A)
+        return s[s.imag >= 0]
+    md = modes(lin, count)
+    w = 2 * np.pi * md.frequencies_hz
+    z = np.clip(np.nan_to_num(md.damping_ratios), 0, None)
+    return -z * w + 1j * w * np.sqrt(np.clip(1 - z**2, 0, None))
 
 
 def max_angular_frequency(lin: LinearModel) -> float:

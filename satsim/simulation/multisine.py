@@ -1,0 +1,167 @@
+"""Periodic multisine: every frequency line at once, FRF per line from whole periods.
+
+u(t) = A sum_k sin(w_k t + phi_k), w_k = 2 pi k df, Schroeder phases phi_k = -pi k (k-1) / K.
+One period T = 1/df holds every line exactly (no leakage). Starting from the linearised
+model's periodic steady state, what must decay is only the discrete-vs-linear difference;
+the last period gives the FRF, the one before it (if run) shows what transient is left.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from satsim.scenario.schema import Analysis, InitialState
+from satsim.simulation import linear
+from satsim.simulation.dwell import Recording, Trace, drive_fundamental, feedthrough
+from satsim.simulation.plant import Plant
+from satsim.simulation.stepping import run_chunked, state_at
+
+#: Most frames kept for logs from the last period.
+MAX_RECORDED_FRAMES = 1000
+
+
+@dataclass(frozen=True)
+class MultisineDesign:
+    """Lines and timing of a periodic multisine.
+
+    Attributes:
+      harmonics: (K,) integer line numbers k (frequency k * resolution_hz).
+      resolution_hz: df = 1 / period, adjusted so the period is a whole number of steps.
+      steps_per_period: N.
+      phases: (K,) phase of each line (rad).
+    """
+
+    harmonics: np.ndarray
+    resolution_hz: float
+    steps_per_period: int
+    phases: np.ndarray
+
+    @property
+    def freqs_hz(self) -> np.ndarray:
+        return self.harmonics * self.resolution_hz
+
+
+def design(freqs_hz: np.ndarray, analysis: Analysis) -> MultisineDesign:
+    """Snap the requested frequencies to lines k df (df = analysis.multisine.resolution_hz)."""
+    ms = analysis.multisine
+    h = analysis.timestep_s
+    n = max(2, int(round(1.0 / (ms.resolution_hz * h))))
+    df = 1.0 / (n * h)
+    k = np.unique(np.maximum(1, np.round(np.asarray(freqs_hz) / df).astype(int)))
+    if ms.phases == "schroeder":
+        phases = -np.pi * k * (k - 1) / len(k)
+    else:
+        phases = np.random.default_rng(ms.seed).uniform(0, 2 * np.pi, len(k))
+    return MultisineDesign(harmonics=k, resolution_hz=df, steps_per_period=n, phases=phases)
+
+
+@dataclass(frozen=True)
+class MultisineResult:
+    """FRF per line. ``response`` from the last period; ``previous`` from the period before
+    (equal to ``response`` when only one period is measured)."""
+
+    freqs_hz: np.ndarray
+    response: np.ndarray
+    previous: np.ndarray
+    steps: int
+    traces: tuple[Trace, ...] = ()
+
+
+def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
+                  analysis: Analysis, *, input_index: int = 0,
+                  progress: Callable[[int], None] | None = None,
+                  record: Recording | None = None) -> MultisineResult:
+    """Simulate settle + measured periods of the multisine and return the FRF per line."""
+    ms = analysis.multisine
+    h = analysis.timestep_s
+    des = design(freqs_hz, analysis)
+    N = des.steps_per_period
+    w = 2 * np.pi * des.freqs_hz
+    amp = analysis.force_amplitude_n
+    sinc = np.array([drive_fundamental(f, h) for f in des.freqs_hz])
+    n_step = np.arange(N)
+    # One period of the held drive (sampled at step midpoints) and of its fundamentals.
+    held = amp * _sum_sines(w, des.phases, (n_step + 0.5) * h)
+    fund = amp * _sum_sines(w, des.phases, n_step * h, sinc)
+    periods = ms.settle_periods + ms.periods
+    total = periods * N
+    pattern = plant.G[input_index]
+    n_out = len(plant.output_names)
+    W = np.vstack([plant.W0, plant.W1])
+    offsets = np.concatenate([plant.offsets, np.zeros(n_out)])
+    feed = feedthrough(plant, lin, input_index)
+    keep_from = (periods - min(ms.periods, 2)) * N  # the last (up to) two periods are kept
+    window = np.empty((total - keep_from, 2 * n_out))
+    decim = max(1, N // MAX_RECORDED_FRAMES)
+    kept: list[tuple] = []
+
+    def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
+        steps = np.rint(t / h).astype(int) % N
+        return held[steps][:, :, None] * pattern[None, None, :]
+
+    def on_chunk(_i, step0, t, ctrl, state, sens) -> None:
+        steps = np.arange(step0, step0 + len(t))
+        u = held[steps % N]
+        y = sens @ W.T + offsets + np.outer(fund[steps % N] - u, feed)
+        sel = steps >= keep_from
+        window[steps[sel] - keep_from] = y[sel]
+        if record is not None:
+            rec = (steps >= total - N) & ((steps - (total - N)) % decim == 0)
+            if rec.any():
+                kept.append((t[rec], u[rec], sens[rec], state[rec]))
+
+    if analysis.settle.initial_state is InitialState.LINEAR_STEADY_STATE:
+        x0 = state_at(plant.model, *_periodic_state(lin, des, amp, input_index))
+    else:
+        x0 = state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv))
+    run_chunked(plant.model, x0[None, :], np.array([total]), control, on_chunk, timestep=h,
+                nthread=1, diverged=lambda i, k, s: f"multisine diverged at step {k} "
+                f"(t = {k * h:.6g} s); reduce analysis.timestep_s")
+    if progress:
+        progress(len(des.freqs_hz))
+
+    def per_period(block: np.ndarray, t0: float) -> np.ndarray:
+        F = np.fft.rfft(block, axis=0)[des.harmonics]  # (K x 2 n_out)
+        c = (2.0 / N) * F * np.exp(-1j * w * t0)[:, None]
+        Z = 1j * c  # Im-convention amplitudes
+        Y = Z[:, :n_out] + 1j * w[:, None] * Z[:, n_out:]
+        drive = (amp * sinc * np.exp(1j * des.phases))[:, None]
+        return Y / drive + plant.Wu[:, input_index][None, :]
+
+    last = per_period(window[-N:], (total - N) * h)
+    prev = per_period(window[:N], keep_from * h) if len(window) >= 2 * N else last
+    traces = ()
+    if record is not None and kept:
+        t, u, s, x = (np.concatenate([p[k] for p in kept]) for k in range(4))
+        m = plant.model
+        traces = (Trace(freq_hz=float(des.resolution_hz), input_name=plant.input_names[input_index],
+                        time_s=t, drive_n=u, sensordata=s, state_time_s=x[:, 0],
+                        qpos=x[:, 1:1 + m.nq], qvel=x[:, 1 + m.nq:1 + m.nq + m.nv]),)
+    return MultisineResult(freqs_hz=des.freqs_hz, response=last, previous=prev, steps=total,
+                           traces=traces)
+
+
+def _sum_sines(w: np.ndarray, phases: np.ndarray, t: np.ndarray,
+               scale: np.ndarray | None = None, block: int = 4096) -> np.ndarray:
+    """sum_k scale_k sin(w_k t + phi_k) at times t, in blocks to bound memory."""
+    scale = np.ones_like(w) if scale is None else scale
+    out = np.empty(len(t))
+    for i in range(0, len(t), block):
+        tt = t[i:i + block]
+        out[i:i + block] = np.sin(np.outer(tt, w) + phases) @ scale
+    return out
+
+
+def _periodic_state(lin, des: MultisineDesign, amp: float,
+                    input_index: int) -> tuple[np.ndarray, np.ndarray]:
+    """q(0), qdot(0) of the linear periodic steady state: Im sum_k X_k, Im sum_k i w_k X_k."""
+    q = np.zeros(lin.nv, dtype=complex)
+    v = np.zeros(lin.nv, dtype=complex)
+    for f, p in zip(des.freqs_hz, des.phases):
+        X = amp * np.exp(1j * p) * linear.steady_state_unit(lin, f, input_index)
+        q += X
+        v += 1j * 2 * np.pi * f * X
+    return q.imag, v.imag

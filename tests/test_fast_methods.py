@@ -1,0 +1,80 @@
+"""Fast time-domain methods (issue 8): short dwells and periodic multisine vs exact/linear FRFs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from satsim.analysis.frf import to_db
+from satsim.pipeline import run_case
+from satsim.scenario import load_raw, validate
+from satsim.simulation.multisine import design
+from satsim.theory.chain import chain_response
+
+from conftest import SCENARIOS
+
+#: Issue 8: short dwells within 0.05 dB, multisine within 0.1 dB of the reference.
+SHORT_DWELL_TOL_DB = 0.05
+MULTISINE_TOL_DB = 0.1
+
+
+def chain_exact(scenario, freqs):
+    ch = scenario.model.chain
+    return chain_response([s.mass for s in ch], [s.stiffness for s in ch],
+                          [s.damping for s in ch], freqs)["transmissibility"]
+
+
+@pytest.mark.parametrize("name", ["lumped_2stage", "lumped_3stage_y", "lumped_3stage_z"])
+def test_short_dwell_two_cycles(name):
+    """One settling cycle and a two-cycle window: the linear steady-state start plus the
+    fitted free decays leave < 0.05 dB."""
+    raw = load_raw(SCENARIOS / f"{name}.yaml")
+    raw["analysis"].update(
+        frequencies_hz={"spacing": "log", "start_hz": 1.0, "stop_hz": 200.0, "count": 30},
+        settle={"cycles": 1.0, "min_time_s": 0.0}, dwell={"cycles": 2.0, "min_time_s": 0.0})
+    scenario = validate(raw)
+    result = run_case(scenario)
+    got = result.frf.output("transmissibility").response
+    exact = chain_exact(scenario, result.frf.freqs_hz)
+    assert np.max(np.abs(to_db(got) - to_db(exact))) < SHORT_DWELL_TOL_DB
+
+
+@pytest.mark.parametrize("name", ["lumped_2stage", "lumped_3stage_y", "lumped_3stage_x"])
+def test_multisine_matches_exact(name):
+    raw = load_raw(SCENARIOS / f"{name}.yaml")
+    raw["analysis"].update(
+        method="multisine",
+        frequencies_hz={"spacing": "linear", "start_hz": 1.0, "stop_hz": 200.0, "count": 200},
+        multisine={"resolution_hz": 1.0, "periods": 2})
+    scenario = validate(raw)
+    result = run_case(scenario)
+    f = result.frf.freqs_hz
+    np.testing.assert_allclose(f, np.arange(1, 201), rtol=1e-12)
+    for o in result.frf.outputs:
+        assert np.max(np.abs(o.db - to_db(o.exact))) < MULTISINE_TOL_DB, o.name
+        assert np.max(np.abs(o.db - to_db(o.linear))) < MULTISINE_TOL_DB, o.name
+    ph = np.degrees(np.angle(result.frf.output("transmissibility").response /
+                             chain_exact(scenario, f)))
+    assert np.max(np.abs(ph)) < 0.1
+
+
+def test_multisine_design_snaps_to_lines():
+    raw = load_raw(SCENARIOS / "lumped_2stage.yaml")
+    raw["analysis"].update(method="multisine", frequencies_hz=[0.2, 10.4, 10.6, 97.0],
+                           multisine={"resolution_hz": 2.0})
+    analysis = validate(raw).analysis
+    des = design(analysis.frequencies(), analysis)
+    # Lines k df nearest the request, at least df, duplicates merged.
+    np.testing.assert_allclose(des.freqs_hz, [2.0, 10.0, 96.0])
+    assert des.steps_per_period * analysis.timestep_s == pytest.approx(0.5)
+
+
+def test_multisine_on_isolator_matches_linear():
+    raw = load_raw(SCENARIOS / "isolator_rigid.yaml")
+    raw["analysis"].update(method="multisine",
+                           frequencies_hz={"spacing": "linear", "start_hz": 2.0,
+                                           "stop_hz": 200.0, "count": 100},
+                           multisine={"resolution_hz": 2.0, "periods": 2})
+    result = run_case(validate(raw))
+    for o in result.frf.outputs:
+        assert np.max(np.abs(o.db - to_db(o.linear))) < MULTISINE_TOL_DB, o.name
