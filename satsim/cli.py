@@ -50,7 +50,11 @@ def _load(args):
 
 
 def cmd_validate(args) -> int:
+    from satsim.modelgen import generate
+
     _, scenario, cases = _load(args)
+    for _, case in cases:
+        generate(case)  # model-level checks (mesh, stability limit) raise ScenarioError
     print(f"{args.scenario}: ok ({scenario.name}, {len(cases)} case(s), "
           f"{len(scenario.analysis.frequencies())} frequencies)")
     return 0

@@ -13,9 +13,10 @@ import numpy as np
 
 from satsim.analysis.frf import OutputFrf, SweepFrf, to_db
 from satsim.modelgen import GeneratedModel, generate
-from satsim.scenario.schema import LumpedModel, Method, Scenario
+from satsim.scenario.schema import Boundary, IsolatorModel, LumpedModel, Method, Scenario
 from satsim.simulation import dwell, linear, multisine
 from satsim.simulation.plant import Plant, compile_plant
+from satsim.theory import paper
 from satsim.theory.chain import chain_response
 
 
@@ -36,6 +37,30 @@ def build(scenario: Scenario) -> tuple[GeneratedModel, Plant, linear.LinearModel
     generated = generate(scenario)
     plant = compile_plant(generated)
     return generated, plant, linear.linearize(plant)
+
+
+def lumped_references(scenario: Scenario, freqs_hz: np.ndarray
+                      ) -> dict[str, tuple[np.ndarray, str]]:
+    """The paper's lumped-model curves beside isolator runs, by report name (Figs. 3, 12)."""
+    model = scenario.model
+    if not isinstance(model, IsolatorModel):
+        return {}
+    if model.plate is None:
+        support, boundary = "ground", {}
+    elif model.plate.boundary is Boundary.ELASTIC:
+        support = "elastic"
+    else:
+        support, boundary = "restrained", {}
+    out = {}
+    for axis in "xyz":
+        if support == "elastic":
+            e = model.plate.elastic
+            boundary = ({"boundary_k": e.normal_stiffness, "boundary_c": e.normal_damping}
+                        if axis == "y" else
+                        {"boundary_k": e.inplane_stiffness, "boundary_c": e.inplane_damping})
+        out[f"transmissibility_{axis}"] = paper.lumped_transmissibility(axis, support, freqs_hz,
+                                                                        **boundary)
+    return out
 
 
 def exact_outputs(scenario: Scenario, freqs_hz: np.ndarray) -> dict[str, np.ndarray]:
@@ -71,6 +96,7 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
         freqs = multisine.design(freqs, scenario.analysis).freqs_hz
     reports = generated.report_list()
     exact = exact_outputs(scenario, freqs)
+    lumped = lumped_references(scenario, freqs)
     dwell_on = method in (Method.SINE_DWELL, Method.MULTISINE)
     per_input: dict[str, tuple[np.ndarray, np.ndarray | None, tuple | None]] = {}
     steps = 0
@@ -78,9 +104,10 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     log = scenario.outputs.log
     record = (dwell.Recording(log.frames_per_period, log.periods)
               if dwell_on and (log.mcap or log.rerun) else None)
+    lin_all = linear.frf_all(lin, freqs)
     for name in dict.fromkeys(r.input for r in reports):
         j = plant.input_index(name)
-        lin_h = linear.frf(lin, freqs, j)
+        lin_h = lin_all[:, :, j]
         if method is Method.MULTISINE:
             res = multisine.run_multisine(plant, lin, freqs, scenario.analysis, input_index=j,
                                           progress=progress, record=record)
@@ -110,6 +137,8 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
             name=rep.name, unit=rep.unit,
             response=linear_r if dwell_h is None else _resultant(dwell_h[:, cols]),
             linear=linear_r, exact=exact.get(rep.name),
+            reference=lumped.get(rep.name, (None, None))[0],
+            reference_label=lumped.get(rep.name, (None, None))[1],
             transient_db=transient,
         ))
     sweep = SweepFrf(freqs_hz=freqs, outputs=tuple(outputs),

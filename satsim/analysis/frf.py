@@ -28,6 +28,8 @@ class OutputFrf:
       linear: (n_freqs,) frequency-domain FRF of the linearised MuJoCo model.
       exact: (n_freqs,) independent reference solution, where one exists.
       transient_db: (n_freqs,) residual transient left in the dwell window, where simulated.
+      reference, reference_label: a comparison curve that is not an exact solution (e.g. the
+        paper's lumped model beside a multi-DOF run) and its legend text.
     """
 
     name: str
@@ -36,6 +38,8 @@ class OutputFrf:
     linear: np.ndarray
     exact: np.ndarray | None = None
     transient_db: np.ndarray | None = None
+    reference: np.ndarray | None = None
+    reference_label: str | None = None
 
     @property
     def db(self) -> np.ndarray:
@@ -67,6 +71,16 @@ def peaks(freqs_hz: np.ndarray, h: np.ndarray) -> list[dict[str, float]]:
     db = to_db(h)
     idx, _ = find_peaks(db, prominence=PEAK_PROMINENCE_DB)
     return [{"frequency_hz": float(freqs_hz[i]), "value_db": float(db[i])} for i in idx]
+
+
+def band_mean_db(freqs_hz: np.ndarray, h: np.ndarray, lo: float, hi: float) -> float:
+    """Mean of 20 log10|h| over [lo, hi] Hz, weighted by frequency (trapezoid rule over the
+    grid points in the band), so the result does not depend on the grid's spacing."""
+    sel = (freqs_hz >= lo) & (freqs_hz <= hi)
+    f, db = freqs_hz[sel], to_db(h[sel])
+    if len(f) < 2:
+        raise ValueError(f"fewer than two frequencies in [{lo:g}, {hi:g}] Hz")
+    return float(np.trapezoid(db, f) / (f[-1] - f[0]))
 
 
 def max_abs_error_db(a: np.ndarray, b: np.ndarray) -> float:

@@ -32,7 +32,11 @@ def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
             else:
                 ax.semilogx(f, to_db(o.linear), "-", color=c, lw=1, alpha=0.6,
                             label=None if case else "linearised MuJoCo")
-                ax.semilogx(f, o.db, "o", color=c, ms=3, label=case or "MuJoCo sine dwell")
+                what = "MuJoCo " + sweep.method.replace("_", " ")
+                ax.semilogx(f, o.db, "o", color=c, ms=3, label=case or what)
+            if o.reference is not None:
+                ax.semilogx(f, to_db(o.reference), ":", color="0.3", lw=1.2,
+                            label=None if k else o.reference_label)
             if o.exact is not None:
                 ax.semilogx(f, to_db(o.exact), "--", color="k" if case is None else c, lw=1,
                             label=None if case else "exact (closed form)")

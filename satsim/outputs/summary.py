@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 
 import satsim
-from satsim.analysis.frf import max_abs_error_db, peaks
+from satsim.analysis.frf import band_mean_db, max_abs_error_db, peaks
 from satsim.outputs.tables import column_units
 from satsim.pipeline import CaseResult
 from satsim.scenario.schema import Scenario
@@ -28,6 +28,12 @@ def case_summary(case: CaseResult) -> dict[str, Any]:
         "damping_ratios": _finite(case.modes.damping_ratios),
         "peaks": {o.name: peaks(sweep.freqs_hz, o.response) for o in sweep.outputs},
     }
+    trans = {o.name.removeprefix("transmissibility_"): o for o in sweep.outputs
+             if o.name.startswith("transmissibility_")}
+    f = sweep.freqs_hz
+    if trans and f.min() <= 30.0 and f.max() >= 200.0:
+        out["mean_transmissibility_db_30_200hz"] = {
+            axis: band_mean_db(f, o.response, 30.0, 200.0) for axis, o in trans.items()}
     exact = {o.name: max_abs_error_db(o.response, o.exact)
              for o in sweep.outputs if o.exact is not None}
     if exact:

@@ -20,6 +20,8 @@ def column_units(sweep: SweepFrf) -> dict[str, str]:
         units[f"{o.name}_phase_deg"] = "deg"
         if o.exact is not None:
             units[f"{o.name}_exact_db"] = f"dB re 1 {o.unit}"
+        if o.reference is not None:
+            units[f"{o.name}_lumped_db"] = f"dB re 1 {o.unit}"
         if sweep.method != "frequency_domain":
             units[f"{o.name}_linear_db"] = f"dB re 1 {o.unit}"
             units[f"{o.name}_transient_db"] = "dB"
@@ -35,6 +37,8 @@ def frf_columns(sweep: SweepFrf) -> dict[str, np.ndarray]:
         cols[f"{o.name}_phase_deg"] = o.phase_deg
         if o.exact is not None:
             cols[f"{o.name}_exact_db"] = to_db(o.exact)
+        if o.reference is not None:
+            cols[f"{o.name}_lumped_db"] = to_db(o.reference)
         if sweep.method != "frequency_domain":
             cols[f"{o.name}_linear_db"] = to_db(o.linear)
             cols[f"{o.name}_transient_db"] = o.transient_db

@@ -139,13 +139,19 @@ def steady_state_unit(lin: LinearModel, freq_hz: float, input_index: int) -> np.
 
 
 def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndarray:
-    """Output per unit input, complex, (n_freqs x n_outputs)."""
-    out = np.empty((len(freqs_hz), lin.W0.shape[0]), dtype=complex)
+    """Output per unit input ``input_index``, complex, (n_freqs x n_outputs)."""
+    return frf_all(lin, freqs_hz)[:, :, input_index]
+
+
+def frf_all(lin: LinearModel, freqs_hz: np.ndarray) -> np.ndarray:
+    """Output per unit of every input, complex, (n_freqs x n_outputs x n_inputs); one
+    factorisation per frequency serves all inputs."""
+    out = np.empty((len(freqs_hz), lin.W0.shape[0], lin.B.shape[1]), dtype=complex)
     for i, f in enumerate(freqs_hz):
         w = 2 * np.pi * f
-        X = steady_state_unit(lin, f, input_index)
+        X = solve_dynamic(lin, f, lin.B.astype(complex))  # (nv x n_inputs)
         s = (lin.Sq + 1j * w * lin.Sv - w**2 * lin.Sa) @ X
-        out[i] = (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu[:, input_index]
+        out[i] = (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu
     return out
 
 
