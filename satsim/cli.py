@@ -1,4 +1,4 @@
-"""Command line: ``python -m satsim {run,validate,modes,generate} FILE``."""
+"""Command line: ``python -m satsim {run,validate,modes,generate,compare,replay}``."""
 
 from __future__ import annotations
 
@@ -11,8 +11,9 @@ from pathlib import Path
 import yaml
 from tqdm import tqdm
 
-from satsim.errors import SatsimError
+from satsim.errors import SatsimError, ScenarioError
 from satsim.scenario import load_raw, study_cases, validate
+from satsim.scenario.schema import Method
 
 
 def _add_common(p: argparse.ArgumentParser) -> None:
@@ -35,6 +36,11 @@ def _parser() -> argparse.ArgumentParser:
     _add_common(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--count", type=int, default=None, help="number of modes (default all)")
+    p = sub.add_parser("compare", help="overlay two runs' FRFs; change of their band means")
+    p.add_argument("run_a", type=Path, help="reference run folder (e.g. runs/cube_rigid)")
+    p.add_argument("run_b", type=Path, help="run folder to compare (e.g. runs/cube_elastic)")
+    p.add_argument("--out", type=Path, help="folder for compare.png/json (default "
+                   "runs/compare_<A>_vs_<B>/)")
     p = sub.add_parser("replay", help="open a run's recording.rrd in the Rerun viewer")
     p.add_argument("run_dir", type=Path, help="run folder written by `satsim run`")
     p = sub.add_parser("generate", help="write the generated MJCF only")
@@ -62,23 +68,34 @@ def cmd_validate(args) -> int:
 
 def cmd_modes(args) -> int:
     from satsim.pipeline import build
-    from satsim.simulation.linear import modes
+    from satsim.simulation.linear import modes, participation
 
     _, scenario, _ = _load(args)
-    _, _, lin = build(scenario)
+    generated, plant, lin = build(scenario)
     result = modes(lin, args.count)
+    shares = participation(plant.model, lin, result.shapes, generated.groups)
+    dominant = [max(shares, key=lambda g: shares[g][i]) if shares else ""
+                for i in range(len(result.frequencies_hz))]
+    normal = 1  # world y: the plate normal (the paper's Y)
     if args.json:
         print(json.dumps({
             "scenario": scenario.name,
             "frequencies_hz": result.frequencies_hz.tolist(),
             "damping_ratios": result.damping_ratios.tolist(),
             "damped_frequencies_hz": result.damped_frequencies_hz.tolist(),
+            "effective_mass_kg": result.effective_mass_kg[:, normal].tolist(),
+            "effective_mass_direction": "y (plate normal)",
+            **({"dominant_part": dominant,
+                "energy_share": {g: v.tolist() for g, v in shares.items()}} if shares else {}),
         }, indent=2))
     else:
-        print(f"{'mode':>4}  {'f_undamped (Hz)':>16}  {'damping ratio':>13}  {'f_damped (Hz)':>14}")
+        print(f"{'mode':>4}  {'f_undamped (Hz)':>16}  {'damping ratio':>13}  {'f_damped (Hz)':>14}"
+              f"  {'m_eff,y (kg)':>12}" + ("  part (energy share)" if shares else ""))
         for i, (f, z, fd) in enumerate(zip(result.frequencies_hz, result.damping_ratios,
-                                           result.damped_frequencies_hz), 1):
-            print(f"{i:>4}  {f:>16.6g}  {z:>13.4g}  {fd:>14.6g}")
+                                           result.damped_frequencies_hz)):
+            part = f"  {dominant[i]} ({shares[dominant[i]][i]:.0%})" if shares else ""
+            print(f"{i + 1:>4}  {f:>16.6g}  {z:>13.4g}  {fd:>14.6g}  "
+                  f"{result.effective_mass_kg[i, normal]:>12.4g}{part}")
     return 0
 
 
@@ -102,6 +119,8 @@ def cmd_run(args) -> int:
 
     raw, scenario, cases = _load(args)
     out = args.out or Path("runs") / scenario.name
+    if scenario.analysis.method is Method.RUN_UP:
+        return _run_runup(args, raw, scenario, cases, out)
     n_inputs = len({r.input for r in generate(scenario).report_list()})
     total = n_inputs * sum(len(c.analysis.frequencies()) for _, c in cases)
     t0 = time.perf_counter()
@@ -128,6 +147,45 @@ def cmd_run(args) -> int:
     return 0
 
 
+def _run_runup(args, raw, scenario, cases, out: Path) -> int:
+    """satsim run for analysis.method: run_up (one case; studies are not supported yet)."""
+    from satsim.outputs.run_folder import atomic_directory
+    from satsim.outputs.runup_files import write_runup
+    from satsim.outputs.summary import write_summary
+    from satsim.runup import run_runup
+
+    if scenario.study is not None:
+        raise ScenarioError("study: not supported with analysis.method: run_up")
+    t0 = time.perf_counter()
+    duration = scenario.analysis.run_up.profile.duration_s
+    with atomic_directory(out) as tmp, tqdm(total=duration, unit="s", disable=args.quiet,
+                                             desc=scenario.name, file=sys.stderr) as bar:
+        def progress(t: float) -> None:
+            bar.update(t - bar.n)
+
+        result = run_runup(scenario, progress=progress)
+        bar.close()
+        (tmp / "model.xml").write_text(result.generated.xml)
+        (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
+        summary = write_runup(tmp, result, plot=scenario.outputs.plot,
+                              wall_time_s=time.perf_counter() - t0)
+        write_summary(tmp / "summary.json", summary)
+    print(f"wrote {out}/ ({summary['wall_time_s']:.1f} s)")
+    return 0
+
+
+def cmd_compare(args) -> int:
+    from satsim.outputs.compare import compare_runs
+
+    out = args.out or Path("runs") / f"compare_{args.run_a.name}_vs_{args.run_b.name}"
+    result = compare_runs(args.run_a, args.run_b, out)
+    for key, unit in (("mean_accel_change_percent", "%"), ("mean_transmissibility_change_db", "dB")):
+        for sensor, value in result.get(key, {}).items():
+            print(f"{key.replace('_', ' ')} [{sensor}]: {value:+.1f} {unit}")
+    print(f"wrote {out}/compare.png, compare.json")
+    return 0
+
+
 def cmd_replay(args) -> int:
     from satsim.outputs.replay import replay
 
@@ -137,7 +195,7 @@ def cmd_replay(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     handler = {"run": cmd_run, "validate": cmd_validate, "modes": cmd_modes,
-               "generate": cmd_generate, "replay": cmd_replay}[args.command]
+               "generate": cmd_generate, "replay": cmd_replay, "compare": cmd_compare}[args.command]
     try:
         return handler(args)
     except SatsimError as err:

@@ -104,13 +104,14 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     log = scenario.outputs.log
     record = (dwell.Recording(log.frames_per_period, log.periods)
               if dwell_on and (log.mcap or log.rerun) else None)
-    lin_all = linear.frf_all(lin, freqs)
+    lin_all, unit_states = linear.frf_all(lin, freqs, keep_states=True)
     for name in dict.fromkeys(r.input for r in reports):
         j = plant.input_index(name)
         lin_h = lin_all[:, :, j]
         if method is Method.MULTISINE:
             res = multisine.run_multisine(plant, lin, freqs, scenario.analysis, input_index=j,
-                                          progress=progress, record=record)
+                                          progress=progress, record=record,
+                                          unit_states=unit_states[:, :, j])
             traces.extend(res.traces)
             per_input[name] = (lin_h, res.response, (res.previous, res.response))
             steps += res.steps

@@ -31,7 +31,7 @@ BAD_INPUTS = [
     (["model={kind: lumped}"], "model.chain: required field is missing"),
     (["model.chain=[]"], "model.chain: must have at least 1 item(s), got 0"),
     (["model.kind=beam"],
-     "model.kind: 'beam' is not allowed; allowed: 'lumped', 'plate', 'isolator'"),
+     "model.kind: 'beam' is not allowed; allowed: 'lumped', 'plate', 'isolator', 'cube'"),
     (["analysis.integrator=Verlet"],
      "analysis.integrator: 'Verlet' is not allowed; allowed: 'Euler', 'RK4', 'implicit', "
      "'implicitfast' or 'discrete'"),

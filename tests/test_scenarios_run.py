@@ -15,13 +15,24 @@ from conftest import SCENARIOS
 ALL = sorted(SCENARIOS.glob("*.yaml"))
 
 
+RUNUP_FILES = ("model.xml", "runup.csv", "summary.json", "scenario.yaml")
+
+
 def shortened(path):
-    """Overrides that keep a run short: two frequencies, short settle and dwell."""
+    """Overrides that keep a run short: two frequencies, short settle and dwell (a run-up:
+    a 0.6 s profile, 0.1 s settling)."""
     scenario = load_scenario(path)
+    if scenario.analysis.method.value == "run_up":
+        return ["--set", "analysis.run_up.profile.duration_s=0.6",
+                "--set", "analysis.settle.min_time_s=0.1"]
     hi = min(150.0, 1.0 / (25 * scenario.analysis.timestep_s))
+    extra = []
+    if scenario.model.kind == "cube":
+        extra = ["--set", "model.cube.cells=5"]  # the shipped 10 cells are for the main job
     return ["--set", f"analysis.frequencies_hz=[10.0, {hi}]",
             "--set", "analysis.settle={cycles: 2, min_time_s: 0.0}",
-            "--set", "analysis.dwell={cycles: 3, min_time_s: 0.0}"]
+            "--set", "analysis.dwell={cycles: 3, min_time_s: 0.0}",
+            "--set", "analysis.multisine={resolution_hz: 10.0, periods: 2}", *extra]
 
 
 @pytest.mark.parametrize("path", ALL, ids=lambda p: p.stem)
@@ -29,6 +40,17 @@ def test_shortened_run(tmp_path, path, capsys):
     out = tmp_path / "run"
     assert main(["run", str(path), "--out", str(out), "--quiet", *shortened(path)]) == 0
     scenario = load_scenario(path)
+    if scenario.analysis.method.value == "run_up":
+        for name in RUNUP_FILES:
+            assert (out / name).is_file(), name
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["scenario"] == scenario.name and summary["method"] == "run_up"
+        header = (out / "runup.csv").read_text().splitlines()[0].split(",")
+        assert set(header) <= set(summary["units"])
+        if scenario.outputs.plot:
+            assert (out / "runup_orders.png").stat().st_size > 1000
+        assert not list(tmp_path.glob(".run.*")), "scratch folder left behind"
+        return
     for name in ("model.xml", "frf.csv", "summary.json", "scenario.yaml"):
         assert (out / name).is_file(), name
     if scenario.outputs.plot:

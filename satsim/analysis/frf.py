@@ -73,14 +73,19 @@ def peaks(freqs_hz: np.ndarray, h: np.ndarray) -> list[dict[str, float]]:
     return [{"frequency_hz": float(freqs_hz[i]), "value_db": float(db[i])} for i in idx]
 
 
-def band_mean_db(freqs_hz: np.ndarray, h: np.ndarray, lo: float, hi: float) -> float:
-    """Mean of 20 log10|h| over [lo, hi] Hz, weighted by frequency (trapezoid rule over the
+def band_mean(freqs_hz: np.ndarray, values: np.ndarray, lo: float, hi: float) -> float:
+    """Mean of ``values`` over [lo, hi] Hz, weighted by frequency (trapezoid rule over the
     grid points in the band), so the result does not depend on the grid's spacing."""
-    sel = (freqs_hz >= lo) & (freqs_hz <= hi)
-    f, db = freqs_hz[sel], to_db(h[sel])
+    sel = (freqs_hz >= lo - 1e-9) & (freqs_hz <= hi + 1e-9)
+    f, v = freqs_hz[sel], np.asarray(values)[sel]
     if len(f) < 2:
         raise ValueError(f"fewer than two frequencies in [{lo:g}, {hi:g}] Hz")
-    return float(np.trapezoid(db, f) / (f[-1] - f[0]))
+    return float(np.trapezoid(v, f) / (f[-1] - f[0]))
+
+
+def band_mean_db(freqs_hz: np.ndarray, h: np.ndarray, lo: float, hi: float) -> float:
+    """Frequency-weighted mean of 20 log10|h| over [lo, hi] Hz (see band_mean)."""
+    return band_mean(freqs_hz, to_db(h), lo, hi)
 
 
 def max_abs_error_db(a: np.ndarray, b: np.ndarray) -> float:

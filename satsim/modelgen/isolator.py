@@ -99,8 +99,8 @@ def new_parts(name: str, analysis: Analysis) -> Parts:
 
 
 def add_isolator(parts: Parts, iso: Hexapod, wheel: Flywheel, *, origin: np.ndarray,
-                 base_site: callable) -> tuple[IsolatorGeometry, list[str]]:
-    """Add platform, wheel, legs, drives (drive_x/y/z) and sensors.
+                 base_site: callable, prefix: str = "") -> tuple[IsolatorGeometry, list[str]]:
+    """Add platform, wheel, legs, drives (drive_x/y/z) and sensors; every name gets ``prefix``.
 
     Args:
       parts: MJCF sections to fill.
@@ -108,13 +108,14 @@ def add_isolator(parts: Parts, iso: Hexapod, wheel: Flywheel, *, origin: np.ndar
       origin: (3,) world position of the isolator frame's origin (base plane centre).
       base_site: called with (leg index, world point) -> name of a site created there, on the
         ground or on whatever body carries the leg's base.
+      prefix: prepended to every element name (several units in one model).
     Returns:
       the geometry (isolator frame) and the leg tendon names.
     """
     geo = isolator_geometry(iso, wheel)
     origin = np.asarray(origin, float)
-    plat = ET.SubElement(parts.worldbody, "body", name="platform", pos=fmt(origin + geo.platform_com))
-    ET.SubElement(plat, "freejoint", name="platform_free")
+    plat = ET.SubElement(parts.worldbody, "body", name=f"{prefix}platform", pos=fmt(origin + geo.platform_com))
+    ET.SubElement(plat, "freejoint", name=f"{prefix}platform_free")
     ip, it = cylinder_inertia(iso.platform_mass, iso.platform_radius, iso.platform_thickness)
     ET.SubElement(plat, "inertial", pos="0 0 0", mass=fmt(iso.platform_mass),
                   diaginertia=fmt([it, ip, it]))
@@ -124,11 +125,11 @@ def add_isolator(parts: Parts, iso: Hexapod, wheel: Flywheel, *, origin: np.ndar
     # Drive and sensor site at the wheel's mass centre, on the (non-spinning) platform with
     # world-aligned axes: a force through the spin axis loads the same DOFs on either body.
     rel_wheel = geo.wheel_center - geo.platform_com
-    ET.SubElement(plat, "site", name="wheel_com", pos=fmt(rel_wheel), size="0.01")
+    ET.SubElement(plat, "site", name=f"{prefix}wheel_com", pos=fmt(rel_wheel), size="0.01")
     quat = np.zeros(4)
     mujoco.mju_quatZ2Vec(quat, geo.spin_axis)
-    mount = ET.SubElement(plat, "body", name="wheel", pos=fmt(rel_wheel), quat=fmt(quat))
-    ET.SubElement(mount, "joint", name="wheel_spin", type="hinge", axis="0 0 1")
+    mount = ET.SubElement(plat, "body", name=f"{prefix}wheel", pos=fmt(rel_wheel), quat=fmt(quat))
+    ET.SubElement(mount, "joint", name=f"{prefix}wheel_spin", type="hinge", axis="0 0 1")
     polar, trans = cylinder_inertia(wheel.mass, wheel.radius, wheel.thickness)
     ET.SubElement(mount, "inertial", pos="0 0 0", mass=fmt(wheel.mass),
                   diaginertia=fmt([trans, trans, polar]))
@@ -139,11 +140,11 @@ def add_isolator(parts: Parts, iso: Hexapod, wheel: Flywheel, *, origin: np.ndar
                   rgba="0.2 0.2 0.2 1")  # a stripe that shows the wheel turning
     legs = []
     for i in range(6):
-        top = f"leg{i}_top"
+        top = f"{prefix}leg{i}_top"
         ET.SubElement(plat, "site", name=top, pos=fmt(geo.platform[i] - geo.platform_com),
                       size="0.006")
         bottom = base_site(i, origin + geo.base[i])
-        name = f"leg{i}"
+        name = f"{prefix}leg{i}"
         tendon = ET.SubElement(parts.tendon, "spatial", name=name, stiffness=fmt(iso.leg_stiffness),
                                damping=fmt(iso.leg_damping), width="0.004", rgba="0.1 0.6 0.1 1")
         ET.SubElement(tendon, "site", site=bottom)
@@ -154,10 +155,11 @@ def add_isolator(parts: Parts, iso: Hexapod, wheel: Flywheel, *, origin: np.ndar
     for c, axis in enumerate(AXES):
         gear = np.zeros(6)
         gear[c] = 1.0
-        ET.SubElement(parts.actuator, "general", name=f"drive_{axis}", site="wheel_com",
+        ET.SubElement(parts.actuator, "general", name=f"{prefix}drive_{axis}", site=f"{prefix}wheel_com",
                       gear=fmt(gear), gainprm="1", biasprm="0 0 0")
-    ET.SubElement(parts.sensor, "accelerometer", name="wheel_acc", site="wheel_com")
-    ET.SubElement(parts.sensor, "subtreelinvel", name="world_com_vel", body="world")
+    ET.SubElement(parts.sensor, "accelerometer", name=f"{prefix}wheel_acc", site=f"{prefix}wheel_com")
+    if parts.sensor.find("subtreelinvel[@name='world_com_vel']") is None:
+        ET.SubElement(parts.sensor, "subtreelinvel", name="world_com_vel", body="world")
     return geo, legs
 
 

@@ -84,6 +84,7 @@ class GeneratedModel:
     inputs: tuple[str, ...]
     outputs: tuple[OutputSpec, ...]
     input_patterns: dict[str, dict[str, float]] = field(default_factory=dict)
+    groups: dict[str, tuple[str, ...]] = field(default_factory=dict)  # part -> body names
     reports: tuple[Report, ...] = ()  # default: every output under the first input
     notes: dict[str, str] = field(default_factory=dict)
 

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 
 import satsim
-from satsim.analysis.frf import band_mean_db, max_abs_error_db, peaks
+from satsim.analysis.frf import band_mean, band_mean_db, max_abs_error_db, peaks
 from satsim.outputs.tables import column_units
 from satsim.pipeline import CaseResult
 from satsim.scenario.schema import Scenario
@@ -34,6 +34,12 @@ def case_summary(case: CaseResult) -> dict[str, Any]:
     if trans and f.min() <= 30.0 and f.max() >= 200.0:
         out["mean_transmissibility_db_30_200hz"] = {
             axis: band_mean_db(f, o.response, 30.0, 200.0) for axis, o in trans.items()}
+    accel = {o.name.removeprefix("accel_"): o for o in sweep.outputs
+             if o.name in ("accel_top", "accel_side")}
+    if accel and f.min() <= 1.0 + 1e-9 and f.max() >= 100.0:
+        out["mean_accel_1_100hz"] = {
+            sensor: band_mean(f, np.abs(o.response), 1.0, 100.0) for sensor, o in accel.items()}
+        out["mean_accel_units"] = "m/s^2 per N (mean of the resultant magnitude, 1-100 Hz)"
     exact = {o.name: max_abs_error_db(o.response, o.exact)
              for o in sweep.outputs if o.exact is not None}
     if exact:

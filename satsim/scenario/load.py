@@ -109,7 +109,7 @@ _UNITS = {"mass": "kg", "stiffness": "N/m", "damping": "N s/m", "timestep_s": "s
           "min_time_s": "s"}
 
 #: Model kinds: pydantic puts the discriminator tag into error locations; we drop it.
-_MODEL_KINDS = ("lumped", "plate", "isolator")
+_MODEL_KINDS = ("lumped", "plate", "isolator", "cube")
 
 
 def _describe(err: dict[str, Any], allowed_keys: dict[tuple, list[str]]) -> str:
@@ -198,6 +198,10 @@ def _model_keys(data: Any) -> dict[tuple, list[str]]:
         table[("model",)] = list(schema.IsolatorModel.model_fields)
         table[("model", "isolator")] = list(schema.Hexapod.model_fields)
         table[("model", "flywheel")] = list(schema.Flywheel.model_fields)
+    if kind == "cube":
+        table[("model",)] = list(schema.CubeModel.model_fields)
+        table[("model", "cube")] = list(schema.Cube.model_fields)
+        table[("model", "isolator")] = list(schema.Hexapod.model_fields)
     if kind in ("plate", "isolator"):
         if kind == "plate":
             table[("model",)] = list(schema.PlateModel.model_fields)

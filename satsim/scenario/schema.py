@@ -215,9 +215,68 @@ class IsolatorModel(Strict):
     flywheel: Flywheel = Flywheel()
     plate: Plate | None = None
     position: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # [x, z]
+    # "rigid": the wheel on a rigid mount (platform fixed to the ground; run_up measures the
+    # load into the mount); "isolator": on the legs.
+    mount: Literal["isolator", "rigid"] = "isolator"
+
+    @model_validator(mode="after")
+    def _rigid_without_plate(self) -> IsolatorModel:
+        if self.mount == "rigid" and self.plate is not None:
+            raise ValueError("@mount: 'rigid' puts the wheel on the ground; remove model.plate "
+                             "or use mount: isolator")
+        return self
 
 
-Model = Annotated[Union[LumpedModel, PlateModel, IsolatorModel], Field(discriminator="kind")]
+class WheelUnit(Strict):
+    """One flywheel + isolator on the cube's bottom plate.
+
+    ``position`` is the isolator centre as fractions [x/L, z/L] of the bottom plate.
+    """
+
+    position: Annotated[list[Annotated[float, Field(strict=True, gt=0, lt=1)]],
+                        Field(min_length=2, max_length=2)]
+    flywheel: Flywheel = Flywheel()
+
+
+def _default_wheels() -> list[WheelUnit]:
+    """Two wheels at 90 deg and four at 45 deg (tilt of the spin axis from the plate normal,
+    about x or z, signs alternating), on a 3 x 2 grid."""
+    layout = [((0.2, 0.28), 90.0, "x"), ((0.5, 0.28), 45.0, "x"), ((0.8, 0.28), -45.0, "z"),
+              ((0.2, 0.72), 45.0, "z"), ((0.5, 0.72), -45.0, "x"), ((0.8, 0.72), 90.0, "z")]
+    return [WheelUnit(position=list(p), flywheel=Flywheel(mount_angle_deg=a, mount_axis=Axis(ax)))
+            for p, a, ax in layout]
+
+
+class Cube(Strict):
+    """Six honeycomb plates of edge ``size`` forming a closed box, y up (bottom plate normal).
+
+    Edges are joined rigidly (shared edge vertices plus struts that share the edge rotation),
+    except the bottom plate's four edges when ``bottom_joint`` is elastic: then its edge
+    points are tied to the side plates by the ``elastic`` spring-dashpots only.
+    """
+
+    size: PositiveFloat = 1.145  # m; 1.145^3 = 1.5 m^3, the paper's "1.5 m^3" cube
+    plate_mass: PositiveFloat = 50.0  # kg on every plate
+    cells: Annotated[int, Field(strict=True, ge=4, le=60)] = 10  # triangle bases per edge
+    bottom_joint: Literal["rigid", "elastic"] = "rigid"
+    elastic: ElasticEdges = ElasticEdges()
+    laminate: Laminate = Laminate()
+    damping: PlateDamping = PlateDamping()
+    joint_strut_factor: PositiveFloat = 1.0  # strut stiffness / membrane stiffness A (N/m)
+
+
+class CubeModel(Strict):
+    """Cube satellite with flywheel-isolator units on its bottom plate."""
+
+    kind: Literal["cube"]
+    cube: Cube = Cube()
+    isolator: Hexapod = Hexapod()
+    wheels: Annotated[list[WheelUnit], Field(min_length=1, max_length=12)] = Field(
+        default_factory=_default_wheels)
+
+
+Model = Annotated[Union[LumpedModel, PlateModel, IsolatorModel, CubeModel],
+                  Field(discriminator="kind")]
 
 # -------------------------------------------------------------------------------- analysis
 

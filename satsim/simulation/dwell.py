@@ -131,8 +131,9 @@ def initial_states(plant: Plant, lin: linear.LinearModel, plans: list[DwellPlan]
     return np.array(out)
 
 
-def _diverged_message(plant: Plant, lin: linear.LinearModel, analysis: Analysis,
-                      plan: DwellPlan, step: int, last_state: np.ndarray) -> str:
+def divergence_message(plant: Plant, lin: linear.LinearModel, analysis: Analysis,
+                       context: str, step: int, last_state: np.ndarray) -> str:
+    """Which element, which step, what to change: for a simulation that blew up."""
     m = plant.model
     nq = m.nq
     qvel = last_state[1 + nq: 1 + nq + m.nv]
@@ -146,7 +147,7 @@ def _diverged_message(plant: Plant, lin: linear.LinearModel, analysis: Analysis,
     hint = (f"the highest natural frequency of the model is {wmax / (2 * np.pi):.4g} Hz, so an "
             f"explicit integrator needs analysis.timestep_s < 2/omega_max = {2 / wmax:.3g} s "
             f"(now {h:g} s): reduce analysis.timestep_s") if wmax > 0 else "reduce the timestep"
-    return (f"simulation diverged at drive frequency {plan.freq_hz:g} Hz, step {step} "
+    return (f"simulation diverged ({context}) at step {step} "
             f"(t = {step * h:.6g} s): largest velocity in DOF {dof} (joint '{jname}', body "
             f"'{bname}'); {hint}, or use analysis.integrator: implicitfast where the model "
             f"allows it")
@@ -206,7 +207,8 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
                 kept[i].append((t[sel], drive[sel], sens[sel], state[sel]))
 
     def diverged(i: int, step: int, last: np.ndarray) -> str:
-        return _diverged_message(plant, lin, analysis, plans[i], step, last)
+        return divergence_message(plant, lin, analysis, f"sine dwell at {plans[i].freq_hz:g} Hz",
+                                  step, last)
 
     run_chunked(m, initial_states(plant, lin, plans, analysis, input_index),
                 np.array([p.total for p in plans]), control, on_chunk, timestep=h,

@@ -125,7 +125,10 @@ def solve_dynamic(lin: LinearModel, freq_hz: float, rhs: np.ndarray) -> np.ndarr
         return np.linalg.solve(lin.K - w**2 * lin.M + 1j * w * lin.C, rhs)
     K, M, C = lin.sparse
     Z = (K - w**2 * M + 1j * w * C).tocsc()
-    return scipy.sparse.linalg.splu(Z).solve(np.asarray(rhs, dtype=complex))
+    # K, M, C are structurally symmetric: a minimum-degree ordering on A^T + A fills far less
+    # than SuperLU's default COLAMD on closed plate assemblies (measured 3-30x faster).
+    lu = scipy.sparse.linalg.splu(Z, permc_spec="MMD_AT_PLUS_A")
+    return lu.solve(np.asarray(rhs, dtype=complex))
 
 
 def steady_state(lin: LinearModel, freq_hz: float, force: np.ndarray) -> np.ndarray:
@@ -143,16 +146,20 @@ def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndar
     return frf_all(lin, freqs_hz)[:, :, input_index]
 
 
-def frf_all(lin: LinearModel, freqs_hz: np.ndarray) -> np.ndarray:
+def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False):
     """Output per unit of every input, complex, (n_freqs x n_outputs x n_inputs); one
-    factorisation per frequency serves all inputs."""
+    factorisation per frequency serves all inputs. With ``keep_states`` also returns the
+    displacement amplitudes X (n_freqs x nv x n_inputs) (e.g. for multisine initial states)."""
     out = np.empty((len(freqs_hz), lin.W0.shape[0], lin.B.shape[1]), dtype=complex)
+    states = np.empty((len(freqs_hz), lin.nv, lin.B.shape[1]), dtype=complex) if keep_states else None
     for i, f in enumerate(freqs_hz):
         w = 2 * np.pi * f
         X = solve_dynamic(lin, f, lin.B.astype(complex))  # (nv x n_inputs)
         s = (lin.Sq + 1j * w * lin.Sv - w**2 * lin.Sa) @ X
         out[i] = (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu
-    return out
+        if keep_states:
+            states[i] = X
+    return (out, states) if keep_states else out
 
 
 @dataclass(frozen=True)
@@ -182,6 +189,8 @@ def _symmetric(A: np.ndarray) -> np.ndarray:
 
 #: Above this many DOFs, modes use a sparse shift-invert eigensolver and modal damping.
 DENSE_MODES_MAX_NV = 400
+#: Shift of the sparse eigensolver (rad/s): far below any flexible mode satsim models.
+SHIFT_RAD_S = 2 * np.pi * 0.1
 #: Default number of modes for large models.
 DEFAULT_SPARSE_MODES = 30
 
@@ -202,8 +211,10 @@ def modes(lin: LinearModel, count: int | None = None) -> Modes:
     else:
         n = min(count or DEFAULT_SPARSE_MODES, lin.nv - 2)
         Ks, Ms = scipy.sparse.csc_matrix(K), scipy.sparse.csc_matrix(M)
-        # A small negative shift keeps rigid-body (zero) modes away from the pole.
-        sigma = -1e-3 * abs(Ks.diagonal()).mean() / abs(Ms.diagonal()).mean()
+        # A small negative shift, (2 pi 0.1 Hz)^2, keeps rigid-body (zero) modes off the pole
+        # and, being small, leaves the cluster at zero well separated from the first flexible
+        # modes (a large shift merged them and Lanczos lost some of the zero modes).
+        sigma = -SHIFT_RAD_S**2
         lam, phi = scipy.sparse.linalg.eigsh(Ks, k=n, M=Ms, sigma=sigma, which="LM")
         order = np.argsort(lam)
         lam, phi = lam[order], phi[:, order]
@@ -235,6 +246,26 @@ def _damping(lin: LinearModel, n: int) -> tuple[np.ndarray, np.ndarray]:
     zeta = np.array([p[1] for p in pairs])
     fd = np.array([p[2] for p in pairs]) / (2 * np.pi)
     return zeta, fd
+
+
+def participation(model: mujoco.MjModel, lin: LinearModel, shapes: np.ndarray,
+                  groups: dict[str, tuple[str, ...]]) -> dict[str, np.ndarray]:
+    """Share of each mode's kinetic energy in each group of bodies, {group: (n_modes,)}.
+
+    Energy of mode phi in DOF set S: sum_{i in S} phi_i (M phi)_i, over phi^T M phi. DOFs of
+    bodies in several groups (shared edge vertices) count for each.
+    """
+    Mphi = lin.M @ shapes
+    total = np.einsum("ij,ij->j", shapes, Mphi)
+    out = {}
+    for name, bodies in groups.items():
+        dofs = []
+        for b in bodies:
+            body = model.body(b)
+            dofs.extend(range(int(body.dofadr[0]), int(body.dofadr[0]) + int(body.dofnum[0])))
+        dofs = np.array(sorted(set(dofs)), dtype=int)
+        out[name] = np.einsum("ij,ij->j", shapes[dofs], Mphi[dofs]) / total
+    return out
 
 
 def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:

@@ -15,7 +15,8 @@ import numpy as np
 
 from satsim.scenario.schema import Analysis, InitialState
 from satsim.simulation import linear
-from satsim.simulation.dwell import Recording, Trace, drive_fundamental, feedthrough
+from satsim.simulation.dwell import (Recording, Trace, divergence_message, drive_fundamental,
+                                     feedthrough)
 from satsim.simulation.plant import Plant
 from satsim.simulation.stepping import run_chunked, state_at
 
@@ -73,8 +74,13 @@ class MultisineResult:
 def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
                   analysis: Analysis, *, input_index: int = 0,
                   progress: Callable[[int], None] | None = None,
-                  record: Recording | None = None) -> MultisineResult:
-    """Simulate settle + measured periods of the multisine and return the FRF per line."""
+                  record: Recording | None = None,
+                  unit_states: np.ndarray | None = None) -> MultisineResult:
+    """Simulate settle + measured periods of the multisine and return the FRF per line.
+
+    ``unit_states`` (n_lines x nv), the linearised X per unit input at each line, saves
+    re-solving them for the initial state when the caller has them already.
+    """
     ms = analysis.multisine
     h = analysis.timestep_s
     des = design(freqs_hz, analysis)
@@ -114,14 +120,14 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
                 kept.append((t[rec], u[rec], sens[rec], state[rec]))
 
     if analysis.settle.initial_state is InitialState.LINEAR_STEADY_STATE:
-        x0 = state_at(plant.model, *_periodic_state(lin, des, amp, input_index))
+        x0 = state_at(plant.model, *_periodic_state(lin, des, amp, input_index, unit_states))
     else:
         x0 = state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv))
+    lines = len(des.freqs_hz)
     run_chunked(plant.model, x0[None, :], np.array([total]), control, on_chunk, timestep=h,
-                nthread=1, diverged=lambda i, k, s: f"multisine diverged at step {k} "
-                f"(t = {k * h:.6g} s); reduce analysis.timestep_s")
-    if progress:
-        progress(len(des.freqs_hz))
+                nthread=1,
+                diverged=lambda i, k, s: divergence_message(plant, lin, analysis, "multisine", k, s),
+                step_progress=(lambda k: progress(lines * k / total)) if progress else None)
 
     def per_period(block: np.ndarray, t0: float) -> np.ndarray:
         F = np.fft.rfft(block, axis=0)[des.harmonics]  # (K x 2 n_out)
@@ -155,13 +161,15 @@ def _sum_sines(w: np.ndarray, phases: np.ndarray, t: np.ndarray,
     return out
 
 
-def _periodic_state(lin, des: MultisineDesign, amp: float,
-                    input_index: int) -> tuple[np.ndarray, np.ndarray]:
+def _periodic_state(lin, des: MultisineDesign, amp: float, input_index: int,
+                    unit_states: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
     """q(0), qdot(0) of the linear periodic steady state: Im sum_k X_k, Im sum_k i w_k X_k."""
     q = np.zeros(lin.nv, dtype=complex)
     v = np.zeros(lin.nv, dtype=complex)
-    for f, p in zip(des.freqs_hz, des.phases):
-        X = amp * np.exp(1j * p) * linear.steady_state_unit(lin, f, input_index)
+    for k, (f, p) in enumerate(zip(des.freqs_hz, des.phases)):
+        unit = (linear.steady_state_unit(lin, f, input_index) if unit_states is None
+                else unit_states[k])
+        X = amp * np.exp(1j * p) * unit
         q += X
         v += 1j * 2 * np.pi * f * X
     return q.imag, v.imag

@@ -36,13 +36,16 @@ def state_at(model: mujoco.MjModel, dq: np.ndarray, qvel: np.ndarray) -> np.ndar
 def run_chunked(model: mujoco.MjModel, initial_states: np.ndarray, total_steps: np.ndarray,
                 control: ControlFn, on_chunk: ChunkFn, *, timestep: float, nthread: int = 0,
                 diverged: Callable[[int, int, np.ndarray], str] | None = None,
-                progress: Callable[[int], None] | None = None) -> None:
+                progress: Callable[[int], None] | None = None,
+                step_progress: Callable[[int], None] | None = None) -> None:
     """Step every member from its initial state for its number of steps.
 
     Members run together in one rollout call per chunk (threads across members); a member
     that has finished drops out. Each chunk's states and sensors go to ``on_chunk``; a member
     whose values turn non-finite, or whose time stops advancing (MuJoCo reset it after a
     divergence), raises SimulationDiverged with ``diverged(member, step, last_good_state)``.
+    ``progress`` gets the number of members finished, ``step_progress`` the steps done, after
+    every chunk.
     """
     states = np.array(initial_states, dtype=float, copy=True)
     totals = np.asarray(total_steps, dtype=int)
@@ -65,6 +68,8 @@ def run_chunked(model: mujoco.MjModel, initial_states: np.ndarray, total_steps: 
                 on_chunk(int(i), int(done[i]), t[row], ctrl[row], out_state[row], sens[row])
                 states[i] = out_state[row, -1]
                 done[i] += chunk
+            if step_progress:
+                step_progress(chunk * len(idx))
             finished = [i for i in active if done[i] >= totals[i]]
             active = [i for i in active if done[i] < totals[i]]
             if progress and finished:

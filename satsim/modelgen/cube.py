@@ -1,0 +1,220 @@
+"""MJCF for the cube satellite: six flex plates joined at their edges, flywheel units inside.
+
+Frame: y up (the bottom plate's normal, the paper's Y); the box spans [0, L]^3. Each plate is
+its own flat flex (a folded flex is not at rest in MuJoCo 4.0.1). A rigid edge shares its
+vertices between the two plates (translations shared) and adds a strut per edge vertex
+between the two plates' first-row vertices, which closes a stiff triangle across the fold
+(the edge rotation shared: the joint carries moment). An elastic bottom keeps its own edge
+vertices; only the paper's spring-dashpots (fixed tendons along world axes between the
+bottom's edge vertex and the coincident side-plate vertex) connect it.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+from satsim.errors import ScenarioError
+from satsim.modelgen import laminate as lam
+from satsim.modelgen.box_mesh import FACES, BoxMesh, box_mesh, edge_struts
+from satsim.modelgen.isolator import AXES, add_isolator, isolator_geometry, new_parts
+from satsim.modelgen.mjcf import fmt, to_text
+from satsim.modelgen.plate import damping_coefficient
+from satsim.modelgen.types import GeneratedModel, OutputSpec, Report, SensorTerm
+from satsim.scenario.schema import Analysis, CubeModel
+
+SENSOR_FACES = {"top": "top", "side": "side_x1"}
+_AXIS_VEC = {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1"}
+
+
+def vertex_body(i: int) -> str:
+    return f"v{i}"
+
+
+def perimeter_vertices(mesh: BoxMesh, face: str, L: float) -> tuple[np.ndarray, np.ndarray]:
+    """Edge vertices of a face in order around its perimeter, and their arc length (m)."""
+    _, _, ua, va = FACES[face]
+    ids = mesh.face_edge[face]
+    p = mesh.points[ids][:, [ua, va]]
+    # Arc length counter-clockwise from (0, 0): bottom, right, top, left sides.
+    s = np.where(p[:, 1] <= 1e-9 * L, p[:, 0],
+        np.where(p[:, 0] >= L * (1 - 1e-9), L + p[:, 1],
+        np.where(p[:, 1] >= L * (1 - 1e-9), 3 * L - p[:, 0], 4 * L - p[:, 1])))
+    order = np.argsort(s)
+    return ids[order], s[order]
+
+
+def spread(ids: np.ndarray, s: np.ndarray, count: int, perimeter: float) -> np.ndarray:
+    """``count`` points evenly by arc length around the perimeter, snapped to vertices."""
+    targets = (np.arange(count) + 0.5) * perimeter / count
+    gap = np.abs(s[None, :] - targets[:, None])
+    gap = np.minimum(gap, perimeter - gap)
+    return ids[np.argmin(gap, axis=1)]
+
+
+def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell, beta: float,
+                  k_strut: float, radius: float, pinned: frozenset[int] = frozenset()
+                  ) -> dict[int, ET.Element]:
+    """Vertex bodies (point masses on x/y/z slides), one flex per face, struts on every
+    shared edge. Vertices in ``pinned`` are held by the world. Returns {vertex: body}."""
+    bodies: dict[int, ET.Element] = {}
+    h = mesh.cell
+    for i, p in enumerate(mesh.points):
+        if i in pinned:
+            continue
+        body = ET.SubElement(parts.worldbody, "body", name=vertex_body(i), pos=fmt(p))
+        m = float(mesh.mass[i])
+        inertia = 0.4 * m * (0.25 * h) ** 2
+        ET.SubElement(body, "inertial", pos="0 0 0", mass=fmt(m), diaginertia=fmt([inertia] * 3))
+        for axis, vec in _AXIS_VEC.items():
+            ET.SubElement(body, "joint", name=f"v{i}_{axis}", type="slide", axis=vec)
+        bodies[i] = body
+    deformable = ET.SubElement(parts.root, "deformable")
+    for face, tri in mesh.faces.items():
+        ids = mesh.face_vertices[face]
+        local = {int(g): k for k, g in enumerate(ids)}
+        names = ["world" if int(i) in pinned else vertex_body(int(i)) for i in ids]
+        coords = [fmt(mesh.points[int(i)]) if int(i) in pinned else "0 0 0" for i in ids]
+        flex = ET.SubElement(deformable, "flex", name=face, dim="2", radius=fmt(radius),
+                             body=" ".join(names), vertex=" ".join(coords),
+                             element=" ".join(str(local[int(v)]) for v in tri.ravel()),
+                             rgba="0.75 0.72 0.6 1" if face != "bottom" else "0.6 0.7 0.8 1")
+        ET.SubElement(flex, "contact", contype="0", conaffinity="0", selfcollide="none")
+        ET.SubElement(flex, "elasticity", young=fmt(shell.young), poisson=fmt(shell.poisson),
+                      thickness=fmt(shell.thickness), damping=fmt(beta), elastic2d="both")
+
+    def site_on(i: int) -> str:
+        sname = f"v{i}_site"
+        if bodies[i].find(f"site[@name='{sname}']") is None:
+            ET.SubElement(bodies[i], "site", name=sname, size=fmt(0.004))
+        return sname
+
+    for j, (a, b) in enumerate(edge_struts(mesh, L)):
+        if a in pinned or b in pinned:
+            continue
+        t = ET.SubElement(parts.tendon, "spatial", name=f"strut{j}", stiffness=fmt(k_strut),
+                          width="0.002", rgba="0.4 0.4 0.4 1")
+        ET.SubElement(t, "site", site=site_on(a))
+        ET.SubElement(t, "site", site=site_on(b))
+    return bodies
+
+
+def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedModel:
+    """The cube with its wheel units; input ``all_wheels`` (1 N in x, y and z at every wheel's
+    mass centre at once); outputs accelerations at the top and side plate centres."""
+    cube = model.cube
+    L, n = cube.size, cube.cells
+    try:
+        shell = lam.equivalent_shell(cube.laminate)
+        lam.nonstructural_mass_per_area(cube.laminate, cube.plate_mass, L * L)
+    except ValueError as err:
+        raise ScenarioError(f"model.cube: {err}") from None
+    elastic = cube.bottom_joint == "elastic"
+    rho_h = cube.plate_mass / L**2
+    mesh = box_mesh(L, n, rho_h, separate=("bottom",) if elastic else (),
+                    centers=tuple(SENSOR_FACES.values()))
+    parts = new_parts(name, analysis)
+    beta = damping_coefficient(cube.damping.ratio, cube.damping.reference_hz)
+    k_strut = cube.joint_strut_factor * shell.membrane
+    bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta, k_strut=k_strut,
+                           radius=0.5 * lam.thickness(cube.laminate))
+    h = mesh.cell
+    if elastic:
+        _elastic_bottom(parts, model, mesh, L)
+
+    # Wheel units on the bottom plate.
+    bottom = mesh.face_vertices["bottom"]
+    bottom_free = np.setdiff1d(bottom, mesh.face_edge["bottom"]) if not elastic else bottom
+    used: set[int] = set()
+    inputs: dict[str, float] = {}
+    for u, unit in enumerate(model.wheels):
+        x, z = unit.position[0] * L, unit.position[1] * L
+        geo = isolator_geometry(model.isolator, unit.flywheel)
+        reach = float(np.max(np.linalg.norm(geo.base[:, [0, 2]], axis=1)))
+        if not (reach < x < L - reach and reach < z < L - reach):
+            raise ScenarioError(
+                f"model.wheels[{u}].position: {unit.position} puts the isolator base (radius "
+                f"{reach:g} m) off the {L:g} m bottom plate")
+        for w in range(u):
+            other = model.wheels[w].position
+            gap = np.hypot((other[0] - unit.position[0]) * L, (other[1] - unit.position[1]) * L)
+            if gap < 2 * reach:
+                raise ScenarioError(
+                    f"model.wheels[{u}].position: overlaps wheels[{w}] ({gap:.3g} m apart, "
+                    f"need >= {2 * reach:.3g} m)")
+
+        def base_site(i: int, point: np.ndarray, _used=used) -> str:
+            dist = np.linalg.norm(mesh.points[bottom_free] - point, axis=1)
+            order = np.argsort(dist)
+            v = next((int(bottom_free[k]) for k in order
+                      if int(bottom_free[k]) not in _used and dist[k] <= h), int(bottom_free[order[0]]))
+            _used.add(v)
+            sname = f"w{u}_leg{i}_base"
+            ET.SubElement(bodies[v], "site", name=sname, pos=fmt(point - mesh.points[v]), size="0.006")
+            return sname
+
+        add_isolator(parts, model.isolator, unit.flywheel, origin=np.array([x, 0.0, z]),
+                     base_site=base_site, prefix=f"w{u}_")
+        for axis in AXES:
+            inputs[f"w{u}_drive_{axis}"] = 1.0
+
+    outputs, reports = [], []
+    for sensor, face in SENSOR_FACES.items():
+        v = mesh.centers[face]
+        ET.SubElement(bodies[v], "site", name=f"{sensor}_center", size=fmt(0.01))
+        ET.SubElement(parts.sensor, "accelerometer", name=f"{sensor}_acc", site=f"{sensor}_center")
+        comps = []
+        for c, axis in enumerate(AXES):
+            outputs.append(OutputSpec(f"accel_{sensor}_{axis}", "m/s^2/N",
+                                      (SensorTerm(f"{sensor}_acc", c),),
+                                      f"acceleration at the {face} plate centre, {axis}"))
+            comps.append(f"accel_{sensor}_{axis}")
+        reports.append(Report(f"accel_{sensor}", "all_wheels", tuple(comps), "m/s^2/N",
+                              f"resultant acceleration at the {face} plate centre per N"))
+        reports += [Report(f"accel_{sensor}_{axis}", "all_wheels", (f"accel_{sensor}_{axis}",),
+                           "m/s^2/N", f"{axis} acceleration at the {face} plate centre per N")
+                    for axis in AXES]
+    groups = {face: tuple(vertex_body(int(i)) for i in ids)
+              for face, ids in mesh.face_vertices.items()}
+    groups["wheel units"] = tuple(f"w{u}_{b}" for u in range(len(model.wheels))
+                                  for b in ("platform", "wheel"))
+    notes = {"mesh": f"{len(mesh.points)} vertices, nv = {3 * len(mesh.points)} + wheel units, "
+                     f"cell {h:.4g} m",
+             "joints": f"bottom edges {cube.bottom_joint}; strut stiffness {k_strut:.4g} N/m"}
+    return GeneratedModel(name=name, xml=to_text(parts.root), inputs=("all_wheels",),
+                          outputs=tuple(outputs), reports=tuple(reports),
+                          input_patterns={"all_wheels": inputs}, groups=groups, notes=notes)
+
+
+def _elastic_bottom(parts, model: CubeModel, mesh: BoxMesh, L: float) -> None:
+    """The paper's 60 vertical + 64 transverse spring-dashpots between the bottom plate's
+    edge and the side plates (fixed tendons: bottom slide joint minus side slide joint)."""
+    e = model.cube.elastic
+    ids, s = perimeter_vertices(mesh, "bottom", L)
+    sides = np.concatenate([mesh.face_edge[f] for f in FACES if f.startswith("side")])
+    side_of = {}
+    for b in ids:
+        d = np.linalg.norm(mesh.points[sides] - mesh.points[b], axis=1)
+        k = int(np.argmin(d))
+        if d[k] > 1e-9 * L:
+            raise AssertionError("bottom edge vertex without a side vertex")  # mesh invariant
+        side_of[int(b)] = int(sides[k])
+    springs: dict[tuple[int, str], list[float]] = {}
+
+    def add(b: int, axis: str, k: float, c: float) -> None:
+        acc = springs.setdefault((b, axis), [0.0, 0.0])
+        acc[0] += k
+        acc[1] += c
+
+    for b in spread(ids, s, e.normal_points, 4 * L):
+        add(int(b), "y", e.normal_stiffness / e.normal_points, e.normal_damping / e.normal_points)
+    half = e.inplane_points / 2
+    for j, b in enumerate(spread(ids, s, e.inplane_points, 4 * L)):
+        add(int(b), "x" if j % 2 == 0 else "z", e.inplane_stiffness / half,
+            e.inplane_damping / half)
+    for (b, axis), (k, c) in sorted(springs.items()):
+        t = ET.SubElement(parts.tendon, "fixed", name=f"edge_v{b}_{axis}", stiffness=fmt(k),
+                          damping=fmt(c), springlength="0")
+        ET.SubElement(t, "joint", joint=f"v{b}_{axis}", coef="1")
+        ET.SubElement(t, "joint", joint=f"v{side_of[b]}_{axis}", coef="-1")

@@ -1,0 +1,351 @@
+"""Near-equilateral staggered triangle mesh of a rectangular plate, with lumped masses and supports.
+
+Pure numpy, no MuJoCo. Plate coordinates (x, z) in metres, x in [0, a], z in [0, b]; the
+plate normal is +y. Rows of vertices run along x; every other row is shifted by half a cell,
+so the interior triangles are (near-)equilateral. MuJoCo's flex bending model converges only
+on such meshes (right-triangle grids stay ~15 % stiff under refinement) and is sensitive to
+the row height: ``mesh_aspect`` must stay close to 1 (see ``ASPECT_TOLERANCE``).
+
+Row ends keep the plate edges x = 0, a straight in one of two ways (``staggered_rows``):
+
+* ``"tall"`` (used for every boundary): only unshifted rows have a vertex on the edge; a
+  shifted row ends in a triangle spanning two rows (sides h, h, sqrt(3) h, the area of a
+  lattice triangle). For a pinned edge this is the mesh whose energy equals half that of the
+  lattice continued antisymmetrically across the edge (the discrete image of a simply
+  supported edge): SS frequencies then converge at second order from below. Its vertex
+  masses are nearly uniform, which keeps the explicit step limit at that of the interior.
+* ``"half"``: every row has a vertex on the edge and shifted rows end in half triangles.
+  Measured against ``"tall"``: SS edges ~1-2 % too stiff at 16-32 cells, converging only as
+  O(h); free edges ~0.5 % closer to theory; the edge vertices weigh 1/6 of an interior one,
+  which raises omega_max ~1.8x (half the stable explicit step). Kept for comparisons.
+
+Boundary constructions (``pinned`` vertices are welded to the ground):
+
+* simply supported: rows on [0, a] x [0, b], every vertex on the four edges pinned.
+* clamped: the same mesh laid on [-h/2, a + h/2] x [-dz/2, b + dz/2] (nx + 1 cells, ny + 1
+  rows), every vertex within half a cell of an edge pinned: two pinned rows straddle each true
+  edge, which makes the pinned strip's mid-line (the true edge) the clamp line. Cost: the
+  pinned strip replaces the edge row, so it uses no DOF beyond the SS mesh of the same cells.
+* free and elastic: rows on [0, a] x [0, b], nothing pinned.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Default density: triangle bases across sqrt(a b). On the paper plate it gives [19, 22]
+#: (SS, free, elastic) and [20, 23] (clamped): first six modes within 1.5 % (SS) and 1.0 %
+#: (clamped) of Kirchhoff theory (bench/plate_mesh_convergence.py).
+DEFAULT_CELLS = 20
+
+#: Row height over the equilateral row height, |dz / (h sqrt(3)/2) - 1|, above which a mesh is
+#: rejected. MuJoCo's bending energy is anisotropic on non-equilateral triangles: on the 1 m SS
+#: plate at 20 cells, aspect 1.05 moved the fundamental by +2.0 %, 0.962 by -1.1 % and square
+#: cells (1.155) by +5.8 % against the equilateral [19, 22]; the offset stays under refinement
+#: (the same aspect at 16 and 20 cells gave the same errors). See docs/plate.md §2.
+ASPECT_TOLERANCE = 0.03
+
+_SQRT3_2 = np.sqrt(3.0) / 2.0
+#: Aspect deviation recommended_mesh aims for (well inside ASPECT_TOLERANCE).
+_GOOD_ASPECT = 0.015
+_GEOM_EPS = 1e-9  # relative tolerance for "on this line" tests (fraction of a cell)
+
+
+@dataclass(frozen=True)
+class PlateMesh:
+    """Triangle mesh of a plate with its supports and lumped masses.
+
+    Attributes:
+      vertices: (n x 2) plate coordinates (x, z), m. May extend outside [0, a] x [0, b]
+        (clamped construction).
+      triangles: (t x 3) vertex indices, ordered so that each triangle's normal is +y.
+      pinned: (n,) True for vertices welded to the ground.
+      mass: (n,) kg, area-lumped (a third of each adjacent triangle's area times rho_h);
+        masses of pinned vertices are not used by the model.
+      perimeter: (p,) indices of the vertices on the true plate edges (x = 0, a or z = 0, b),
+        in order around the perimeter starting at (0, 0) along z = 0.
+      perimeter_s: (p,) arc length of each perimeter vertex from (0, 0), m.
+      center: index of the vertex at (a/2, b/2).
+      size: (a, b), m.
+      cell: (h, dz): triangle base and row spacing, m.
+      ends: "half" or "tall".
+      light_corners: True when a moving plate corner ends a shifted row: that corner vertex
+        carries 1/12 of an interior vertex's mass, which raises omega_max (free and elastic
+        plates whose first row is shifted; see :func:`recommended_mesh`).
+    """
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    pinned: np.ndarray
+    mass: np.ndarray
+    perimeter: np.ndarray
+    perimeter_s: np.ndarray
+    center: int
+    size: tuple[float, float]
+    cell: tuple[float, float]
+    ends: str
+    light_corners: bool = False
+
+    @property
+    def free(self) -> np.ndarray:
+        """(m,) indices of the vertices that move."""
+        return np.flatnonzero(~self.pinned)
+
+    def nearest(self, point: tuple[float, float] | np.ndarray, *, moving: bool = True) -> int:
+        """Index of the vertex nearest ``point`` (x, z), among moving ones if ``moving``."""
+        d = np.linalg.norm(self.vertices - np.asarray(point, float), axis=1)
+        if moving:
+            d = np.where(self.pinned, np.inf, d)
+        return int(np.argmin(d))
+
+
+def mesh_aspect(a: float, b: float, nx: int, ny: int) -> float:
+    """Row spacing over the equilateral row height: (b / ny) / ((a / nx) sqrt(3) / 2)."""
+    return (b / ny) / ((a / nx) * _SQRT3_2)
+
+
+def center_row_parity(boundary: str) -> int:
+    """Parity ny must have for a vertex row at z = b/2: 0 (even), or 1 (odd, clamped)."""
+    return 1 if boundary == "clamped" else 0
+
+
+def recommended_mesh(a: float, b: float, boundary: str, *, cells: int) -> tuple[int, int]:
+    """[nx, ny] with about ``cells`` triangle bases across sqrt(a b) (the side of the square of
+    equal area, so the mesh resolves the same number of modes whatever the aspect ratio), the
+    parity of ny the boundary needs (see :func:`center_row_parity`) and near-equilateral rows.
+
+    Candidates: every nx up to 4x the target, each with its most equilateral allowed ny.
+    Preferred in turn: |aspect - 1| <= ``_GOOD_ASPECT`` within +-30 % of the target nx, then
+    within ``ASPECT_TOLERANCE`` anywhere; among those, no light corners, then the nx closest to
+    the target. The result always passes :func:`mesh_problems`.
+
+    Raises:
+      ValueError: no nx up to 4x the target gives a near-equilateral mesh.
+    """
+    target = cells * np.sqrt(a / b)
+    parity = center_row_parity(boundary)
+    candidates = []
+    for nx in range(2, int(np.ceil(4 * target)) + 2):
+        ideal = b / ((a / nx) * _SQRT3_2)
+        nys = [n for n in range(max(2, int(np.floor(ideal)) - 1), int(np.ceil(ideal)) + 2)
+               if n % 2 == parity]
+        ny = min(nys, key=lambda n: abs(mesh_aspect(a, b, nx, n) - 1))
+        dev = abs(mesh_aspect(a, b, nx, ny) - 1)
+        candidates.append((dev, light_corners(nx, ny, boundary), abs(nx - target), nx, ny))
+    near = [c for c in candidates if c[0] <= _GOOD_ASPECT and abs(c[3] - target) <= 0.3 * target]
+    ok = near or [c for c in candidates if c[0] <= ASPECT_TOLERANCE]
+    if not ok:
+        raise ValueError(f"no near-equilateral mesh of about {cells} cells for a {a:g} x {b:g} m "
+                         "plate")
+    best = min(ok, key=lambda c: (c[1], c[2], c[0]))
+    return best[3], best[4]
+
+
+def _first_row_shifted(nx: int, ny: int, boundary: str) -> bool:
+    """Row 0 is shifted when that is what puts a vertex at the centre (see :func:`plate_mesh`)."""
+    if boundary == "clamped":
+        center_row, center_unshifted = (ny + 1) // 2, nx % 2 == 1
+    else:
+        center_row, center_unshifted = ny // 2, nx % 2 == 0
+    return (center_row % 2 == 1) == center_unshifted
+
+
+def light_corners(nx: int, ny: int, boundary: str) -> bool:
+    """True when a free or elastic plate's corners end shifted rows (see PlateMesh)."""
+    return boundary in ("free", "elastic") and _first_row_shifted(nx, ny, boundary)
+
+
+def mesh_problems(a: float, b: float, nx: int, ny: int, boundary: str) -> list[str]:
+    """Reasons the mesh [nx, ny] is unusable for this plate (empty list when it is fine)."""
+    problems = []
+    parity = center_row_parity(boundary)
+    if ny % 2 != parity:
+        kind = "odd" if parity else "even"
+        problems.append(
+            f"ny = {ny} puts no vertex row at the plate centre for a {boundary} plate: ny must "
+            f"be {kind} (e.g. {ny - 1} or {ny + 1})")
+    asp = mesh_aspect(a, b, nx, ny)
+    if abs(asp - 1) > ASPECT_TOLERANCE:
+        ideal = b / ((a / nx) * _SQRT3_2)
+        rec = recommended_mesh(a, b, boundary, cells=max(4, round(nx * np.sqrt(b / a))))
+        problems.append(
+            f"[{nx}, {ny}] gives row spacing / equilateral row height = {asp:.3f}; allowed "
+            f"1 +- {ASPECT_TOLERANCE:g} (equilateral rows for nx = {nx}: ny = {ideal:.1f}; "
+            f"recommended mesh of this density: [{rec[0]}, {rec[1]}])")
+    return problems
+
+
+def staggered_rows(x0: float, x1: float, nx: int, z_rows: np.ndarray, *, first_shifted: bool,
+                   ends: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Staggered rows of triangles over [x0, x1] at heights ``z_rows``.
+
+    Unshifted rows have vertices x0 + i h (i = 0..nx); shifted rows x0 + (i + 1/2) h
+    (i = 0..nx-1), plus the end vertices x0 and x1 when ``ends == "half"``. With
+    ``ends == "tall"`` a shifted first or last row still gets end vertices and half triangles
+    (a tall triangle needs a row on both sides), so the corners are never cut.
+
+    Returns:
+      vertices (n x 2), triangles (t x 3, +y normal), row index of each vertex (n,).
+    """
+    if ends not in ("half", "tall"):
+        raise ValueError(f"ends {ends!r}: allowed are 'half', 'tall'")
+    h = (x1 - x0) / nx
+    z_rows = np.asarray(z_rows, float)
+    last = len(z_rows) - 1
+    verts: list[tuple[float, float]] = []
+    row_of: list[int] = []
+    rows: list[tuple[list[int], bool, bool]] = []  # (indices, shifted, has end vertices)
+    for j, z in enumerate(z_rows):
+        shifted = (j % 2 == 1) != first_shifted
+        with_ends = shifted and (ends == "half" or j in (0, last))
+        if shifted:
+            xs = x0 + (np.arange(nx) + 0.5) * h
+            if with_ends:
+                xs = np.concatenate([[x0], xs, [x1]])
+        else:
+            xs = x0 + np.arange(nx + 1) * h
+        rows.append((list(range(len(verts), len(verts) + len(xs))), shifted, with_ends))
+        verts.extend((float(x), float(z)) for x in xs)
+        row_of.extend([j] * len(xs))
+    tris: list[tuple[int, int, int]] = []
+    for (r0, s0, e0), (r1, _, e1) in itertools.pairwise(rows):
+        U, S, S_ends = (r1, r0, e0) if s0 else (r0, r1, e1)  # U unshifted, S shifted
+        if S_ends:
+            core = S[1:-1]
+            tris.append((U[0], S[1], S[0]))
+            tris.append((U[-1], S[-1], S[-2]))
+        else:
+            core = S
+        for i in range(nx):
+            tris.append((U[i], U[i + 1], core[i]))
+        for i in range(nx - 1):
+            tris.append((core[i], U[i + 1], core[i + 1]))
+    for j in range(1, last):
+        S, shifted, with_ends = rows[j]
+        if shifted and not with_ends:
+            below, above = rows[j - 1][0], rows[j + 1][0]
+            tris.append((below[0], S[0], above[0]))
+            tris.append((below[-1], above[-1], S[-1]))
+    V = np.array(verts)
+    T = _orient(V, np.array(tris, dtype=int))
+    return V, T, np.array(row_of, dtype=int)
+
+
+def _orient(V: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """Reorder triangles so that (p1 - p0) x (p2 - p0) points along +y for p = (x, 0, z)."""
+    p = V[T]
+    cross_y = ((p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0])
+               - (p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]))
+    T = T.copy()
+    flip = cross_y < 0
+    T[flip] = T[flip][:, [0, 2, 1]]
+    return T
+
+
+def triangle_areas(V: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """(t,) areas (m^2)."""
+    p = V[T]
+    return 0.5 * np.abs((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+                        - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+
+
+def lumped_masses(V: np.ndarray, T: np.ndarray, rho_h: float) -> np.ndarray:
+    """(n,) vertex masses (kg): rho_h (kg/m^2) times a third of each adjacent triangle's area."""
+    share = triangle_areas(V, T) * rho_h / 3.0
+    m = np.zeros(len(V))
+    for k in range(3):
+        np.add.at(m, T[:, k], share)
+    return m
+
+
+def _perimeter(V: np.ndarray, a: float, b: float, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices on the lines x = 0, a, z = 0, b (within the plate), ordered counter-clockwise
+    in (x, z) from (0, 0), with their arc length."""
+    x, z = V[:, 0], V[:, 1]
+    inside = (x > -tol) & (x < a + tol) & (z > -tol) & (z < b + tol)
+    on = inside & ((np.abs(x) < tol) | (np.abs(x - a) < tol) | (np.abs(z) < tol)
+                   | (np.abs(z - b) < tol))
+    idx = np.flatnonzero(on)
+    s = np.empty(idx.size)
+    for k, i in enumerate(idx):
+        xi, zi = x[i], z[i]
+        if abs(zi) < tol:
+            s[k] = xi
+        elif abs(xi - a) < tol:
+            s[k] = a + zi
+        elif abs(zi - b) < tol:
+            s[k] = a + b + (a - xi)
+        else:
+            s[k] = 2 * a + b + (b - zi)
+    s = np.where(s >= 2 * (a + b) - tol, 0.0, s)
+    order = np.argsort(s, kind="stable")
+    return idx[order], s[order]
+
+
+def plate_mesh(a: float, b: float, nx: int, ny: int, boundary: str, rho_h: float) -> PlateMesh:
+    """Mesh, supports and lumped masses of an a x b plate with [nx, ny] cells.
+
+    Args:
+      a, b: sides along x and z (m).
+      nx: triangle bases across a; ny: row spacings across b.
+      boundary: "free", "simply_supported", "clamped" or "elastic".
+      rho_h: mass per area including non-structural mass (kg/m^2).
+
+    Raises:
+      ValueError: the mesh cannot put a vertex at the centre, or is too far from equilateral
+        (messages from :func:`mesh_problems`).
+    """
+    problems = mesh_problems(a, b, nx, ny, boundary)
+    if problems:
+        raise ValueError("; ".join(problems))
+    h, dz = a / nx, b / ny
+    tol = _GEOM_EPS * min(h, dz)
+    # Row j is shifted iff (j odd) != first_shifted, chosen so the centre row holds x = a/2:
+    # unshifted rows hold x0 + i h (a/2 needs nx even on [0, a], odd on [-h/2, a + h/2]).
+    if boundary == "clamped":
+        z_rows = -dz / 2 + dz * np.arange(ny + 2)
+        x0, x1, n, ends = -h / 2, a + h / 2, nx + 1, "tall"
+    else:
+        z_rows = dz * np.arange(ny + 1)
+        x0, x1, n, ends = 0.0, a, nx, "tall"
+    first_shifted = _first_row_shifted(nx, ny, boundary)
+    V, T, _ = staggered_rows(x0, x1, n, z_rows, first_shifted=first_shifted, ends=ends)
+    x, z = V[:, 0], V[:, 1]
+    if boundary == "simply_supported":
+        pinned = (np.abs(x) < tol) | (np.abs(x - a) < tol) | (np.abs(z) < tol) | (np.abs(z - b) < tol)
+    elif boundary == "clamped":
+        pinned = (x < h / 2 + tol) | (x > a - h / 2 - tol) | (z < dz / 2 + tol) | (z > b - dz / 2 - tol)
+    elif boundary in ("free", "elastic"):
+        pinned = np.zeros(len(V), dtype=bool)
+    else:
+        raise ValueError(f"boundary {boundary!r}: allowed are free, simply_supported, clamped, "
+                         "elastic")
+    center = int(np.argmin(np.linalg.norm(V - [a / 2, b / 2], axis=1)))
+    if np.linalg.norm(V[center] - [a / 2, b / 2]) > tol:
+        raise AssertionError("mesh has no vertex at the plate centre")  # parity rules prevent it
+    perim, s = _perimeter(V, a, b, tol)
+    light = light_corners(nx, ny, boundary)
+    return PlateMesh(vertices=V, triangles=T, pinned=pinned, mass=lumped_masses(V, T, rho_h),
+                     perimeter=perim, perimeter_s=s, center=center, size=(a, b), cell=(h, dz),
+                     ends=ends, light_corners=light)
+
+
+def perimeter_points(mesh: PlateMesh, count: int) -> np.ndarray:
+    """(count,) perimeter vertex indices for ``count`` points evenly spaced along the perimeter.
+
+    Point k sits at arc length (k + 1/2) P / count from (0, 0) (so none falls on a corner and a
+    square plate gets count / 4 per edge) and is snapped to the nearest perimeter vertex.
+    Indices repeat when the mesh has fewer edge vertices than points; the caller sums the
+    repeated elements onto one vertex, which keeps every total exact.
+    """
+    a, b = mesh.size
+    P = 2 * (a + b)
+    targets = (np.arange(count) + 0.5) * P / count
+    s = mesh.perimeter_s
+    # circular distance along the perimeter
+    d = np.abs(targets[:, None] - s[None, :])
+    d = np.minimum(d, P - d)
+    return mesh.perimeter[np.argmin(d, axis=1)]

@@ -1,0 +1,182 @@
+"""Run-up outputs: runup.csv, the summary dict and the PNGs of a ``RunUpResult``."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+import satsim
+from satsim.analysis.frf import to_db
+from satsim.runup import QUASI_STEADY_MIN_RATIO, WINDOW_REVOLUTIONS, RunUpResult, significant
+
+CSV_FILE = "runup.csv"
+PLOTS = {"orders": "runup_orders.png", "waterfall": "waterfall.png",
+         "campbell": "campbell.png"}
+#: Phase reference of every amplitude in runup.csv.
+PHASE_CONVENTION = ("y(t) = amp * sin(order * phi(t) + phase), phi = wheel angle from the "
+                    "rotor's local +x (where the static imbalance sits) at phi = 0")
+
+
+def _has_exact(result: RunUpResult, c: int) -> bool:
+    return result.exact is not None and bool(np.all(np.isfinite(result.exact[:, :, c])))
+
+
+def column_units(result: RunUpResult) -> dict[str, str]:
+    """Unit of every runup.csv column."""
+    units = {"time_s": "s", "wheel_speed_rpm": "rpm", "order": "1", "frequency_hz": "Hz",
+             "near_resonance": "1 if within a mode's band (else 0)"}
+    for name, unit in zip(result.output_names, result.output_units):
+        units[f"{name}_amp"] = unit
+        units[f"{name}_db"] = f"dB re 1 {unit}"
+        units[f"{name}_phase_deg"] = "deg"
+        units[f"{name}_linear_amp"] = unit
+        units[f"{name}_linear_phase_deg"] = "deg"
+        if result.at_rest is not None:
+            units[f"{name}_at_rest_amp"] = unit
+        if _has_exact(result, result.output_names.index(name)):
+            units[f"{name}_exact_amp"] = unit
+    return units
+
+
+def runup_columns(result: RunUpResult) -> dict[str, np.ndarray]:
+    """Column -> values; one row per (window, order), windows in time order."""
+    tr = result.track
+    nw, no = len(tr.time_s), len(tr.orders)
+    cols: dict[str, np.ndarray] = {
+        "time_s": np.repeat(tr.time_s, no),
+        "wheel_speed_rpm": np.repeat(tr.rpm, no),
+        "order": np.tile(tr.orders, nw),
+        "frequency_hz": tr.frequency_hz.reshape(-1),
+        "near_resonance": result.near_resonance.reshape(-1).astype(int),
+    }
+    for c, name in enumerate(result.output_names):
+        a = tr.amplitude[:, :, c].reshape(-1)
+        lin = result.linear[:, :, c].reshape(-1)
+        cols[f"{name}_amp"] = np.abs(a)
+        cols[f"{name}_db"] = to_db(a)
+        cols[f"{name}_phase_deg"] = np.degrees(np.angle(a))
+        cols[f"{name}_linear_amp"] = np.abs(lin)
+        cols[f"{name}_linear_phase_deg"] = np.degrees(np.angle(lin))
+        if result.at_rest is not None:
+            cols[f"{name}_at_rest_amp"] = np.abs(result.at_rest[:, :, c].reshape(-1))
+        if _has_exact(result, c):
+            cols[f"{name}_exact_amp"] = np.abs(result.exact[:, :, c].reshape(-1))
+    return cols
+
+
+def write_runup_csv(path: Path, result: RunUpResult) -> None:
+    cols = runup_columns(result)
+    n = len(next(iter(cols.values())))
+    with Path(path).open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(list(cols))
+        for i in range(n):
+            writer.writerow([f"{cols[c][i]:.10g}" for c in cols])
+
+
+def _max_err(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> float | None:
+    if not mask.any():
+        return None
+    return float(np.max(np.abs(to_db(a[mask]) - to_db(b[mask]))))
+
+
+def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> dict[str, Any]:
+    """The summary.json content of a run-up (JSON types only)."""
+    sc = result.scenario
+    a = sc.analysis
+    prof = a.run_up.profile
+    imb = sc.excitation.imbalance
+    tr = result.track
+    sig = significant(result)
+    far = ~result.near_resonance
+    peaks: dict[str, Any] = {}
+    err_lin: dict[str, Any] = {}
+    err_lin_far: dict[str, Any] = {}
+    err_exact: dict[str, Any] = {}
+    for c, name in enumerate(result.output_names):
+        for j, h in enumerate(tr.orders):
+            key = f"{name}@{h:g}"
+            amp = np.abs(tr.amplitude[:, j, c])
+            k = int(np.argmax(amp))
+            peaks[key] = {"rpm": float(tr.rpm[k]), "frequency_hz": float(tr.frequency_hz[k, j]),
+                          "amplitude": float(amp[k]), "unit": result.output_units[c]}
+            if not sig[j, c]:
+                continue
+            every = np.ones(len(tr.time_s), dtype=bool)
+            err_lin[key] = _max_err(tr.amplitude[:, j, c], result.linear[:, j, c], every)
+            err_lin_far[key] = _max_err(tr.amplitude[:, j, c], result.linear[:, j, c], far[:, j])
+            if _has_exact(result, c):
+                err_exact[key] = _max_err(tr.amplitude[:, j, c], result.exact[:, j, c], every)
+    dist = result.disturbance
+    out: dict[str, Any] = {
+        "scenario": sc.name,
+        "description": sc.description,
+        "satsim_version": satsim.__version__,
+        "mujoco_version": mujoco.__version__,
+        "method": a.method.value,
+        "integrator": a.integrator.value,
+        "timestep_s": a.timestep_s,
+        "model_file": "model.xml",
+        "run_up": {
+            "profile": prof.model_dump(),
+            "orders": [float(h) for h in tr.orders],
+            "imbalance_method": imb.method.value,
+            "window_revolutions": WINDOW_REVOLUTIONS,
+            "decimation": result.record.decimation,
+            "windows": len(tr.time_s),
+            **result.notes,
+        },
+        "disturbance": {"static_kg_m": dist.static, "dynamic_kg_m2": dist.dynamic,
+                        "harmonics": [x.model_dump() for x in imb.harmonics],
+                        "harmonic_phases_rad": dist.phases.tolist(), "seed": dist.seed,
+                        "source": imb.source},
+        "phase_convention": PHASE_CONVENTION,
+        "units": column_units(result),
+        "time_steps": result.steps,
+        "peaks": peaks,
+        "max_abs_error_db_vs_linear": err_lin,
+        "max_abs_error_db_vs_linear_away_from_resonance": err_lin_far,
+        "quasi_steady": {
+            "criterion": (f"time in the half-power band >= {QUASI_STEADY_MIN_RATIO:g} decay "
+                          "time constants: sweep rate <= 4 pi zeta^2 f^2 / "
+                          f"{QUASI_STEADY_MIN_RATIO:g}"),
+            "all_crossings_quasi_steady": all(c.quasi_steady for c in result.crossings),
+            "crossings": [{"order": c.order, "mode": c.mode, "rpm": c.rpm,
+                           "frequency_hz": c.freq_hz, "damping_ratio": c.damping_ratio,
+                           "whirl": c.whirl, "sweep_rate_hz_s": c.sweep_rate_hz_s,
+                           "ratio": None if not np.isfinite(c.ratio) else c.ratio,
+                           "cycles_in_band": None if not np.isfinite(c.cycles_in_band)
+                           else c.cycles_in_band,
+                           "quasi_steady": c.quasi_steady} for c in result.crossings],
+        },
+        "wall_time_s": round(result.wall_time_s if wall_time_s is None else wall_time_s, 3),
+    }
+    if err_exact:
+        out["max_abs_error_db_vs_exact"] = err_exact
+    camp = result.campbell
+    if camp is not None:
+        out["natural_frequencies_hz_at_rest"] = camp.freqs_hz[0].tolist()
+        out["natural_frequencies_hz_at_top_speed"] = camp.freqs_hz[-1].tolist()
+        out["whirl_at_top_speed"] = camp.whirl[-1].tolist()
+        out["top_speed_rpm"] = float(camp.rpm[-1])
+    return out
+
+
+def write_runup(folder: Path, result: RunUpResult, *, plot: bool = True,
+                wall_time_s: float | None = None) -> dict[str, Any]:
+    """Write runup.csv and (with ``plot``) runup_orders.png, waterfall.png, campbell.png into
+    ``folder``; return the summary dict (for summary.json)."""
+    from satsim.outputs import runup_plots
+
+    folder = Path(folder)
+    write_runup_csv(folder / CSV_FILE, result)
+    if plot:
+        runup_plots.plot_orders(folder / PLOTS["orders"], result)
+        if result.waterfalls:
+            runup_plots.plot_waterfall(folder / PLOTS["waterfall"], result)
+        runup_plots.plot_campbell(folder / PLOTS["campbell"], result)
+    return runup_summary(result, wall_time_s=wall_time_s)

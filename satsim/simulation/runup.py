@@ -1,0 +1,451 @@
+"""Run-up simulation: wheel speed schedules, MuJoCo rollout of a spinning, imbalanced wheel,
+and linearisation about the spinning state.
+
+The wheel follows a speed schedule Omega(t) (angle phi(t) = integral of Omega), either
+prescribed (feedforward torque plus a PD servo on the hinge) or by motor torque alone
+(feedforward, no feedback). Loads applied as controls are computed from phi(t), Omega(t)
+and dOmega/dt at every step's midpoint and fed to ``mujoco.rollout`` in chunks: no Python
+work per step. Outputs are decimated as they come out of each chunk.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from satsim.errors import SimulationDiverged
+from satsim.modelgen import rotor
+from satsim.scenario.schema import SpeedProfile
+from satsim.simulation import linear
+from satsim.simulation.plant import Plant
+from satsim.theory.imbalance import WheelDisturbance, wheel_loads
+
+RPM = 2 * np.pi / 60.0  # rad/s per rpm
+
+#: Fraction of each plateau of a stepped profile spent changing speed (raised-cosine
+#: acceleration: speed, acceleration and torque are continuous).
+STEP_TRANSITION_FRACTION = 0.25
+
+#: Bytes of rollout buffers per chunk (state + sensordata + control).
+CHUNK_BUDGET_BYTES = 32 * 2**20
+
+#: Finite-difference step of the spinning linearisation (as linear.FD_EPS; centred).
+FD_EPS = linear.FD_EPS
+
+
+# ------------------------------------------------------------------------------ schedules
+
+
+@dataclass(frozen=True)
+class SpeedSchedule:
+    """Piecewise wheel speed: segment j runs from starts[j] for durations[j] seconds, from
+    speed omega0[j] by delta[j] (rad/s), with constant acceleration or, where ``smooth``,
+    raised-cosine acceleration (zero at both ends).
+
+    Attributes:
+      plateaus: (n x 3) [t_steady_start, t_end, Omega] of every constant-speed part (s, rad/s).
+    """
+
+    starts: np.ndarray
+    durations: np.ndarray
+    omega0: np.ndarray
+    delta: np.ndarray
+    smooth: np.ndarray
+    phi0: np.ndarray
+    plateaus: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        return float(self.starts[-1] + self.durations[-1])
+
+    def __call__(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Angle phi (rad), speed Omega (rad/s), acceleration (rad/s^2) at times t (any shape)."""
+        t = np.asarray(t, dtype=float)
+        j = np.clip(np.searchsorted(self.starts, t, side="right") - 1, 0, len(self.starts) - 1)
+        tau = self.durations[j]
+        dt = t - self.starts[j]
+        s = dt / tau
+        w0, dw, smooth = self.omega0[j], self.delta[j], self.smooth[j]
+        two_pi_s = 2 * np.pi * s
+        # Constant acceleration.
+        om_lin = w0 + dw * s
+        ph_lin = w0 * dt + 0.5 * dw * tau * s**2
+        # Raised-cosine acceleration: Omega = w0 + dw (s - sin(2 pi s) / 2 pi).
+        om_cos = w0 + dw * (s - np.sin(two_pi_s) / (2 * np.pi))
+        ph_cos = w0 * dt + dw * tau * (0.5 * s**2 + (np.cos(two_pi_s) - 1) / (4 * np.pi**2))
+        al_cos = dw / tau * (1 - np.cos(two_pi_s))
+        omega = np.where(smooth, om_cos, om_lin)
+        phi = self.phi0[j] + np.where(smooth, ph_cos, ph_lin)
+        alpha = np.where(smooth, al_cos, dw / tau)
+        return phi, omega, alpha
+
+
+def _schedule(starts, durations, omega0, delta, smooth, plateaus) -> SpeedSchedule:
+    starts, durations, omega0, delta = (np.asarray(x, dtype=float)
+                                        for x in (starts, durations, omega0, delta))
+    smooth = np.asarray(smooth, dtype=bool)
+    # Angle gained over a segment: omega0 tau + delta tau / 2 for either acceleration shape.
+    gain = omega0 * durations + 0.5 * delta * durations
+    phi0 = np.concatenate([[0.0], np.cumsum(gain)[:-1]])
+    return SpeedSchedule(starts, durations, omega0, delta, smooth, phi0,
+                         np.asarray(plateaus, dtype=float).reshape(-1, 3))
+
+
+def speed_schedule(profile: SpeedProfile) -> SpeedSchedule:
+    """The scenario's speed profile as a schedule.
+
+    linear: start_rpm to stop_rpm at constant acceleration over duration_s.
+    stepped: ``steps`` plateaus at speeds evenly spaced from start_rpm to stop_rpm, each
+    duration_s / steps long; each after the first begins with a raised-cosine speed change
+    over STEP_TRANSITION_FRACTION of it.
+    """
+    w0, w1, T = profile.start_rpm * RPM, profile.stop_rpm * RPM, profile.duration_s
+    if profile.kind == "linear":
+        return _schedule([0.0], [T], [w0], [w1 - w0], [False], np.zeros((0, 3)))
+    n = profile.steps
+    levels = np.linspace(w0, w1, n)
+    period = T / n
+    tr = STEP_TRANSITION_FRACTION * period
+    starts, durs, om0, dl, sm, plateaus = [], [], [], [], [], []
+    for k in range(n):
+        t0 = k * period
+        if k == 0:
+            starts.append(t0), durs.append(period), om0.append(levels[0]), dl.append(0.0)
+            sm.append(False)
+            plateaus.append([t0, t0 + period, levels[0]])
+            continue
+        starts += [t0, t0 + tr]
+        durs += [tr, period - tr]
+        om0 += [levels[k - 1], levels[k]]
+        dl += [levels[k] - levels[k - 1], 0.0]
+        sm += [True, False]
+        plateaus.append([t0 + tr, t0 + period, levels[k]])
+    return _schedule(starts, durs, om0, dl, sm, plateaus)
+
+
+# ------------------------------------------------------------------------- the wheel drive
+
+
+@dataclass(frozen=True)
+class WheelDrive:
+    """How the simulation drives the wheel and applies loads.
+
+    Attributes:
+      spin_inertia: rotor inertia about the hinge (kg m^2): feedforward torque = I dOmega/dt.
+      servo: PD gains when the speed is prescribed, None for torque control (open loop).
+      applied: loads fed as controls (the whole model for method applied; the harmonic
+        table only for method physical), or None.
+      load_via_xfrc: apply the loads as xfrc_applied on the (fixed) platform instead of the
+        load actuators (rigid mount: actuators on a body without DOFs do nothing).
+      site_offset: (3,) wheel_com in the platform frame (xfrc acts at the platform's com).
+      frame: (3 x 3) mount frame e1, e2, a in platform axes.
+      hold_compensation: divide each order's applied loads by sinc(f h): the held (zero-order
+        hold) staircase then has the intended fundamental.
+      spinning: the wheel follows the schedule; False holds it at rest (angle 0) while the
+        applied loads still follow the schedule: the paper's view of imbalance as forces on
+        a structure without gyroscopic coupling (a check, not a physical run).
+    """
+
+    spin_inertia: float
+    servo: rotor.ServoGains | None
+    applied: WheelDisturbance | None
+    load_via_xfrc: bool
+    site_offset: np.ndarray
+    frame: np.ndarray
+    hold_compensation: bool = True
+    spinning: bool = True
+
+
+@dataclass(frozen=True)
+class RunUpRecord:
+    """Decimated samples of one run-up.
+
+    Attributes:
+      time_s: (n,) sample times (a step's start).
+      angle: (n,) wheel angle relative to the platform (rad, unwrapped), from MuJoCo's hinge
+        sensor (the schedule's angle when the wheel is held at rest: drive.spinning False).
+      speed: (n,) wheel speed (rad/s), likewise.
+      outputs: (n x n_outputs) W0 s + offsets + Wu u (the plant's output map, without rates).
+      rates: (n x n_outputs) W1 s, whose time derivative completes each output.
+      output_names: (n_outputs,); timestep_s, decimation: step and samples kept per step.
+      steps: time steps simulated.
+    """
+
+    time_s: np.ndarray
+    angle: np.ndarray
+    speed: np.ndarray
+    outputs: np.ndarray
+    rates: np.ndarray
+    output_names: tuple[str, ...]
+    timestep_s: float
+    decimation: int
+    steps: int
+
+
+def _controls(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, t_mid: np.ndarray,
+              h: float) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+    """(chunk x nu) ctrl, (chunk x nbody*6) xfrc_applied or None, (chunk x 6) load values."""
+    m = plant.model
+    phi, omega, alpha = schedule(t_mid)
+    ctrl = np.zeros((len(t_mid), m.nu))
+    if drive.spinning:
+        ctrl[:, m.actuator(rotor.MOTOR).id] = drive.spin_inertia * alpha
+        if drive.servo is not None:
+            ctrl[:, m.actuator(rotor.SERVO_ANGLE).id] = phi
+            ctrl[:, m.actuator(rotor.SERVO_SPEED).id] = omega
+    if drive.applied is None:
+        return ctrl, None, None
+    gain = (lambda _h, f: 1.0 / np.sinc(f * h)) if drive.hold_compensation else None
+    loads = wheel_loads(drive.applied, phi, omega, alpha, order_gain=gain)
+    if not drive.load_via_xfrc:
+        for k, name in enumerate(rotor.LOAD_ACTUATORS):
+            ctrl[:, m.actuator(name).id] = loads[:, k]
+        return ctrl, None, loads
+    body = m.body(rotor.PLATFORM).id
+    xfrc = np.zeros((len(t_mid), m.nbody, 6))
+    force = loads[:, :3] @ drive.frame.T
+    torque = loads[:, 3:] @ drive.frame.T
+    # The platform is fixed, so its frame is the world's; xfrc acts at its com (frame origin).
+    xfrc[:, body, :3] = force
+    xfrc[:, body, 3:] = torque + np.cross(drive.site_offset, force)
+    return ctrl, xfrc.reshape(len(t_mid), -1), loads
+
+
+def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
+             initial_state: np.ndarray, decimation: int,
+             progress: Callable[[float], None] | None = None) -> RunUpRecord:
+    """Step the model through the whole schedule with ``mujoco.rollout``, in chunks.
+
+    Args:
+      plant: compiled run-up model (rotor.py edits applied) with its output maps.
+      drive: spin drive and applied loads.
+      schedule: wheel speed against time; the run lasts schedule.duration, in steps of the
+        model's timestep.
+      initial_state: (nstate,) full-physics state at t = 0.
+      decimation: keep every ``decimation``-th step's outputs.
+      progress: called with the simulated time (s) after each chunk.
+    """
+    m = plant.model
+    h = float(m.opt.timestep)
+    total = round(schedule.duration / h)
+    if np.any(plant.Wu) and plant.input_names != rotor.LOAD_ACTUATORS:
+        raise ValueError("outputs with direct input terms need the load actuators as the "
+                         f"plant's inputs {rotor.LOAD_ACTUATORS}, got {plant.input_names}")
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    nstate = mujoco.mj_stateSize(m, spec)
+    cspec = mujoco.mjtState.mjSTATE_CTRL.value
+    if drive.load_via_xfrc and drive.applied is not None:
+        cspec |= mujoco.mjtState.mjSTATE_XFRC_APPLIED.value
+    D = feedthrough(plant, drive, initial_state) if drive.applied is not None else None
+    ncontrol = mujoco.mj_stateSize(m, cspec)
+    state = np.array(initial_state, dtype=float)
+    data = mujoco.MjData(m)
+    n_out = len(plant.output_names)
+    adr_angle = int(m.sensor(rotor.ANGLE_SENSOR).adr[0])
+    adr_speed = int(m.sensor(rotor.SPEED_SENSOR).adr[0])
+    per_step = (nstate + m.nsensordata + ncontrol) * 8
+    chunk_max = max(256, CHUNK_BUDGET_BYTES // per_step)
+    chunk_max -= chunk_max % decimation
+    keep_t, keep_a, keep_w, keep_y, keep_r = [], [], [], [], []
+    done = 0
+    with rollout.Rollout(nthread=0) as pool:
+        while done < total:
+            n = int(min(chunk_max, total - done))
+            steps = done + np.arange(n)
+            t = steps * h
+            ctrl, xfrc, loads = _controls(plant, drive, schedule, t + 0.5 * h, h)
+            control = ctrl if xfrc is None else np.hstack([ctrl, xfrc])
+            out_state, sens = pool.rollout(m, data, state[None], control[None],
+                                           control_spec=cspec)
+            out_state, sens = out_state[0], sens[0]
+            _check(out_state, sens, done, h)
+            sel = np.flatnonzero(steps % decimation == 0)
+            s = sens[sel]
+            y = s @ plant.W0.T + plant.offsets
+            if loads is not None:
+                # Sensors at t_k read the load held over [t_k, t_k + h] (sampled at the
+                # midpoint, hold-compensated); the states see its fundamental, the load at
+                # t_k itself. Direct feedthrough (D, Wu) gets the same: no delay, no gain.
+                phi, om, al = schedule(t[sel])
+                fundamental = wheel_loads(drive.applied, phi, om, al)
+                y += (fundamental - loads[sel]) @ D.T + fundamental @ plant.Wu.T
+            keep_t.append(t[sel])
+            if drive.spinning:
+                keep_a.append(s[:, adr_angle])
+                keep_w.append(s[:, adr_speed])
+            else:  # the loads' angle and speed
+                phi_ref, om_ref, _ = schedule(t[sel])
+                keep_a.append(phi_ref)
+                keep_w.append(om_ref)
+            keep_y.append(y)
+            keep_r.append(s @ plant.W1.T)
+            state = out_state[-1]
+            done += n
+            if progress:
+                progress(done * h)
+    cat = np.concatenate
+    return RunUpRecord(time_s=cat(keep_t), angle=cat(keep_a), speed=cat(keep_w),
+                       outputs=cat(keep_y).reshape(-1, n_out), rates=cat(keep_r).reshape(-1, n_out),
+                       output_names=plant.output_names, timestep_s=h, decimation=decimation,
+                       steps=total)
+
+
+def feedthrough(plant: Plant, drive: WheelDrive, state: np.ndarray) -> np.ndarray:
+    """(n_outputs x 6) direct dependence of the outputs' sensor part on each applied load
+    channel at a fixed state (accelerations and force sensors read the current load)."""
+    m = plant.model
+    d = mujoco.MjData(m)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    out = np.zeros((len(plant.output_names), 6))
+    body = m.body(rotor.PLATFORM).id
+    for k in range(7):
+        mujoco.mj_setState(m, d, np.asarray(state, float), spec)
+        d.ctrl[:] = 0
+        d.xfrc_applied[:] = 0
+        if k < 6:
+            unit = np.zeros(6)
+            unit[k] = 1.0
+            if drive.load_via_xfrc:
+                f, tq = drive.frame @ unit[:3], drive.frame @ unit[3:]
+                d.xfrc_applied[body] = np.concatenate([f, tq + np.cross(drive.site_offset, f)])
+            else:
+                d.ctrl[m.actuator(rotor.LOAD_ACTUATORS[k]).id] = 1.0
+        mujoco.mj_forward(m, d)
+        y = plant.W0 @ d.sensordata
+        if k < 6:
+            out[:, k] = y
+        else:
+            out -= y[:, None]
+    return out
+
+
+def _check(state: np.ndarray, sens: np.ndarray, step0: int, h: float) -> None:
+    ok = np.isfinite(state).all(axis=1) & np.isfinite(sens).all(axis=1)
+    ok &= np.diff(np.concatenate([[(step0 - 0.5) * h], state[:, 0]])) > 0
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        k = step0 + int(bad[0])
+        raise SimulationDiverged(
+            f"run-up simulation diverged at step {k} (t = {k * h:.6g} s): reduce "
+            f"analysis.timestep_s (now {h:g} s) or use analysis.integrator: implicitfast")
+
+
+# ------------------------------------------------------------ linearisation while spinning
+
+
+def hinge_dof(model: mujoco.MjModel) -> int:
+    return int(model.jnt_dofadr[model.joint(rotor.HINGE).id])
+
+
+def linearize_spinning(plant: Plant, speed: float) -> linear.LinearModel:
+    """MuJoCo's linearisation about the wheel spinning steadily at ``speed`` (rad/s) relative
+    to the platform, everything else at rest at qpos0 (an equilibrium for a balanced rotor).
+
+    C contains the gyroscopic coupling (d Coriolis / d qvel at the spinning state), K and C the
+    spin servo (actuator forces are part of the dynamics: flg_actuation), B the generalised
+    force per unit of each plant input (the load actuators). Same conventions as
+    ``linear.linearize``; use a balanced rotor (with imbalance the motion is periodic).
+    """
+    m = copy.copy(plant.model)
+    m.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER  # inverse dynamics rejects RK4
+    d = mujoco.MjData(m)
+    mujoco.mj_resetData(m, d)
+    dof = hinge_dof(m)
+    d.qvel[dof] = speed
+    base_ctrl = np.zeros(m.nu)
+    names = {m.actuator(i).name: i for i in range(m.nu)}
+    if rotor.SERVO_SPEED in names:
+        base_ctrl[names[rotor.SERVO_SPEED]] = speed
+        base_ctrl[names[rotor.SERVO_ANGLE]] = d.qpos[m.jnt_qposadr[m.joint(rotor.HINGE).id]]
+    d.ctrl[:] = base_ctrl
+    mujoco.mj_forward(m, d)
+    nv, ns = m.nv, m.nsensordata
+    M = np.zeros((nv, nv))
+    mujoco.mj_fullM(m, d, M)
+    jac = [np.zeros((nv, nv)) for _ in range(3)] + [np.zeros((nv, ns)) for _ in range(3)]
+    for eps in (FD_EPS, -FD_EPS):
+        part = [np.zeros_like(a) for a in jac]
+        d.qacc[:] = 0
+        mujoco.mjd_inverseFD(m, d, eps, True, *part, None)
+        for a, b in zip(jac, part):
+            a += 0.5 * b
+    DfDq, DfDv, _, DsDq, DsDv, DsDa = jac
+    d.ctrl[:] = base_ctrl
+    mujoco.mj_forward(m, d)
+    f0 = d.qfrc_actuator.copy()
+    B = np.zeros((nv, plant.G.shape[0]))
+    for j, pattern in enumerate(plant.G):
+        d.ctrl[:] = base_ctrl + pattern
+        mujoco.mj_forward(m, d)
+        B[:, j] = d.qfrc_actuator - f0
+    d.ctrl[:] = base_ctrl
+    return linear.LinearModel(M=M, K=DfDq.T.copy(), C=DfDv.T.copy(), B=B,
+                              Sq=DsDq.T.copy(), Sv=DsDv.T.copy(), Sa=DsDa.T.copy(),
+                              W0=plant.W0, W1=plant.W1, Wu=plant.Wu,
+                              translation=linear.rigid_translations(m, d))
+
+
+@dataclass(frozen=True)
+class SpinningLinearization:
+    """MuJoCo's linearisation as a function of wheel speed, from two linearisations.
+
+    The spin enters the equations of motion through Coriolis terms, quadratic in qvel: their
+    velocity Jacobian (gyroscopic matrix) is linear in the spin speed, and for an axisymmetric
+    rotor the position Jacobian does not depend on it. So every matrix is interpolated
+    linearly between speeds 0 and ``speed_ref``; ``interpolation_error`` is the largest
+    relative difference, at speed_ref / 2, between that and a direct linearisation.
+    """
+
+    rest: linear.LinearModel
+    spinning: linear.LinearModel
+    speed_ref: float
+    interpolation_error: float
+
+    def at(self, speed: float) -> linear.LinearModel:
+        return _blend(self.rest, self.spinning, speed / self.speed_ref)
+
+
+def _blend(a: linear.LinearModel, b: linear.LinearModel, x: float) -> linear.LinearModel:
+    fields = ("M", "K", "C", "B", "Sq", "Sv", "Sa")
+    return dataclasses.replace(a, **{f: getattr(a, f) + x * (getattr(b, f) - getattr(a, f))
+                                     for f in fields})
+
+
+def spinning_linearization(plant: Plant, speed_ref: float) -> SpinningLinearization:
+    """Linearise at rest and at ``speed_ref`` (rad/s, > 0); check the blend at speed_ref / 2."""
+    if speed_ref <= 0:
+        raise ValueError(f"speed_ref must be > 0, got {speed_ref:g}")
+    rest = linearize_spinning(plant, 0.0)
+    spin = linearize_spinning(plant, speed_ref)
+    mid = linearize_spinning(plant, 0.5 * speed_ref)
+    blend = _blend(rest, spin, 0.5)
+    err = 0.0
+    for f in ("M", "K", "C", "B"):
+        A, Bm = getattr(mid, f), getattr(blend, f)
+        scale = max(np.max(np.abs(A)), 1e-300)
+        err = max(err, float(np.max(np.abs(A - Bm)) / scale))
+    return SpinningLinearization(rest, spin, float(speed_ref), err)
+
+
+def state_space_poles(lin: linear.LinearModel) -> np.ndarray:
+    """(2 nv,) eigenvalues s of [[0, I], [-M^-1 K, -M^-1 C]] (1/s), any order."""
+    nv = lin.nv
+    Minv_K = np.linalg.solve(lin.M, lin.K)
+    Minv_C = np.linalg.solve(lin.M, lin.C)
+    A = np.block([[np.zeros((nv, nv)), np.eye(nv)], [-Minv_K, -Minv_C]])
+    return np.linalg.eigvals(A)
+
+
+def output_response(lin: linear.LinearModel, freq_hz: float, force: np.ndarray) -> np.ndarray:
+    """(n_outputs,) complex output amplitudes for inputs u(t) = Im(force e^{i w t}), force
+    (n_inputs,) complex; like ``linear.frf`` for a combination of inputs."""
+    w = 2 * np.pi * freq_hz
+    X = linear.steady_state(lin, freq_hz, force)
+    s = (lin.Sq + 1j * w * lin.Sv - w**2 * lin.Sa) @ X
+    return (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu @ np.asarray(force, dtype=complex)

@@ -1,0 +1,153 @@
+"""Reaction-wheel disturbance loads (static and dynamic imbalance, Masterson-Miller harmonics).
+
+Frame: the wheel's *mount frame* (e1, e2, a): a = spin axis, e1 = where the rotor's local x
+points at wheel angle phi = 0, e2 = a x e1. All loads are those the wheel puts into its
+housing (the structure), at the wheel's mass centre, in mount-frame components.
+
+- Static imbalance U_s = m e (mass m, centre of mass at distance e on the rotor's local +x):
+  F = U_s (Omega^2 r(phi) - dOmega/dt t(phi)), r = cos phi e1 + sin phi e2,
+  t = -sin phi e1 + cos phi e2 (the reaction to accelerating the offset mass).
+- Dynamic imbalance U_d = int x z dm (rotor inertia tensor element J_xz = -U_d):
+  T = U_d (Omega^2 t(phi) + dOmega/dt r(phi)).
+- Harmonic i (Masterson, Miller & Grogan): amplitude C_i Omega^2 at h_i times the wheel angle,
+  phase p_i drawn from the seed: radial force C_r Omega^2 (cos, sin)(h phi + p_r) in (e1, e2),
+  axial force C_a Omega^2 sin(h phi + p_a) along a, radial torque
+  C_t Omega^2 (cos, sin)(h phi + p_t).
+
+Pure numpy: the oracle that MuJoCo's physical rotor is checked against.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from satsim.scenario.schema import Imbalance
+
+#: Load channels in the mount frame, in this order: force e1, e2, a; torque e1, e2, a.
+CHANNELS = ("force_r1", "force_r2", "force_axial", "torque_r1", "torque_r2", "torque_axial")
+
+
+@dataclass(frozen=True)
+class WheelDisturbance:
+    """A wheel's disturbance model.
+
+    Attributes:
+      static: U_s (kg m); dynamic: U_d (kg m^2).
+      harmonics: (n,) harmonic numbers h_i.
+      coefficients: (n x 3) C_i for radial force (N s^2), axial force (N s^2), radial torque
+        (N m s^2), per (rad/s)^2.
+      phases: (n x 3) phase (rad) of each coefficient, from ``seed``.
+      seed: the seed the phases came from.
+    """
+
+    static: float
+    dynamic: float
+    harmonics: np.ndarray
+    coefficients: np.ndarray
+    phases: np.ndarray
+    seed: int = 0
+
+    def orders(self) -> tuple[float, ...]:
+        """Orders with a non-zero load, ascending (1 if there is any imbalance)."""
+        out = set()
+        if self.static > 0 or self.dynamic > 0:
+            out.add(1.0)
+        for h, c in zip(self.harmonics, self.coefficients):
+            if np.any(c > 0):
+                out.add(float(h))
+        return tuple(sorted(out))
+
+    def without_imbalance(self) -> WheelDisturbance:
+        """The harmonic table only (what a physical rotor cannot carry in its mass properties)."""
+        return WheelDisturbance(0.0, 0.0, self.harmonics, self.coefficients, self.phases,
+                                self.seed)
+
+
+def disturbance_model(imbalance: Imbalance) -> WheelDisturbance:
+    """The scenario's ``excitation.imbalance`` as a WheelDisturbance (phases from its seed)."""
+    h = np.array([x.harmonic for x in imbalance.harmonics], dtype=float)
+    c = np.array([[x.radial_force, x.axial_force, x.radial_torque] for x in imbalance.harmonics],
+                 dtype=float).reshape(len(h), 3)
+    phases = np.random.default_rng(imbalance.seed).uniform(0.0, 2 * np.pi, size=(len(h), 3))
+    return WheelDisturbance(static=float(imbalance.static), dynamic=float(imbalance.dynamic),
+                            harmonics=h, coefficients=c, phases=phases, seed=imbalance.seed)
+
+
+def wheel_loads(dist: WheelDisturbance, angle: np.ndarray, speed: np.ndarray,
+                accel: np.ndarray | float = 0.0, *, order_gain=None) -> np.ndarray:
+    """Loads the wheel puts into its housing, (n x 6) in CHANNELS order (N, N m).
+
+    Args:
+      dist: the disturbance model.
+      angle: (n,) wheel angle phi (rad, unwrapped); speed: (n,) Omega (rad/s);
+      accel: (n,) or scalar dOmega/dt (rad/s^2).
+      order_gain: optional callable(order h, harmonic frequency in Hz (n,)) -> (n,) factor
+        multiplying that order's loads (e.g. 1 / sinc for a zero-order hold).
+    """
+    phi = np.asarray(angle, dtype=float)
+    w = np.broadcast_to(np.asarray(speed, dtype=float), phi.shape)
+    a = np.broadcast_to(np.asarray(accel, dtype=float), phi.shape)
+    out = np.zeros(phi.shape + (6,))
+    w2 = w**2
+
+    def gain(h: float) -> np.ndarray | float:
+        return 1.0 if order_gain is None else order_gain(h, h * np.abs(w) / (2 * np.pi))
+
+    c, s = np.cos(phi), np.sin(phi)
+    g1 = gain(1.0)
+    us, ud = dist.static, dist.dynamic
+    out[..., 0] += g1 * us * (w2 * c + a * s)
+    out[..., 1] += g1 * us * (w2 * s - a * c)
+    out[..., 3] += g1 * ud * (-w2 * s + a * c)
+    out[..., 4] += g1 * ud * (w2 * c + a * s)
+    for h, (cr, ca, ct), (pr, pa, pt) in zip(dist.harmonics, dist.coefficients, dist.phases):
+        g = gain(float(h))
+        out[..., 0] += g * cr * w2 * np.cos(h * phi + pr)
+        out[..., 1] += g * cr * w2 * np.sin(h * phi + pr)
+        out[..., 2] += g * ca * w2 * np.sin(h * phi + pa)
+        out[..., 3] += g * ct * w2 * np.cos(h * phi + pt)
+        out[..., 4] += g * ct * w2 * np.sin(h * phi + pt)
+    return out
+
+
+def order_phasors(dist: WheelDisturbance, order: float, speed: float) -> np.ndarray:
+    """(6,) complex load amplitudes L at constant speed: loads(t) = Im(L e^{i h phi}).
+
+    cos(x) = Im(i e^{ix}), sin(x) = Im(e^{ix}); the harmonic table adds e^{i p} per term.
+    """
+    w2 = float(speed) ** 2
+    L = np.zeros(6, dtype=complex)
+    if np.isclose(order, 1.0):
+        L[0] += dist.static * w2 * 1j
+        L[1] += dist.static * w2
+        L[3] += -dist.dynamic * w2
+        L[4] += dist.dynamic * w2 * 1j
+    for h, (cr, ca, ct), (pr, pa, pt) in zip(dist.harmonics, dist.coefficients, dist.phases):
+        if not np.isclose(h, order):
+            continue
+        L[0] += cr * w2 * 1j * np.exp(1j * pr)
+        L[1] += cr * w2 * np.exp(1j * pr)
+        L[2] += ca * w2 * np.exp(1j * pa)
+        L[3] += ct * w2 * 1j * np.exp(1j * pt)
+        L[4] += ct * w2 * np.exp(1j * pt)
+    return L
+
+
+def principal_axes(J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Principal moments (3,) and rotation (3 x 3, proper, columns = axes) of a tensor J.
+
+    The axes are ordered and signed to stay as close as possible to the rotor axes, so a
+    small product of inertia gives a small rotation.
+    """
+    lam, V = np.linalg.eigh(np.asarray(J, dtype=float))
+    # Order: match each rotor axis to the eigenvector with the largest component on it.
+    order = [int(np.argmax(np.abs(V[k]))) for k in range(3)]
+    if sorted(order) != [0, 1, 2]:  # degenerate transverse pair: keep eigh's order
+        order = [0, 1, 2]
+    V, lam = V[:, order], lam[order]
+    V = V * np.sign(np.diag(V) + (np.diag(V) == 0))
+    if np.linalg.det(V) < 0:
+        V[:, 0] *= -1
+    return lam, V

@@ -1,0 +1,19 @@
+name: plate_modes_clamped
+description: >
+  The paper's honeycomb plate (1 m x 1 m x 30 mm, 50 kg) clamped on its four edges (two pinned
+  vertex rows straddling each edge), MuJoCo flex shell on the default mesh (20 cells across).
+  Kirchhoff theory (Leissa 35.99): 108.1 Hz fundamental, 24.4 kg effective mass; core shear
+  lowers it to ~97 Hz. A unit normal force at the centre; acceleration at the centre.
+model:
+  kind: plate
+  plate:
+    size: [1.0, 1.0]
+    mass: 50.0
+    mesh: [20, 23]
+    boundary: clamped
+    damping: {ratio: 0.005, reference_hz: 50.0}
+analysis:
+  method: sine_dwell
+  frequencies_hz: [40.0, 108.0, 160.0]
+  timestep_s: 1.4e-5
+  integrator: RK4

@@ -1,0 +1,487 @@
+"""MuJoCo flex plate (satsim.modelgen.plate) against Kirchhoff plate theory and rigid-body oracles.
+
+Plates here differ in size and mass from the shipped scenarios on purpose. Each model is
+built, compiled (MuJoCo warnings are errors), linearised with satsim.simulation.linear and
+cached for the module.
+"""
+
+from __future__ import annotations
+
+import copy
+import warnings
+
+import mujoco
+import numpy as np
+import pytest
+import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg
+
+from satsim.errors import ScenarioError
+from satsim.modelgen import laminate as lam
+from satsim.modelgen import plate as gen
+from satsim.modelgen.plate_mesh import DEFAULT_CELLS, recommended_mesh
+from satsim.scenario.schema import (
+    Analysis,
+    Core,
+    Dwell,
+    ElasticEdges,
+    Integrator,
+    Laminate,
+    Plate,
+    PlateDamping,
+    PlateModel,
+    Settle,
+)
+from satsim.simulation import linear
+from satsim.simulation.plant import compile_plant
+from satsim.theory import plate as theory
+
+#: First six bending modes at the default mesh vs Kirchhoff theory (the issue's requirement):
+#: the measured worst case is ~1.5 % (SS, sixth mode), dispersion of the lumped-mass mesh.
+SIX_MODES_RTOL = 0.03
+#: Fundamental at the default mesh: measured within 0.8 % (clamped, +) and 0.4 % (SS, -).
+FUNDAMENTAL_RTOL = 0.015
+#: SS (1,1) effective mass vs 64/pi^4 M: the area-lumped quadrature of int w dA is O(h^2).
+EFFECTIVE_MASS_RTOL = 0.03
+#: Rigid-body modes of a free plate: zero up to the finite-difference linearisation.
+RIGID_MODE_HZ = 0.1
+#: Rigid plate on edge springs vs the analytic mass-spring values; the plate is ~100x stiffer
+#: than the springs, which lowers the coupled frequencies by ~0.1 %.
+RIGID_ON_SPRINGS_RTOL = 0.01
+#: Flex stiffness damping maps exactly onto zeta = pi beta f for a plate whose stiffness is
+#: all flex; the modal projection of the sparse path is exact for proportional damping.
+DAMPING_RTOL = 0.01
+
+PAPER = Laminate()
+#: A plate ~50x stiffer in bending than the paper's (thick core, same faces): its flexible
+#: modes sit far above its rigid-body modes on soft edge springs.
+STIFF = Laminate(core=Core(thickness=0.2))
+
+
+EDGES = ElasticEdges()
+DAMPING = PlateDamping()
+
+
+def plate_model(size, mass, boundary, *, cells=DEFAULT_CELLS, mesh=None, laminate=PAPER,
+                elastic=EDGES, damping=DAMPING, drive_point=None) -> PlateModel:
+    if mesh is None:
+        mesh = recommended_mesh(size[0], size[1], boundary, cells=cells)
+    return PlateModel(kind="plate", drive_point=drive_point,
+                      plate=Plate(size=list(size), mass=mass, mesh=list(mesh), boundary=boundary,
+                                  laminate=laminate, elastic=elastic, damping=damping))
+
+
+def analysis(integrator="Euler", timestep=1e-7, method="frequency_domain") -> Analysis:
+    return Analysis(method=method, frequencies_hz=[10.0], timestep_s=timestep,
+                    integrator=integrator)
+
+
+def compile_quietly(generated):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # MuJoCo compiler warnings arrive as UserWarning
+        return compile_plant(generated)
+
+
+#: Finite-difference step of the passive-force stiffness (m): the flex forces are linear in
+#: the displacement at the flat reference up to O(eps^2) geometric terms.
+FD_STEP = 1e-7
+
+_CACHE: dict[tuple[str, str], tuple] = {}
+
+
+def linearised(model: PlateModel):
+    """(plant, linear model, lowest 16 modes) from satsim.simulation.linear, built once."""
+    key = ("full", model.model_dump_json())
+    if key not in _CACHE:
+        plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="test"))
+        lin = linear.linearize(plant)
+        _CACHE[key] = (plant, lin, linear.modes(lin, 16))
+    return _CACHE[key]
+
+
+def passive_stiffness(m: mujoco.MjModel, dofs: np.ndarray) -> np.ndarray:
+    """K restricted to ``dofs`` (n x n): centred differences of qfrc_passive at qpos0.
+
+    A plain re-derivation of the stiffness without mjd_inverseFD (checked against
+    satsim.simulation.linear below); bending (y) DOFs decouple from in-plane ones at the flat
+    reference, so the y block alone gives the bending modes at a third of the cost.
+    """
+    d = mujoco.MjData(m)
+    K = np.zeros((len(dofs), len(dofs)))
+    for col, i in enumerate(dofs):
+        f = []
+        for sign in (1.0, -1.0):
+            d.qpos[:] = m.qpos0
+            d.qpos[i] += sign * FD_STEP  # slide joints: qpos index = dof index
+            mujoco.mj_fwdPosition(m, d)
+            mujoco.mj_fwdVelocity(m, d)
+            f.append(d.qfrc_passive[dofs].copy())
+        K[:, col] = -(f[0] - f[1]) / (2 * FD_STEP)
+    return 0.5 * (K + K.T)
+
+
+def y_dofs(m: mujoco.MjModel) -> np.ndarray:
+    return np.array([m.jnt_dofadr[j] for j in range(m.njnt) if m.jnt_axis[j][1] > 0.5])
+
+
+def bending_modes(model: PlateModel, count: int = 12):
+    """(frequencies Hz, y effective masses kg) of the plate-normal modes, y DOFs only."""
+    key = ("bending", model.model_dump_json())
+    if key not in _CACHE:
+        plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="test"))
+        m = plant.model
+        dofs = y_dofs(m)
+        K = passive_stiffness(m, dofs)
+        d = mujoco.MjData(m)
+        mujoco.mj_forward(m, d)
+        M = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)
+        mass = np.diag(M)[dofs]  # point masses on world-aligned slides: M is diagonal
+        s = 1.0 / np.sqrt(mass)
+        lam_, vec = scipy.linalg.eigh(K * s[:, None] * s[None, :], subset_by_index=[0, count - 1])
+        phi = vec * s[:, None]  # M-normalised
+        _CACHE[key] = (np.sqrt(np.clip(lam_, 0, None)) / (2 * np.pi), (phi.T @ mass) ** 2)
+    return _CACHE[key]
+
+
+def rho_h(model: PlateModel) -> float:
+    return model.plate.mass / (model.plate.size[0] * model.plate.size[1])
+
+
+def kirchhoff(model: PlateModel, count=6, nu=None) -> np.ndarray:
+    a, b = model.plate.size
+    shell = lam.equivalent_shell(model.plate.laminate)
+    return theory.kirchhoff_frequencies(a, b, shell.bending, shell.poisson if nu is None else nu,
+                                        rho_h(model), boundary=model.plate.boundary.value,
+                                        count=count)
+
+
+CASES = [((0.6, 0.9), 12.0), ((1.4, 1.4), 80.0)]
+
+
+@pytest.mark.parametrize("boundary", ["simply_supported", "clamped"])
+@pytest.mark.parametrize("size,mass", CASES)
+def test_bending_modes_match_kirchhoff(size, mass, boundary):
+    model = plate_model(size, mass, boundary)
+    f = bending_modes(model)[0][:6]
+    ref = kirchhoff(model)
+    np.testing.assert_allclose(f, ref, rtol=SIX_MODES_RTOL)
+    assert f[0] == pytest.approx(ref[0], rel=FUNDAMENTAL_RTOL)
+
+
+@pytest.mark.parametrize("size,mass", CASES)
+def test_ss_fundamental_effective_mass(size, mass):
+    model = plate_model(size, mass, "simply_supported")
+    _, m_eff = bending_modes(model)
+    assert m_eff[0] == pytest.approx(theory.ss11_effective_mass(mass), rel=EFFECTIVE_MASS_RTOL)
+
+
+#: Near-equilateral meshes (aspect within 1.3 %) of a 1.2 x 0.8 m plate, 2x refinement.
+REFINEMENT = {"simply_supported": [(13, 10), (21, 16), (26, 20)],
+              "clamped": [(9, 7), (17, 13), (25, 19)]}
+
+
+@pytest.mark.parametrize("boundary,min_order", [("simply_supported", 1.5), ("clamped", 1.5)])
+def test_error_falls_with_mesh_density(boundary, min_order):
+    # RMS error of the first six modes on a 1.2 x 0.8 m, 30 kg plate at three densities; the
+    # fitted order is ~2 for both (measured 2.1 SS, 2.4 clamped: lumped-mass dispersion of the
+    # higher modes, which dominate the RMS).
+    size, mass = (1.2, 0.8), 30.0
+    h, err, first = [], [], []
+    for mesh in REFINEMENT[boundary]:
+        model = plate_model(size, mass, boundary, mesh=mesh)
+        e = bending_modes(model)[0][:6] / kirchhoff(model) - 1
+        h.append(size[0] / mesh[0])
+        err.append(np.sqrt(np.mean(e**2)))
+        first.append(e[0])
+    assert err[0] > err[1] > err[2]
+    order = np.polyfit(np.log(h), np.log(err), 1)[0]
+    assert order > min_order, f"observed order {order:.2f}, errors {err}"
+    if boundary == "clamped":
+        # the clamp line sits O(h) inside the edge: the fundamental is stiff and converges as
+        # ~h^1 (measured 0.9), while dispersion (h^2) dominates the higher modes
+        assert first[0] > first[1] > first[2] > 0
+        order1 = np.polyfit(np.log(h), np.log(first), 1)[0]
+        assert 0.5 < order1 < 1.5, f"fundamental order {order1:.2f}, errors {first}"
+
+
+def test_free_plate_has_six_rigid_body_modes():
+    model = plate_model((0.9, 0.6), 20.0, "free", cells=10)
+    _, _, modes = linearised(model)
+    f = modes.frequencies_hz
+    assert np.all(f[:6] < RIGID_MODE_HZ)
+    assert f[6] > 100 * RIGID_MODE_HZ
+
+
+def test_free_plate_modes_follow_the_flex_effective_poisson():
+    # MuJoCo's 2D bending stores D/2 (curvature)^2 for a cylinder but 4D/3 for a unit twist on
+    # equilateral meshes: a Kirchhoff plate with nu = -1/3 in its twisting term, whatever the
+    # flex's poisson (FLEX_BENDING_NU, derived on a 1 m patch). Free-edge modes follow it.
+    model = plate_model((0.9, 0.6), 20.0, "free")
+    f = bending_modes(model)[0]
+    assert np.all(f[:3] < RIGID_MODE_HZ)  # y translation and two rotations
+    np.testing.assert_allclose(f[3:9], kirchhoff(model, nu=gen.FLEX_BENDING_NU),
+                               rtol=SIX_MODES_RTOL)
+    # ... and not the laminate's nu: the known model error, largest on the twisting mode
+    assert np.max(f[3:9] / kirchhoff(model)) > 1.2
+
+
+def test_rigid_plate_on_edge_springs():
+    edges = ElasticEdges(normal_stiffness=2.0e4, normal_damping=0.0, inplane_stiffness=3.0e4,
+                         inplane_damping=0.0)
+    model = plate_model((0.8, 0.6), 20.0, "elastic", cells=12, laminate=STIFF, elastic=edges)
+    _, _, modes = linearised(model)
+    d = gen.design(model, analysis())
+    pts, kn, kx, kz = [], [], [], []
+    for (v, axis), (k, _) in d.springs.items():
+        pts.append(d.mesh.vertices[v])
+        kn.append(k if axis == "y" else 0.0)
+        kx.append(k if axis == "x" else 0.0)
+        kz.append(k if axis == "z" else 0.0)
+    assert sum(kn) == pytest.approx(2.0e4) and sum(kx) == pytest.approx(3.0e4)
+    assert sum(kz) == pytest.approx(3.0e4)
+    ref = theory.rigid_plate_on_springs(0.8, 0.6, 20.0, np.array(pts), np.array(kn),
+                                        np.array(kx), np.array(kz))
+    expected = np.sort(np.concatenate([ref["normal"], ref["inplane"]]))
+    np.testing.assert_allclose(modes.frequencies_hz[:6], expected, rtol=RIGID_ON_SPRINGS_RTOL)
+    bounce = theory.bounce_frequency(2.0e4, 20.0)
+    assert np.min(np.abs(modes.frequencies_hz[:6] / bounce - 1)) < RIGID_ON_SPRINGS_RTOL
+
+
+def test_elastic_plate_modes_match_ritz_with_point_springs():
+    # Paper plate on the paper's edge springs: bending modes vs Ritz (free edges + the same
+    # point springs), with the flex's effective nu (see test above).
+    model = plate_model((1.0, 1.0), 50.0, "elastic")
+    f = bending_modes(model)[0][:9]
+    d = gen.design(model, analysis())
+    springs = [(*d.mesh.vertices[v], k) for (v, axis), (k, _) in d.springs.items() if axis == "y"]
+    shell = lam.equivalent_shell(PAPER)
+    r = theory.ritz_modes(1.0, 1.0, shell.bending, 50.0, edges=("free",) * 4,
+                          nu=gen.FLEX_BENDING_NU, springs=np.array(springs), count=9)
+    np.testing.assert_allclose(f, r.frequencies_hz, rtol=SIX_MODES_RTOL)
+
+
+def test_transmissibility_is_one_at_low_frequency():
+    # Static limit: all of the drive goes to the ground through the normal edge springs.
+    model = plate_model((0.8, 0.6), 20.0, "elastic", cells=10)
+    plant, lin, _ = linearised(model)
+    h = linear.frf(lin, np.array([1e-3]))[0]
+    j = plant.output_names.index("transmissibility")
+    assert h[j] == pytest.approx(1.0, rel=1e-4)
+
+
+#: Plate of the damping and stiffness-helper checks (coarse: those checks are mesh-independent).
+SMALL_DAMPED = plate_model((0.7, 0.5), 10.0, "simply_supported", cells=10,
+                           damping=PlateDamping(ratio=0.01, reference_hz=80.0))
+
+
+def test_passive_stiffness_helper_matches_linearize():
+    model = SMALL_DAMPED
+    plant, lin, _ = linearised(model)
+    dofs = y_dofs(plant.model)
+    K = passive_stiffness(plant.model, dofs)
+    Kl = 0.5 * (lin.K + lin.K.T)[np.ix_(dofs, dofs)]
+    assert np.max(np.abs(K - Kl)) < 1e-6 * np.max(np.abs(Kl))
+
+
+def test_flex_damping_gives_stiffness_proportional_modal_damping():
+    _, _, modes = linearised(SMALL_DAMPED)
+    f, zeta = modes.frequencies_hz[:6], modes.damping_ratios[:6]
+    np.testing.assert_allclose(zeta, 0.01 * f / 80.0, rtol=DAMPING_RTOL)
+
+
+@pytest.mark.parametrize("size,mass,boundary,cells", [((0.6, 0.9), 12.0, "simply_supported", 20),
+                                                      ((0.9, 0.6), 20.0, "free", 20),
+                                                      ((1.4, 1.4), 80.0, "clamped", 20),
+                                                      ((0.8, 0.6), 20.0, "elastic", 10)])
+def test_omega_max_estimate_bounds_the_model(size, mass, boundary, cells):
+    model = plate_model(size, mass, boundary, cells=cells)
+    m = compile_quietly(gen.plate_mjcf(model, analysis(), name="test")).model
+    K = passive_stiffness(m, np.arange(m.nv))
+    s = 1.0 / np.sqrt(m.body_mass[m.dof_bodyid])  # point masses on world-aligned slides
+    A = scipy.sparse.csr_matrix(K * s[:, None] * s[None, :])
+    true = np.sqrt(scipy.sparse.linalg.eigsh(A, k=1, which="LA", return_eigenvectors=False)[0])
+    est = gen.design(model, analysis()).omega_max
+    assert true <= est <= 1.2 * true
+
+
+def test_explicit_step_limit_is_where_mujoco_goes_unstable():
+    model = plate_model((0.7, 0.5), 10.0, "simply_supported", cells=8)
+    plant, lin, _ = linearised(model)
+    K, C = 0.5 * (lin.K + lin.K.T), 0.5 * (lin.C + lin.C.T)
+    lam_, vec = np.linalg.eigh(K / np.sqrt(np.outer(np.diag(lin.M), np.diag(lin.M))))
+    w = np.sqrt(lam_[-1])
+    phi = vec[:, -1] / np.sqrt(np.diag(lin.M))
+    zeta = phi @ C @ phi / (2 * w)
+    assert zeta > 0.2  # the default damping makes the top mesh mode strongly damped
+    limit = gen.explicit_step_limit(w, zeta, Integrator.EULER)
+    assert limit < 0.9 * 2 / w
+
+    def grows(h):
+        m = copy.copy(plant.model)
+        m.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
+        m.opt.timestep = h
+        d = mujoco.MjData(m)
+        d.qvel[:] = 1e-6 * phi / np.max(np.abs(phi))
+        for _ in range(2000):
+            mujoco.mj_step(m, d)
+            if np.linalg.norm(d.qvel) > 1e-3:
+                return True
+        return False
+
+    assert not grows(0.97 * limit)
+    assert grows(1.03 * limit)
+
+
+def test_rk4_limit_undamped_and_overdamped():
+    assert gen.explicit_step_limit(1.0, 0.0, Integrator.RK4) == pytest.approx(2 * np.sqrt(2), rel=1e-9)
+    # overdamped: both poles real, the faster one at the real-axis limit 2.7853
+    z = 3.0
+    fast = z + np.sqrt(z * z - 1)
+    assert gen.explicit_step_limit(1.0, z, Integrator.RK4) * fast == pytest.approx(2.7853, rel=1e-4)
+    assert gen.explicit_step_limit(1.0, 0.0, Integrator.EULER) == 2.0
+    assert gen.explicit_step_limit(1.0, 0.0, Integrator.DISCRETE) is None
+
+
+@pytest.mark.parametrize("boundary", ["free", "simply_supported", "clamped", "elastic"])
+def test_models_compile_and_step_without_warnings(boundary):
+    model = plate_model((0.5, 0.4), 6.0, boundary, cells=8, drive_point=[0.3, 0.15])
+    d0 = gen.design(model, analysis())
+    dt = gen.stable_timestep(d0.omega_max, d0.beta, Integrator.EULER)
+    generated = gen.plate_mjcf(model, analysis("Euler", timestep=dt), name="step")
+    plant = compile_quietly(generated)
+    m = plant.model
+    d = mujoco.MjData(m)
+    d.ctrl[:] = plant.G[0]  # 1 N on the drive input
+    for _ in range(500):
+        mujoco.mj_step(m, d)
+    assert all(w.number == 0 for w in d.warning)
+    assert np.all(np.isfinite(d.qpos)) and np.max(np.abs(d.qpos)) < 1e-3
+    names = [o.name for o in generated.outputs]
+    assert names[:2] == ["accel_center", "accel_drive"]
+    assert ("transmissibility" in names) == (boundary == "elastic")
+    # total mass of the moving vertices: all of it for free/elastic plates
+    if boundary in ("free", "elastic"):
+        assert m.body_mass.sum() == pytest.approx(6.0, rel=1e-12)
+
+
+def test_scenario_errors():
+    ok = plate_model((1.0, 1.0), 50.0, "simply_supported", mesh=(19, 22))
+    with pytest.raises(ScenarioError, match=r"^analysis\.integrator: 'implicitfast' does not "
+                                            r"evaluate flex elasticity in MuJoCo 4\.0\.1; allowed "
+                                            r"for plates: Euler, RK4, discrete$"):
+        gen.design(ok, analysis("implicitfast"))
+    with pytest.raises(ScenarioError, match=r"^model\.plate\.mesh: ny = 22 puts no vertex row at "
+                                            r"the plate centre for a clamped plate: ny must be odd"):
+        gen.design(plate_model((1.0, 1.0), 50.0, "clamped", mesh=(19, 22)), analysis())
+    with pytest.raises(ScenarioError, match=r"^model\.plate\.mesh: \[20, 20\] gives row spacing / "
+                                            r"equilateral row height = 1\.155; allowed 1 \+- 0\.03"):
+        gen.design(plate_model((1.0, 1.0), 50.0, "simply_supported", mesh=(20, 20)), analysis())
+    with pytest.raises(ScenarioError, match=r"^model\.plate: plate mass 2 kg is below the "
+                                            r"laminate's own mass 3\.1296 kg for 1 m\^2$"):
+        gen.design(plate_model((1.0, 1.0), 2.0, "free", mesh=(19, 22)), analysis())
+    with pytest.raises(ScenarioError, match=r"^model\.drive_point: \[0\.0, 0\.5\] is on a support "
+                                            r"of the simply_supported plate"):
+        gen.design(plate_model((1.0, 1.0), 50.0, "simply_supported", mesh=(19, 22),
+                               drive_point=[0.0, 0.5]), analysis())
+    with pytest.raises(ScenarioError, match=r"^model\.drive_point: \[1\.5, 0\.5\] is outside"):
+        gen.design(plate_model((1.0, 1.0), 50.0, "free", mesh=(19, 22),
+                               drive_point=[1.5, 0.5]), analysis())
+    with pytest.raises(ScenarioError, match=r"^analysis\.timestep_s: 0\.0001 s exceeds the Euler "
+                                            r"stability limit of this plate, 8\.55e-06 s"):
+        gen.design(ok, analysis("Euler", timestep=1e-4, method="sine_dwell"))
+    gen.design(ok, analysis("Euler", timestep=1e-4))  # frequency domain: timestep unused
+
+
+@pytest.mark.slow
+def test_time_domain_matches_linear_frf_with_rk4_not_euler():
+    # A point force on one light vertex excites the mesh's stiff, overdamped local modes; the
+    # driving-point acceleration balances F/m_vertex against them, so it is the output most
+    # sensitive to integration error. Measured against the linearised FRF at 60 Hz:
+    # RK4 +0.11 dB at 0.9 x its limit, second order in h; MuJoCo's Euler (explicit in the flex
+    # damping) -0.69 dB at 0.9 x its limit, first order. Edge-spring forces are smooth: both
+    # integrators are within 0.02 dB for the transmissibility. Spreading the newton over the
+    # driven vertex's ring (drive_patch) leaves -0.007 dB with RK4 at 0.9 x its limit.
+    from satsim.simulation import dwell
+
+    model = plate_model((0.6, 0.45), 8.0, "elastic", cells=8)
+    _, lin, _ = linearised(model)
+    d0 = gen.design(model, analysis())
+    f = np.array([60.0])
+    H = linear.frf(lin, f)[0]
+    err = {}
+    runs = (("RK4", 0.9, False), ("RK4", 0.45, False), ("Euler", 0.9, False),
+            ("Euler", 0.45, False), ("RK4", 0.9, True))
+    for integrator, fraction, patch in runs:
+        # fraction of the estimated limit; the generator allows up to 0.9 of it
+        limit = gen.stable_timestep(d0.omega_max, d0.beta, Integrator(integrator))
+        dt = limit * min(fraction / gen.STABILITY_MARGIN, 1 - 1e-9)
+        an = Analysis(method="sine_dwell", frequencies_hz=[60.0], timestep_s=dt,
+                      integrator=integrator, settle=Settle(cycles=1.0, min_time_s=0.0),
+                      dwell=Dwell(cycles=2.0, min_time_s=0.0))
+        plant = compile_quietly(gen.plate_mjcf(model, an, name="dwell", drive_patch=patch))
+        lin_p = linear.linearize(plant) if patch else lin
+        ref = linear.frf(lin_p, f)[0] if patch else H
+        r = dwell.sine_dwell(plant, lin_p, f, an)
+        err[integrator, fraction, patch] = 20 * np.log10(np.abs(r.response[0]) / np.abs(ref))
+    names = plant.output_names
+    acc, tr = names.index("accel_center"), names.index("transmissibility")
+    for key, e in err.items():
+        assert abs(e[tr]) < 0.02, (key, e)
+    assert abs(err["RK4", 0.9, False][acc]) < 0.15
+    assert 3.0 < err["RK4", 0.9, False][acc] / err["RK4", 0.45, False][acc] < 5.0  # 2nd order
+    assert err["Euler", 0.9, False][acc] < -0.3
+    assert 1.5 < err["Euler", 0.9, False][acc] / err["Euler", 0.45, False][acc] < 2.5  # 1st
+    # the same newton spread over the driven vertex's ring: ~15x smaller error
+    assert abs(err["RK4", 0.9, True][acc]) < 0.02
+
+
+def test_drive_patch_is_one_newton_over_the_centre_ring():
+    model = plate_model((0.6, 0.45), 8.0, "simply_supported", cells=8)
+    generated = gen.plate_mjcf(model, analysis(), name="patch", drive_patch=True)
+    plant = compile_quietly(generated)
+    d = mujoco.MjData(plant.model)
+    d.ctrl[:] = plant.G[0]
+    mujoco.mj_forward(plant.model, d)
+    y = y_dofs(plant.model)
+    assert d.qfrc_actuator[y].sum() == pytest.approx(1.0, rel=1e-12)
+    assert np.count_nonzero(d.qfrc_actuator) == 7  # centre vertex and its six neighbours
+    assert np.abs(np.delete(d.qfrc_actuator, y)).max() == 0.0
+
+
+def navier_point_deflection(a, b, D, x0, z0, terms=400):
+    """Deflection at (x0, z0) of an SS plate under a unit point force there (Navier series)."""
+    m = np.arange(1, terms + 1)[:, None]
+    n = np.arange(1, terms + 1)[None, :]
+    s = np.sin(m * np.pi * x0 / a) * np.sin(n * np.pi * z0 / b)
+    return 4 / (np.pi**4 * D * a * b) * np.sum(s**2 / ((m / a) ** 2 + (n / b) ** 2) ** 2)
+
+
+#: Static driving-point deflection vs the Navier series: the discrete point load's local
+#: flexibility converges as ~h^1.5-2 (+6.5, +3.5, +1.8, +0.8 % at 7, 12, 19, 26 cells).
+POINT_LOAD_RTOL = 0.025
+
+
+@pytest.mark.parametrize("drive_patch", [False, True])
+def test_static_driving_point_deflection_matches_navier(drive_patch):
+    # 1.4 x 1.4 m, 80 kg SS plate, default mesh, 1 N at an off-centre point; Timoshenko's
+    # centre value (alpha = 0.01160) is the same series at the centre.
+    size, point = (1.4, 1.4), [0.5, 0.75]
+    model = plate_model(size, 80.0, "simply_supported", drive_point=point)
+    plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="static",
+                                           drive_patch=drive_patch))
+    m = plant.model
+    dofs = y_dofs(m)
+    K = passive_stiffness(m, dofs)
+    d = mujoco.MjData(m)
+    d.ctrl[:] = plant.G[0]
+    mujoco.mj_forward(m, d)
+    w = np.linalg.solve(K, d.qfrc_actuator[dofs])
+    drive = gen.design(model, analysis()).drive
+    x0, z0 = gen.design(model, analysis()).mesh.vertices[drive]
+    w_drive = w[list(dofs).index(m.jnt_dofadr[m.joint(gen.vertex_joint(drive, "y")).id])]
+    D = lam.equivalent_shell(PAPER).bending
+    ref = navier_point_deflection(*size, D, x0, z0)
+    assert w_drive == pytest.approx(ref, rel=POINT_LOAD_RTOL)
+    assert navier_point_deflection(1.0, 1.0, 1.0, 0.5, 0.5) == pytest.approx(0.01160, rel=1e-3)

@@ -1,0 +1,47 @@
+"""The shipped plate scenarios load, build without MuJoCo warnings, step, and use the default mesh."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from satsim.modelgen import generate
+from satsim.modelgen import plate as gen
+from satsim.modelgen.plate_mesh import DEFAULT_CELLS, recommended_mesh
+from satsim.scenario.load import load_scenario
+from satsim.scenario.schema import Boundary
+from satsim.simulation.plant import compile_plant
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+PLATE_SCENARIOS = ["plate_modes_ss.yaml", "plate_modes_clamped.yaml", "plate_restrained.yaml",
+                   "plate_elastic_modes.yaml"]
+
+
+@pytest.mark.parametrize("name", PLATE_SCENARIOS)
+def test_plate_scenario_builds_and_steps(name):
+    scenario = load_scenario(SCENARIOS / name)
+    plate = scenario.model.plate
+    assert tuple(plate.mesh) == recommended_mesh(*plate.size, plate.boundary.value,
+                                                 cells=DEFAULT_CELLS)
+    generated = generate(scenario)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        plant = compile_plant(generated)
+    m = plant.model
+    d = mujoco.MjData(m)
+    d.ctrl[:] = plant.G[0]
+    for _ in range(300):
+        mujoco.mj_step(m, d)
+    assert all(w.number == 0 for w in d.warning)
+    assert np.all(np.isfinite(d.qpos))
+    outputs = [o.name for o in generated.outputs]
+    assert "accel_center" in outputs
+    assert ("transmissibility" in outputs) == (plate.boundary is Boundary.ELASTIC)
+    # the timestep leaves the stability margin (design() would have raised otherwise)
+    dsg = gen.design(scenario.model, scenario.analysis)
+    assert scenario.analysis.timestep_s <= gen.stable_timestep(dsg.omega_max, dsg.beta,
+                                                               scenario.analysis.integrator)
