@@ -36,6 +36,8 @@ def _parser() -> argparse.ArgumentParser:
     _add_common(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--count", type=int, default=None, help="number of modes (default all)")
+    p.add_argument("--png", type=Path, default=None,
+                   help="write the first six plate mode shapes (plate models) to this PNG")
     p = sub.add_parser("compare", help="overlay two runs' FRFs; change of their band means")
     p.add_argument("run_a", type=Path, help="reference run folder (e.g. runs/cube_rigid)")
     p.add_argument("run_b", type=Path, help="run folder to compare (e.g. runs/cube_elastic)")
@@ -74,6 +76,14 @@ def cmd_modes(args) -> int:
     generated, plant, lin = build(scenario)
     result = modes(lin, args.count)
     shares = participation(plant.model, lin, result.shapes, generated.groups)
+    if args.png is not None:
+        if plant.model.nflex == 0:
+            raise ScenarioError(f"--png: {scenario.name} has no plate (flex) to draw")
+        from satsim.outputs.mode_plots import plot_mode_shapes
+
+        args.png.parent.mkdir(parents=True, exist_ok=True)
+        plot_mode_shapes(args.png, plant.model, result, count=6, skip_below_hz=0.1,
+                         title=f"{scenario.name}: plate-normal mode shapes")
     dominant = [max(shares, key=lambda g: shares[g][i]) if shares else ""
                 for i in range(len(result.frequencies_hz))]
     normal = 1  # world y: the plate normal (the paper's Y)
@@ -115,14 +125,17 @@ def cmd_run(args) -> int:
     from satsim.outputs.summary import build_summary, write_summary
     from satsim.outputs.tables import write_frf_csv
     from satsim.modelgen import generate
-    from satsim.pipeline import run_case
+    from satsim.pipeline import run_case, run_frequencies
 
     raw, scenario, cases = _load(args)
     out = args.out or Path("runs") / scenario.name
     if scenario.analysis.method is Method.RUN_UP:
         return _run_runup(args, raw, scenario, cases, out)
+    # Progress in frequency lines: the linearised FRF of every line, then each input's
+    # time-domain sweep (none for frequency_domain).
     n_inputs = len({r.input for r in generate(scenario).report_list()})
-    total = n_inputs * sum(len(c.analysis.frequencies()) for _, c in cases)
+    sweeps = n_inputs if scenario.analysis.method is not Method.FREQUENCY_DOMAIN else 0
+    total = (1 + sweeps) * sum(len(run_frequencies(c)) for _, c in cases)
     t0 = time.perf_counter()
     with atomic_directory(out) as tmp, tqdm(total=total, unit="freq", disable=args.quiet,
                                              desc=scenario.name, file=sys.stderr) as bar:

@@ -83,6 +83,14 @@ def _resultant(h: np.ndarray) -> np.ndarray:
     return np.sqrt(np.sum(np.abs(h) ** 2, axis=1)) * np.exp(1j * np.angle(h[:, 0]))
 
 
+def run_frequencies(scenario: Scenario) -> np.ndarray:
+    """The frequencies a run reports: the grid, or the multisine lines nearest it."""
+    freqs = scenario.analysis.frequencies()
+    if scenario.analysis.method is Method.MULTISINE:
+        return multisine.design(freqs, scenario.analysis).freqs_hz
+    return freqs
+
+
 def run_case(scenario: Scenario, *, study_value: Any = None,
              progress: Callable[[int], None] | None = None) -> CaseResult:
     """Run one scenario case: linear FRF always, sine dwell unless method is frequency_domain.
@@ -91,9 +99,7 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     """
     generated, plant, lin = build(scenario)
     method = scenario.analysis.method
-    freqs = scenario.analysis.frequencies()
-    if method is Method.MULTISINE:
-        freqs = multisine.design(freqs, scenario.analysis).freqs_hz
+    freqs = run_frequencies(scenario)
     reports = generated.report_list()
     exact = exact_outputs(scenario, freqs)
     lumped = lumped_references(scenario, freqs)
@@ -104,7 +110,7 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     log = scenario.outputs.log
     record = (dwell.Recording(log.frames_per_period, log.periods)
               if dwell_on and (log.mcap or log.rerun) else None)
-    lin_all, unit_states = linear.frf_all(lin, freqs, keep_states=True)
+    lin_all, unit_states = linear.frf_all(lin, freqs, keep_states=True, progress=progress)
     for name in dict.fromkeys(r.input for r in reports):
         j = plant.input_index(name)
         lin_h = lin_all[:, :, j]
@@ -123,8 +129,6 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
             steps += int(result.steps.sum())
         else:
             per_input[name] = (lin_h, None, None)
-            if progress:
-                progress(len(freqs))
     outputs = []
     for rep in reports:
         lin_h, dwell_h, halves = per_input[rep.input]

@@ -11,7 +11,7 @@ model:
   cube:
     size: 1.145
     plate_mass: 50.0
-    cells: 10
+    cells: 8
     bottom_joint: rigid
     damping: {ratio: 0.005, reference_hz: 50.0}
   isolator: {leg_stiffness: 50000.0, leg_damping: 100.0, base_radius: 0.16, platform_radius: 0.10,

@@ -16,5 +16,5 @@ model:
 analysis:
   method: sine_dwell
   frequencies_hz: [5.0, 12.4, 40.0]
-  timestep_s: 1.2e-5
+  timestep_s: 8.0e-6
   integrator: RK4

@@ -15,5 +15,5 @@ model:
 analysis:
   method: sine_dwell
   frequencies_hz: [40.0, 108.0, 160.0]
-  timestep_s: 1.4e-5
+  timestep_s: 8.0e-6
   integrator: RK4

@@ -16,5 +16,5 @@ model:
 analysis:
   method: sine_dwell
   frequencies_hz: [20.0, 59.0, 100.0]
-  timestep_s: 1.6e-5
+  timestep_s: 8.0e-6
   integrator: RK4

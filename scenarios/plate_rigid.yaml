@@ -1,7 +1,7 @@
 name: plate_rigid
 description: >
   Flywheel on the 6-leg isolator at the centre of the paper's honeycomb plate
-  (1 m x 1 m x 30 mm, 50 kg, [0/45/-45/90/core]s) with restrained (clamped) edges (Kong et al. 2023, Sec. 2/3, Fig. 3).
+  (1 m x 1 m x 30 mm, 50 kg, [0/45/-45/90/core]s) with restrained (simply supported: edge translations held, rotations free, the reading that fits the paper's 31.7 kg modal mass, see docs/plate.md §6) edges (Kong et al. 2023, Sec. 2/3, Fig. 3).
   Unit forces in X, Y (plate normal) and Z at the wheel's mass centre; force transmissibility
   into the ground.
 model:
@@ -13,8 +13,8 @@ model:
   plate:
     size: [1.0, 1.0]
     mass: 50.0
-    mesh: [13, 15]
-    boundary: clamped
+    mesh: [12, 14]
+    boundary: simply_supported
     damping: {ratio: 0.005, reference_hz: 50.0}
 analysis:
   method: multisine

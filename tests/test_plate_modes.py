@@ -90,14 +90,19 @@ FD_STEP = 1e-7
 _CACHE: dict[tuple[str, str], tuple] = {}
 
 
-def linearised(model: PlateModel):
-    """(plant, linear model, lowest 16 modes) from satsim.simulation.linear, built once."""
+def linearised(model: PlateModel, *, with_modes: bool = True):
+    """(plant, linear model, lowest 16 modes or None) from satsim.simulation.linear, cached."""
     key = ("full", model.model_dump_json())
     if key not in _CACHE:
         plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="test"))
-        lin = linear.linearize(plant)
-        _CACHE[key] = (plant, lin, linear.modes(lin, 16))
-    return _CACHE[key]
+        _CACHE[key] = (plant, linear.linearize(plant))
+    plant, lin = _CACHE[key]
+    if not with_modes:
+        return plant, lin, None
+    mkey = ("modes", model.model_dump_json())
+    if mkey not in _CACHE:
+        _CACHE[mkey] = linear.modes(lin, 16)
+    return plant, lin, _CACHE[mkey]
 
 
 def passive_stiffness(m: mujoco.MjModel, dofs: np.ndarray) -> np.ndarray:
@@ -265,7 +270,7 @@ def test_elastic_plate_modes_match_ritz_with_point_springs():
 def test_transmissibility_is_one_at_low_frequency():
     # Static limit: all of the drive goes to the ground through the normal edge springs.
     model = plate_model((0.8, 0.6), 20.0, "elastic", cells=10)
-    plant, lin, _ = linearised(model)
+    plant, lin, _ = linearised(model, with_modes=False)
     h = linear.frf(lin, np.array([1e-3]))[0]
     j = plant.output_names.index("transmissibility")
     assert h[j] == pytest.approx(1.0, rel=1e-4)
@@ -278,7 +283,7 @@ SMALL_DAMPED = plate_model((0.7, 0.5), 10.0, "simply_supported", cells=10,
 
 def test_passive_stiffness_helper_matches_linearize():
     model = SMALL_DAMPED
-    plant, lin, _ = linearised(model)
+    plant, lin, _ = linearised(model, with_modes=False)
     dofs = y_dofs(plant.model)
     K = passive_stiffness(plant.model, dofs)
     Kl = 0.5 * (lin.K + lin.K.T)[np.ix_(dofs, dofs)]
@@ -308,7 +313,7 @@ def test_omega_max_estimate_bounds_the_model(size, mass, boundary, cells):
 
 def test_explicit_step_limit_is_where_mujoco_goes_unstable():
     model = plate_model((0.7, 0.5), 10.0, "simply_supported", cells=8)
-    plant, lin, _ = linearised(model)
+    plant, lin, _ = linearised(model, with_modes=False)
     K, C = 0.5 * (lin.K + lin.K.T), 0.5 * (lin.C + lin.C.T)
     lam_, vec = np.linalg.eigh(K / np.sqrt(np.outer(np.diag(lin.M), np.diag(lin.M))))
     w = np.sqrt(lam_[-1])
@@ -398,17 +403,17 @@ def test_scenario_errors():
 def test_time_domain_matches_linear_frf_with_rk4_not_euler():
     # A point force on one light vertex excites the mesh's stiff, overdamped local modes; the
     # driving-point acceleration balances F/m_vertex against them, so it is the output most
-    # sensitive to integration error. Measured against the linearised FRF at 60 Hz:
-    # RK4 +0.11 dB at 0.9 x its limit, second order in h; MuJoCo's Euler (explicit in the flex
-    # damping) -0.69 dB at 0.9 x its limit, first order. Edge-spring forces are smooth: both
-    # integrators are within 0.02 dB for the transmissibility. Spreading the newton over the
-    # driven vertex's ring (drive_patch) leaves -0.007 dB with RK4 at 0.9 x its limit.
+    # sensitive to integration error. Measured against the linearised FRF at 120 Hz:
+    # RK4 +0.28 dB at 0.9 x its limit, +0.07 at half that (second order); MuJoCo's Euler
+    # (explicit in the flex damping) -1.9 and -0.9 dB (first order). Edge-spring forces are
+    # smooth: within 0.015 dB with both. Spreading the newton over the driven vertex's ring
+    # (drive_patch) leaves -0.018 dB with RK4 at 0.9 x its limit.
     from satsim.simulation import dwell
 
     model = plate_model((0.6, 0.45), 8.0, "elastic", cells=8)
-    _, lin, _ = linearised(model)
+    _, lin, _ = linearised(model, with_modes=False)
     d0 = gen.design(model, analysis())
-    f = np.array([60.0])
+    f = np.array([120.0])
     H = linear.frf(lin, f)[0]
     err = {}
     runs = (("RK4", 0.9, False), ("RK4", 0.45, False), ("Euler", 0.9, False),
@@ -417,7 +422,7 @@ def test_time_domain_matches_linear_frf_with_rk4_not_euler():
         # fraction of the estimated limit; the generator allows up to 0.9 of it
         limit = gen.stable_timestep(d0.omega_max, d0.beta, Integrator(integrator))
         dt = limit * min(fraction / gen.STABILITY_MARGIN, 1 - 1e-9)
-        an = Analysis(method="sine_dwell", frequencies_hz=[60.0], timestep_s=dt,
+        an = Analysis(method="sine_dwell", frequencies_hz=[120.0], timestep_s=dt,
                       integrator=integrator, settle=Settle(cycles=1.0, min_time_s=0.0),
                       dwell=Dwell(cycles=2.0, min_time_s=0.0))
         plant = compile_quietly(gen.plate_mjcf(model, an, name="dwell", drive_patch=patch))
@@ -429,12 +434,12 @@ def test_time_domain_matches_linear_frf_with_rk4_not_euler():
     acc, tr = names.index("accel_center"), names.index("transmissibility")
     for key, e in err.items():
         assert abs(e[tr]) < 0.02, (key, e)
-    assert abs(err["RK4", 0.9, False][acc]) < 0.15
+    assert abs(err["RK4", 0.9, False][acc]) < 0.35
     assert 3.0 < err["RK4", 0.9, False][acc] / err["RK4", 0.45, False][acc] < 5.0  # 2nd order
     assert err["Euler", 0.9, False][acc] < -0.3
     assert 1.5 < err["Euler", 0.9, False][acc] / err["Euler", 0.45, False][acc] < 2.5  # 1st
     # the same newton spread over the driven vertex's ring: ~15x smaller error
-    assert abs(err["RK4", 0.9, True][acc]) < 0.02
+    assert abs(err["RK4", 0.9, True][acc]) < 0.03
 
 
 def test_drive_patch_is_one_newton_over_the_centre_ring():

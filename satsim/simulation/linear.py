@@ -146,10 +146,12 @@ def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndar
     return frf_all(lin, freqs_hz)[:, :, input_index]
 
 
-def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False):
+def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False,
+            progress=None):
     """Output per unit of every input, complex, (n_freqs x n_outputs x n_inputs); one
     factorisation per frequency serves all inputs. With ``keep_states`` also returns the
-    displacement amplitudes X (n_freqs x nv x n_inputs) (e.g. for multisine initial states)."""
+    displacement amplitudes X (n_freqs x nv x n_inputs) (e.g. for multisine initial states).
+    ``progress`` is called with 1 after each frequency."""
     out = np.empty((len(freqs_hz), lin.W0.shape[0], lin.B.shape[1]), dtype=complex)
     states = np.empty((len(freqs_hz), lin.nv, lin.B.shape[1]), dtype=complex) if keep_states else None
     for i, f in enumerate(freqs_hz):
@@ -159,6 +161,8 @@ def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False
         out[i] = (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu
         if keep_states:
             states[i] = X
+        if progress:
+            progress(1)
     return (out, states) if keep_states else out
 
 
