@@ -29,7 +29,8 @@ def shortened(path):
     extra = []
     if scenario.model.kind == "cube":
         extra = ["--set", "model.cube.cells=5"]  # the shipped 10 cells are for the main job
-    return ["--set", f"analysis.frequencies_hz=[10.0, {hi}]",
+    # 40 Hz keeps the longest dwell at 0.125 s (the plate scenarios step at 8e-6 s).
+    return ["--set", f"analysis.frequencies_hz=[40.0, {hi}]",
             "--set", "analysis.settle={cycles: 2, min_time_s: 0.0}",
             "--set", "analysis.dwell={cycles: 3, min_time_s: 0.0}",
             "--set", "analysis.multisine={resolution_hz: 10.0, periods: 2}", *extra]
