@@ -120,11 +120,11 @@ def cmd_generate(args) -> int:
 
 
 def cmd_run(args) -> int:
+    from satsim.modelgen import generate
     from satsim.outputs.plots import plot_frf
     from satsim.outputs.run_folder import atomic_directory
     from satsim.outputs.summary import build_summary, write_summary
     from satsim.outputs.tables import write_frf_csv
-    from satsim.modelgen import generate
     from satsim.pipeline import run_case, run_frequencies
 
     raw, scenario, cases = _load(args)

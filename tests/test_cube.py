@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from satsim.analysis.frf import band_mean, to_db
 from satsim.modelgen import laminate as lam
@@ -18,8 +19,6 @@ from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import Analysis, Laminate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant
-
-from conftest import SCENARIOS
 
 #: Two-span plate oracle (reference.md §3): an L of two square plates, outer edges simply
 #: supported, joint line held by the other plate's in-plane stiffness. Antisymmetric mode =
@@ -107,3 +106,28 @@ def test_elastic_bottom_lowers_mean_acceleration():
                         for s in ("top", "side")}
     for s in ("top", "side"):
         assert means["elastic"][s] < means["rigid"][s], means
+
+
+def test_local_plate_modes_lie_between_simply_supported_and_clamped():
+    """The first mode dominated by the top plate, and by the +x side plate, of the (rigidly
+    joined) cube lies between the single plate's SS and clamped fundamentals (its edges are
+    held by the neighbouring plates: in-plane stiff, rotationally elastic)."""
+    sc = validate(load_raw(SCENARIOS / "cube_rigid.yaml"))
+    generated, plant, lin = build(sc)
+    md = linear.modes(lin, 80)
+    shares = linear.participation(plant.model, lin, md.shapes, generated.groups)
+    cube = sc.model.cube
+    shell = lam.equivalent_shell(cube.laminate)
+    rho_h = cube.plate_mass / cube.size**2
+    scale = np.sqrt(shell.bending / rho_h) / (2 * np.pi * cube.size**2)
+    f_ss, f_clamped = SS_SQUARE * scale, 35.99 * scale  # Navier (1,1); Leissa clamped
+    names = list(shares)
+    dominant = np.array([names[k] for k in np.argmax([shares[g] for g in names], axis=0)])
+    # The wheel units (6 x 6 rigid-body modes on their legs) come first, all below the plates.
+    assert np.sum(dominant[md.frequencies_hz > 0.1] == "wheel units") >= 6 * len(sc.model.wheels)
+    for face in ("top", "side_x1"):
+        local = np.flatnonzero((dominant == face) & (md.frequencies_hz > 1.0))
+        assert local.size, face
+        f = md.frequencies_hz[local[0]]
+        # 10 % above clamped allowed: the strut joint and the 8-cell mesh are a few % stiff.
+        assert 0.95 * f_ss < f < 1.1 * f_clamped, (face, f, f_ss, f_clamped)

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from satsim.cli import main
-
 from conftest import SCENARIOS
+
+from satsim.cli import main
 
 
 def test_explicit_step_too_large_names_dof_and_limit(tmp_path, capsys):

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from satsim.analysis.frf import to_db
 from satsim.pipeline import run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation.multisine import design
 from satsim.theory.chain import chain_response
-
-from conftest import SCENARIOS
 
 #: Issue 8: short dwells within 0.05 dB, multisine within 0.1 dB of the reference.
 SHORT_DWELL_TOL_DB = 0.05

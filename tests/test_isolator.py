@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from satsim.analysis.frf import to_db
 from satsim.modelgen import generate
@@ -16,8 +17,6 @@ from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant
 from satsim.theory import hexapod as hx
-
-from conftest import SCENARIOS
 
 #: Issue acceptance: MuJoCo's six modes vs the analytic 6-DOF eigenproblem.
 MODES_REL_TOL = 0.005

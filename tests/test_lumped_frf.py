@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from satsim.analysis.frf import to_db
 from satsim.pipeline import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.theory.chain import chain_natural_frequencies, chain_response
-
-from conftest import SCENARIOS
 
 #: Issue acceptance: time-domain transmissibility within 0.1 dB of the exact solution.
 DWELL_TOL_DB = 0.1

@@ -5,11 +5,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from conftest import ROOT, SCENARIOS
 
 from satsim.modelgen import generate
 from satsim.scenario import load_scenario
-
-from conftest import ROOT, SCENARIOS
 
 MODELS = ROOT / "models"
 

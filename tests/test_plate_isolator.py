@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from satsim.analysis.frf import band_mean_db, to_db
 from satsim.modelgen import generate
@@ -14,8 +15,6 @@ from satsim.pipeline import run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant
-
-from conftest import SCENARIOS
 
 #: Time domain vs the linearised FRF of the same model (issue acceptance: 0.5 dB).
 TD_VS_LINEAR_TOL_DB = 0.5

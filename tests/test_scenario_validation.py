@@ -5,11 +5,10 @@ from __future__ import annotations
 import json
 
 import pytest
+from conftest import SCENARIOS
 
 from satsim.cli import main
 from satsim.scenario.load import parse_override, set_path, split_path
-
-from conftest import SCENARIOS
 
 BASE = SCENARIOS / "lumped_2stage.yaml"
 

@@ -6,11 +6,10 @@ import csv
 import json
 
 import pytest
+from conftest import SCENARIOS
 
 from satsim.cli import main
 from satsim.scenario import load_scenario
-
-from conftest import SCENARIOS
 
 ALL = sorted(SCENARIOS.glob("*.yaml"))
 

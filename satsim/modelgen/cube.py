@@ -144,13 +144,13 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedMo
                     f"model.wheels[{u}].position: overlaps wheels[{w}] ({gap:.3g} m apart, "
                     f"need >= {2 * reach:.3g} m)")
 
-        def base_site(i: int, point: np.ndarray, _used=used) -> str:
+        def base_site(i: int, point: np.ndarray, _used=used, _u=u) -> str:
             dist = np.linalg.norm(mesh.points[bottom_free] - point, axis=1)
             order = np.argsort(dist)
             v = next((int(bottom_free[k]) for k in order
                       if int(bottom_free[k]) not in _used and dist[k] <= h), int(bottom_free[order[0]]))
             _used.add(v)
-            sname = f"w{u}_leg{i}_base"
+            sname = f"w{_u}_leg{i}_base"
             ET.SubElement(bodies[v], "site", name=sname, pos=fmt(point - mesh.points[v]), size="0.006")
             return sname
 

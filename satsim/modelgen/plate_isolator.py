@@ -17,8 +17,14 @@ from satsim.errors import ScenarioError
 from satsim.modelgen import plate as plate_gen
 from satsim.modelgen.isolator import AXES, Parts, add_isolator, isolator_geometry
 from satsim.modelgen.mjcf import fmt, to_text
-from satsim.modelgen.types import (GeneratedModel, GroundReactionTerm, OutputSpec, Report,
-                                   SensorTerm, SpringForceTerm)
+from satsim.modelgen.types import (
+    GeneratedModel,
+    GroundReactionTerm,
+    OutputSpec,
+    Report,
+    SensorTerm,
+    SpringForceTerm,
+)
 from satsim.scenario.schema import Analysis, Boundary, IsolatorModel, PlateModel
 
 

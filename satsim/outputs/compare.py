@@ -9,10 +9,10 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from satsim.errors import ScenarioError  # noqa: E402
+from satsim.errors import ScenarioError
 
 
 def _read(run: Path) -> tuple[dict, dict[str, np.ndarray]]:

@@ -8,9 +8,9 @@ from typing import Any
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from satsim.analysis.frf import SweepFrf, to_db  # noqa: E402
+from satsim.analysis.frf import SweepFrf, to_db
 
 
 def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,

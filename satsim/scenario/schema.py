@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import enum
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
@@ -275,7 +275,7 @@ class CubeModel(Strict):
         default_factory=_default_wheels)
 
 
-Model = Annotated[Union[LumpedModel, PlateModel, IsolatorModel, CubeModel],
+Model = Annotated[LumpedModel | PlateModel | IsolatorModel | CubeModel,
                   Field(discriminator="kind")]
 
 # -------------------------------------------------------------------------------- analysis
@@ -312,10 +312,7 @@ def _frequencies_tag(value: Any) -> str | None:
 
 
 Frequencies = Annotated[
-    Union[
-        Annotated[Annotated[list[PositiveFloat], Field(min_length=1)], Tag("list")],
-        Annotated[FrequencyGrid, Tag("grid")],
-    ],
+    Annotated[Annotated[list[PositiveFloat], Field(min_length=1)], Tag("list")] | Annotated[FrequencyGrid, Tag("grid")],
     Discriminator(
         _frequencies_tag,
         custom_error_type="frequencies_type",

@@ -15,8 +15,13 @@ import numpy as np
 
 from satsim.scenario.schema import Analysis, InitialState
 from satsim.simulation import linear
-from satsim.simulation.dwell import (Recording, Trace, divergence_message, drive_fundamental,
-                                     feedthrough)
+from satsim.simulation.dwell import (
+    Recording,
+    Trace,
+    divergence_message,
+    drive_fundamental,
+    feedthrough,
+)
 from satsim.simulation.plant import Plant
 from satsim.simulation.stepping import run_chunked, state_at
 

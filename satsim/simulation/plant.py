@@ -7,8 +7,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from satsim.modelgen.types import (GeneratedModel, GroundReactionTerm, SensorTerm,
-                                   SpringForceTerm)
+from satsim.modelgen.types import GeneratedModel, GroundReactionTerm, SensorTerm, SpringForceTerm
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,6 @@ import numpy as np
 def chain_matrices(masses, stiffness, damping) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Mass, stiffness and damping matrices (n x n) of the chain, stage 1 at the base."""
     m, k, c = (np.asarray(x, dtype=float) for x in (masses, stiffness, damping))
-    n = len(m)
 
     def banded(v):
         A = np.diag(v + np.append(v[1:], 0.0))
