@@ -139,7 +139,10 @@ def cmd_run(args) -> int:
     t0 = time.perf_counter()
     with atomic_directory(out) as tmp, tqdm(total=total, unit="freq", disable=args.quiet,
                                              desc=scenario.name, file=sys.stderr) as bar:
-        results = [run_case(case, study_value=value, progress=bar.update) for value, case in cases]
+        def progress(n: float) -> None:  # fractional updates (multisine) may round past total
+            bar.update(min(n, bar.total - bar.n))
+
+        results = [run_case(case, study_value=value, progress=progress) for value, case in cases]
         bar.close()
         (tmp / "model.xml").write_text(results[0].generated.xml)
         (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
