@@ -56,13 +56,20 @@ class LinearModel:
         return tuple(scipy.sparse.csc_matrix(A) for A in (self.K, self.M, self.C))
 
 
-def linearize(plant: Plant) -> LinearModel:
-    """Linearise about the model's reference configuration (qpos0, zero velocity)."""
+def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
+              ctrl: np.ndarray | None = None) -> LinearModel:
+    """Linearise about qpos0 with velocity ``qvel`` (default zero) and controls ``ctrl``
+    (default zero), e.g. a spinning rotor held by its speed servo. B is the change of the
+    actuator force per unit of each input on top of ``ctrl``."""
     m = copy.copy(plant.model)
     # Inverse dynamics is integrator-independent except for RK4, which mjd_inverseFD rejects.
     m.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
     d = mujoco.MjData(m)
     mujoco.mj_resetData(m, d)
+    base_ctrl = np.zeros(m.nu) if ctrl is None else np.asarray(ctrl, dtype=float)
+    if qvel is not None:
+        d.qvel[:] = qvel
+    d.ctrl[:] = base_ctrl
     mujoco.mj_forward(m, d)
     nv, ns = m.nv, m.nsensordata
     M = np.zeros((nv, nv))
@@ -76,13 +83,18 @@ def linearize(plant: Plant) -> LinearModel:
         mujoco.mjd_inverseFD(m, d, eps, True, *part, None)
         for a, b in zip(jac, part):
             a += 0.5 * b
-    DfDq, DfDv, DfDa, DsDq, DsDv, DsDa = jac
+    DfDq, DfDv, _, DsDq, DsDv, DsDa = jac
     # Generalised force per unit of each drive input (actuators are linear in ctrl).
+    d.ctrl[:] = base_ctrl
+    mujoco.mj_forward(m, d)
+    f0 = d.qfrc_actuator.copy()
     B = np.zeros((nv, plant.G.shape[0]))
     for j, pattern in enumerate(plant.G):
-        d.ctrl[:] = pattern
+        d.ctrl[:] = base_ctrl + pattern
         mujoco.mj_forward(m, d)
-        B[:, j] = d.qfrc_actuator
+        B[:, j] = d.qfrc_actuator - f0
+    d.ctrl[:] = base_ctrl
+    mujoco.mj_forward(m, d)
     return LinearModel(M=M, K=DfDq.T.copy(), C=DfDv.T.copy(), B=B,
                        Sq=DsDq.T.copy(), Sv=DsDv.T.copy(), Sa=DsDa.T.copy(),
                        W0=plant.W0, W1=plant.W1, Wu=plant.Wu,

@@ -10,7 +10,6 @@ work per step. Outputs are decimated as they come out of each chunk.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -34,9 +33,6 @@ STEP_TRANSITION_FRACTION = 0.25
 
 #: Bytes of rollout buffers per chunk (state + sensordata + control).
 CHUNK_BUDGET_BYTES = 32 * 2**20
-
-#: Finite-difference step of the spinning linearisation (as linear.FD_EPS; centred).
-FD_EPS = linear.FD_EPS
 
 
 # ------------------------------------------------------------------------------ schedules
@@ -352,43 +348,17 @@ def linearize_spinning(plant: Plant, speed: float) -> linear.LinearModel:
     force per unit of each plant input (the load actuators). Same conventions as
     ``linear.linearize``; use a balanced rotor (with imbalance the motion is periodic).
     """
-    m = copy.copy(plant.model)
-    m.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER  # inverse dynamics rejects RK4
+    m = plant.model
     d = mujoco.MjData(m)
     mujoco.mj_resetData(m, d)
-    dof = hinge_dof(m)
-    d.qvel[dof] = speed
+    qvel = np.zeros(m.nv)
+    qvel[hinge_dof(m)] = speed
     base_ctrl = np.zeros(m.nu)
     names = {m.actuator(i).name: i for i in range(m.nu)}
     if rotor.SERVO_SPEED in names:
         base_ctrl[names[rotor.SERVO_SPEED]] = speed
         base_ctrl[names[rotor.SERVO_ANGLE]] = d.qpos[m.jnt_qposadr[m.joint(rotor.HINGE).id]]
-    d.ctrl[:] = base_ctrl
-    mujoco.mj_forward(m, d)
-    nv, ns = m.nv, m.nsensordata
-    M = np.zeros((nv, nv))
-    mujoco.mj_fullM(m, d, M)
-    jac = [np.zeros((nv, nv)) for _ in range(3)] + [np.zeros((nv, ns)) for _ in range(3)]
-    for eps in (FD_EPS, -FD_EPS):
-        part = [np.zeros_like(a) for a in jac]
-        d.qacc[:] = 0
-        mujoco.mjd_inverseFD(m, d, eps, True, *part, None)
-        for a, b in zip(jac, part):
-            a += 0.5 * b
-    DfDq, DfDv, _, DsDq, DsDv, DsDa = jac
-    d.ctrl[:] = base_ctrl
-    mujoco.mj_forward(m, d)
-    f0 = d.qfrc_actuator.copy()
-    B = np.zeros((nv, plant.G.shape[0]))
-    for j, pattern in enumerate(plant.G):
-        d.ctrl[:] = base_ctrl + pattern
-        mujoco.mj_forward(m, d)
-        B[:, j] = d.qfrc_actuator - f0
-    d.ctrl[:] = base_ctrl
-    return linear.LinearModel(M=M, K=DfDq.T.copy(), C=DfDv.T.copy(), B=B,
-                              Sq=DsDq.T.copy(), Sv=DsDv.T.copy(), Sa=DsDa.T.copy(),
-                              W0=plant.W0, W1=plant.W1, Wu=plant.Wu,
-                              translation=linear.rigid_translations(m, d))
+    return linear.linearize(plant, qvel=qvel, ctrl=base_ctrl)
 
 
 @dataclass(frozen=True)
