@@ -77,3 +77,14 @@ def test_multisine_on_isolator_matches_linear():
     result = run_case(validate(raw))
     for o in result.frf.outputs:
         assert np.max(np.abs(o.db - to_db(o.linear))) < MULTISINE_TOL_DB, o.name
+
+
+def test_multisine_log_frames_follow_frames_per_period():
+    """Logs of a multisine: frames_per_period frames per period of the highest line, capped."""
+    from satsim.simulation.multisine import MAX_RECORDED_FRAMES, recording_decimation
+
+    # 1 s period at 1e-5 s; top line 50 Hz, 16 frames a period: every 125th step, 800 frames.
+    assert recording_decimation(100_000, 1e-5, 50.0, 16) == 125
+    # Top line 200 Hz would need 3200 frames: capped at MAX_RECORDED_FRAMES.
+    decim = recording_decimation(100_000, 1e-5, 200.0, 16)
+    assert 100_000 / decim <= MAX_RECORDED_FRAMES < 100_000 / (decim - 1)

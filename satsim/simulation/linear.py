@@ -17,6 +17,7 @@ import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
 
+from satsim.simulation import krylov, sparsity
 from satsim.simulation.plant import Plant
 
 #: Finite-difference step for mjd_inverseFD (m or rad). Joint springs are linear; tendon
@@ -45,6 +46,7 @@ class LinearModel:
     W1: np.ndarray
     Wu: np.ndarray
     translation: np.ndarray  # (3 x nv) generalised displacement of a unit rigid x/y/z shift
+    method: str = ""  # how K, C and the sensor maps were differenced
 
     @property
     def nv(self) -> int:
@@ -57,34 +59,43 @@ class LinearModel:
 
 
 def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
-              ctrl: np.ndarray | None = None) -> LinearModel:
+              ctrl: np.ndarray | None = None, coloured: bool = True) -> LinearModel:
     """Linearise about qpos0 with velocity ``qvel`` (default zero) and controls ``ctrl``
     (default zero), e.g. a spinning rotor held by its speed servo. B is the change of the
-    actuator force per unit of each input on top of ``ctrl``."""
+    actuator force per unit of each input on top of ``ctrl``.
+
+    K, C and the sensor maps are centred finite differences of MuJoCo's inverse dynamics. With
+    ``coloured`` (default) DOFs that no model element couples are perturbed together
+    (``sparsity``): tens of evaluations instead of 2 nv on meshes. A random directional
+    derivative then checks the result; where the model has parts the colouring does not know,
+    or the check fails, every DOF is differenced on its own (``mjd_inverseFD``).
+    """
     m = copy.copy(plant.model)
     # Inverse dynamics is integrator-independent except for RK4, which mjd_inverseFD rejects.
     m.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
     d = mujoco.MjData(m)
     mujoco.mj_resetData(m, d)
     base_ctrl = np.zeros(m.nu) if ctrl is None else np.asarray(ctrl, dtype=float)
-    if qvel is not None:
-        d.qvel[:] = qvel
+    qvel0 = np.zeros(m.nv) if qvel is None else np.asarray(qvel, dtype=float)
+    d.qvel[:] = qvel0
     d.ctrl[:] = base_ctrl
     mujoco.mj_forward(m, d)
-    nv, ns = m.nv, m.nsensordata
+    nv = m.nv
     M = np.zeros((nv, nv))
     mujoco.mj_fullM(m, d, M)
-    # mjd_inverseFD differences forward; the mean of a forward (+eps) and a backward (-eps)
-    # call is the centred difference, second-order accurate in eps.
-    jac = [np.zeros((nv, nv)) for _ in range(3)] + [np.zeros((nv, ns)) for _ in range(3)]
-    for eps in (FD_EPS, -FD_EPS):
-        part = [np.zeros_like(a) for a in jac]
-        d.qacc[:] = 0
-        mujoco.mjd_inverseFD(m, d, eps, True, *part, None)
-        for a, b in zip(jac, part):
-            a += 0.5 * b
-    DfDq, DfDv, _, DsDq, DsDv, DsDa = jac
+    jac = method = None
+    if coloured:
+        jac = _coloured_jacobians(m, d, qvel0)
+        method = None if jac is None else f"coloured finite differences ({jac[-1]} colours)"
+        jac = None if jac is None else jac[:-1]
+    if jac is None:
+        jac = _dense_jacobians(m, d)
+        method = "finite differences per DOF (mjd_inverseFD)"
+    K, C, Sq, Sv, Sa = jac
     # Generalised force per unit of each drive input (actuators are linear in ctrl).
+    d.qpos[:] = m.qpos0
+    d.qvel[:] = qvel0
+    d.qacc[:] = 0
     d.ctrl[:] = base_ctrl
     mujoco.mj_forward(m, d)
     f0 = d.qfrc_actuator.copy()
@@ -95,10 +106,121 @@ def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
         B[:, j] = d.qfrc_actuator - f0
     d.ctrl[:] = base_ctrl
     mujoco.mj_forward(m, d)
-    return LinearModel(M=M, K=DfDq.T.copy(), C=DfDv.T.copy(), B=B,
-                       Sq=DsDq.T.copy(), Sv=DsDv.T.copy(), Sa=DsDa.T.copy(),
+    return LinearModel(M=M, K=K, C=C, B=B, Sq=Sq, Sv=Sv, Sa=Sa,
                        W0=plant.W0, W1=plant.W1, Wu=plant.Wu,
-                       translation=rigid_translations(m, d))
+                       translation=rigid_translations(m, d), method=method)
+
+
+def _dense_jacobians(m: mujoco.MjModel, d: mujoco.MjData) -> tuple[np.ndarray, ...]:
+    """(K, C, Sq, Sv, Sa) by ``mjd_inverseFD``, every DOF on its own, centred."""
+    nv, ns = m.nv, m.nsensordata
+    # mjd_inverseFD differences forward; the mean of a forward (+eps) and a backward (-eps)
+    # call is the centred difference, second-order accurate in eps.
+    jac = [np.zeros((nv, nv)) for _ in range(3)] + [np.zeros((nv, ns)) for _ in range(3)]
+    for eps in (FD_EPS, -FD_EPS):
+        part = [np.zeros_like(a) for a in jac]
+        d.qacc[:] = 0
+        mujoco.mjd_inverseFD(m, d, eps, True, *part, None)
+        for a, b in zip(jac, part):
+            a += 0.5 * b
+    DfDq, DfDv, _, DsDq, DsDv, DsDa = jac
+    return DfDq.T.copy(), DfDv.T.copy(), DsDq.T.copy(), DsDv.T.copy(), DsDa.T.copy()
+
+
+def _inverse(m: mujoco.MjModel, d: mujoco.MjData, qpos: np.ndarray, qvel: np.ndarray,
+             qacc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(qfrc_inverse - qfrc_actuator, sensordata) at (qpos, qvel, qacc), as mjd_inverseFD
+    with flg_actuation (actuator forces are part of the system, not external)."""
+    d.qpos[:] = qpos
+    d.qvel[:] = qvel
+    d.qacc[:] = qacc
+    mujoco.mj_inverse(m, d)
+    mujoco.mj_fwdActuation(m, d)
+    return d.qfrc_inverse - d.qfrc_actuator, d.sensordata.copy()
+
+
+#: Relative tolerance of the directional-derivative check of a coloured linearisation.
+COLOUR_CHECK_RTOL = 1e-6
+
+
+def _coloured_jacobians(m: mujoco.MjModel, d: mujoco.MjData, qvel0: np.ndarray):
+    """(K, C, Sq, Sv, Sa, n_colours) by coloured centred differences, or None where the model
+    has parts the pattern does not cover or the directional check fails."""
+    pat = sparsity.inverse_dynamics_pattern(m)
+    if pat is None or (len(pat.subtree_rows) and np.any(qvel0)):
+        return None
+    nv, ns = m.nv, m.nsensordata
+    stacked = scipy.sparse.vstack([pat.force, pat.sensor]).tocsr()
+    colour = sparsity.colour_columns(stacked)
+    n_colours = int(colour.max()) + 1 if nv else 0
+    if n_colours >= nv:
+        return None
+    qpos0 = m.qpos0.copy()
+    zero = np.zeros(nv)
+
+    def perturbed(direction: np.ndarray, kind: str, h: float):
+        if kind == "q":
+            q = qpos0.copy()
+            mujoco.mj_integratePos(m, q, direction, h)
+            return _inverse(m, d, q, qvel0, zero)
+        if kind == "v":
+            return _inverse(m, d, qpos0, qvel0 + h * direction, zero)
+        return _inverse(m, d, qpos0, qvel0, h * direction)
+
+    def centred(direction: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray]:
+        fp, sp = perturbed(direction, kind, FD_EPS)
+        fm, sm = perturbed(direction, kind, -FD_EPS)
+        return (fp - fm) / (2 * FD_EPS), (sp - sm) / (2 * FD_EPS)
+
+    out = {}
+    rows_f, cols_f = pat.force.nonzero()
+    rows_s, cols_s = pat.sensor.nonzero()
+    for kind in ("q", "v", "a"):
+        df = np.zeros((n_colours, nv))
+        ds = np.zeros((n_colours, ns))
+        for c in range(n_colours):
+            df[c], ds[c] = centred((colour == c).astype(float), kind)
+        F = np.zeros((nv, nv))
+        F[rows_f, cols_f] = df[colour[cols_f], rows_f]
+        S = np.zeros((ns, nv))
+        S[rows_s, cols_s] = ds[colour[cols_s], rows_s]
+        out[kind] = (F, S)
+    Sq, Sv, Sa = out["q"][1], out["v"][1], out["a"][1]
+    _subtree_rows(m, d, qpos0, Sq, Sv, Sa)
+    K, C = out["q"][0], out["v"][0]
+    # Directional check: a random direction differenced as a whole must match the assembly.
+    u = np.random.default_rng(0).standard_normal(nv)
+    for kind, F, S in (("q", K, Sq), ("v", C, Sv)):
+        df, ds = centred(u, kind)
+        for A, got in ((F, df), (S, ds)):
+            want = A @ u
+            scale = np.abs(A) @ np.abs(u)
+            if np.any(np.abs(got - want) > COLOUR_CHECK_RTOL * scale.max(initial=0.0) + 1e-12):
+                return None
+    return K, C, Sq, Sv, Sa, n_colours
+
+
+def _subtree_rows(m: mujoco.MjModel, d: mujoco.MjData, qpos0: np.ndarray, Sq: np.ndarray,
+                  Sv: np.ndarray, Sa: np.ndarray) -> None:
+    """Rows of subtree sensors at zero velocity, exactly: centre of mass position and linear
+    momentum are the subtree's centre-of-mass Jacobian times q and v; angular momentum is J v."""
+    d.qpos[:] = qpos0
+    d.qvel[:] = 0
+    mujoco.mj_forward(m, d)
+    jac = np.zeros((3, m.nv))
+    for s in range(m.nsensor):
+        kind = int(m.sensor_type[s])
+        if kind not in sparsity.SUBTREE_SENSORS:
+            continue
+        adr = int(m.sensor_adr[s])
+        rows = slice(adr, adr + 3)
+        Sq[rows] = Sv[rows] = Sa[rows] = 0.0
+        if kind == int(mujoco.mjtSensor.mjSENS_SUBTREEANGMOM):
+            mujoco.mj_angmomMat(m, d, jac, int(m.sensor_objid[s]))
+            Sv[rows] = jac
+        else:
+            mujoco.mj_jacSubtreeCom(m, d, jac, int(m.sensor_objid[s]))
+            (Sq if kind == int(mujoco.mjtSensor.mjSENS_SUBTREECOM) else Sv)[rows] = jac
 
 
 def rigid_translations(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
@@ -118,12 +240,15 @@ def rigid_translations(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
     if not rows:
         return np.zeros((3, m.nv))
     J = np.vstack(rows)
-    out = np.zeros((3, m.nv))
+    target = np.zeros((J.shape[0], 3))
     for axis in range(3):
-        target = np.zeros(J.shape[0])
-        target[axis::3] = 1.0
-        out[axis] = np.linalg.lstsq(J, target, rcond=None)[0]
-    return out
+        target[axis::3, axis] = 1.0
+    if m.nv <= DENSE_SOLVE_MAX_NV:
+        return np.linalg.lstsq(J, target, rcond=None)[0].T
+    # Large meshes: J is a few entries per row; minimum-norm least squares by LSQR.
+    Js = scipy.sparse.csr_matrix(J)
+    return np.array([scipy.sparse.linalg.lsqr(Js, target[:, axis], atol=1e-14, btol=1e-14,
+                                              iter_lim=10 * m.nv)[0] for axis in range(3)])
 
 
 #: Above this many DOFs, complex solves use sparse LU.
@@ -158,23 +283,48 @@ def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndar
     return frf_all(lin, freqs_hz)[:, :, input_index]
 
 
-def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False,
-            progress=None):
-    """Output per unit of every input, complex, (n_freqs x n_outputs x n_inputs); one
-    factorisation per frequency serves all inputs. With ``keep_states`` also returns the
-    displacement amplitudes X (n_freqs x nv x n_inputs) (e.g. for multisine initial states).
-    ``progress`` is called with 1 after each frequency."""
-    out = np.empty((len(freqs_hz), lin.W0.shape[0], lin.B.shape[1]), dtype=complex)
-    states = np.empty((len(freqs_hz), lin.nv, lin.B.shape[1]), dtype=complex) if keep_states else None
-    for i, f in enumerate(freqs_hz):
-        w = 2 * np.pi * f
-        X = solve_dynamic(lin, f, lin.B.astype(complex))  # (nv x n_inputs)
-        s = (lin.Sq + 1j * w * lin.Sv - w**2 * lin.Sa) @ X
-        out[i] = (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu
-        if keep_states:
-            states[i] = X
+#: From this many frequencies on, large models use the Krylov projection (krylov.project).
+PROJECTION_MIN_FREQS = 16
+
+
+def frequency_states(lin: LinearModel, freqs_hz: np.ndarray, progress=None) -> np.ndarray:
+    """X (n_freqs x nv x n_inputs): displacement amplitudes per unit of every input.
+
+    Small models, or few frequencies: one factorisation per frequency. Large models over many
+    frequencies: rational Krylov projection with a residual check at every frequency
+    (``krylov``), falling back to direct solves if it does not converge.
+    """
+    freqs = np.asarray(freqs_hz, dtype=float)
+    B = lin.B.astype(complex)
+    if lin.nv > DENSE_SOLVE_MAX_NV and len(freqs) >= PROJECTION_MIN_FREQS:
+        K, M, C = lin.sparse
+        proj = krylov.project(K, M, C, lin.B, freqs)
+        if proj is not None:
+            if progress:
+                progress(len(freqs))
+            return proj.states
+    states = np.empty((len(freqs), lin.nv, B.shape[1]), dtype=complex)
+    for i, f in enumerate(freqs):
+        states[i] = solve_dynamic(lin, f, B)
         if progress:
             progress(1)
+    return states
+
+
+def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False,
+            progress=None):
+    """Output per unit of every input, complex, (n_freqs x n_outputs x n_inputs). With
+    ``keep_states`` also returns the displacement amplitudes X (n_freqs x nv x n_inputs)
+    (e.g. for multisine initial states). ``progress`` is called with the number of
+    frequencies done."""
+    freqs = np.asarray(freqs_hz, dtype=float)
+    states = frequency_states(lin, freqs, progress)
+    w = 2 * np.pi * freqs
+    s = (np.einsum("sn,fni->fsi", lin.Sq, states)
+         + 1j * w[:, None, None] * np.einsum("sn,fni->fsi", lin.Sv, states)
+         - (w**2)[:, None, None] * np.einsum("sn,fni->fsi", lin.Sa, states))
+    out = (np.einsum("os,fsi->foi", lin.W0, s)
+           + 1j * w[:, None, None] * np.einsum("os,fsi->foi", lin.W1, s) + lin.Wu[None])
     return (out, states) if keep_states else out
 
 

@@ -25,8 +25,16 @@ from satsim.simulation.dwell import (
 from satsim.simulation.plant import Plant
 from satsim.simulation.stepping import run_chunked, state_at
 
-#: Most frames kept for logs from the last period.
+#: Most frames kept for logs from the last period (bounds log size on large meshes).
 MAX_RECORDED_FRAMES = 1000
+
+
+def recording_decimation(steps_per_period: int, timestep: float, top_hz: float,
+                         frames_per_period: int) -> int:
+    """Keep every n-th step of the last multisine period: ``frames_per_period`` frames per
+    period of the highest line, at most MAX_RECORDED_FRAMES frames in all."""
+    wanted = max(1, int(1.0 / (top_hz * frames_per_period * timestep)))
+    return max(wanted, -(-steps_per_period // MAX_RECORDED_FRAMES))
 
 
 @dataclass(frozen=True)
@@ -106,7 +114,8 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     feed = feedthrough(plant, lin, input_index)
     keep_from = (periods - min(ms.periods, 2)) * N  # the last (up to) two periods are kept
     window = np.empty((total - keep_from, 2 * n_out))
-    decim = max(1, N // MAX_RECORDED_FRAMES)
+    decim = (recording_decimation(N, h, float(des.freqs_hz.max()), record.frames_per_period)
+             if record is not None else 1)
     kept: list[tuple] = []
 
     def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:

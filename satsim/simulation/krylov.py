@@ -1,0 +1,153 @@
+"""Frequency response of a large sparse second-order system by rational Krylov projection.
+
+(K - w^2 M + i w C) X(w) = B at many frequencies w: instead of one sparse factorisation per
+frequency, a few factorisations at shift frequencies w_k give the Taylor moments of X about each
+shift (second-order Krylov: X_0 = Z^-1 B, X_j = -Z^-1 ((C + 2 i w_k M) X_{j-1} + M X_{j-2})).
+Their real and imaginary parts span a real basis V; the Galerkin projection V^T (K, M, C) V is a
+small real second-order system (symmetric K, M stay symmetric, so passivity is kept) solved
+densely at every frequency. Shifts are added where the true residual
+||(K - w^2 M + i w C) V q - B|| / ||B|| is largest until it is below ``rtol`` at every
+frequency: the answer carries its own a-posteriori check, and is exact at the shifts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg
+
+#: Relative residual at which a frequency is converged (the outputs then agree with direct
+#: solves to about this, measured on the cube: see tests/test_fast_methods.py).
+RTOL = 1e-6
+#: Taylor moments taken at each shift.
+MOMENTS = 12
+#: Most shifts before the projection gives up (the caller then solves directly).
+MAX_SHIFTS = 60
+
+
+@dataclass(frozen=True)
+class Projection:
+    """The converged reduced model and how it was reached.
+
+    Attributes:
+      states: (n_freqs x nv x n_inputs) complex X(w) = V q(w).
+      residual: (n_freqs,) relative residual ||Z V q - B||_F / ||B||_F at each frequency (at
+        the shifts, where X is in the basis, only round-off).
+      shifts_hz: frequencies where a sparse factorisation was made.
+      basis_size: columns of V.
+    """
+
+    states: np.ndarray
+    residual: np.ndarray
+    shifts_hz: np.ndarray
+    basis_size: int
+
+
+def factorise(K, M, C, w: float):
+    """Sparse LU of K - w^2 M + i w C (a minimum-degree ordering on A^T + A)."""
+    Z = (K - w**2 * M + 1j * w * C).tocsc()
+    return scipy.sparse.linalg.splu(Z, permc_spec="MMD_AT_PLUS_A")
+
+
+def moments(lu, M, C, B: np.ndarray, w: float, count: int) -> np.ndarray:
+    """(nv x count*n_inputs) complex Taylor moments of X(s) about s = i w, each block scaled
+    to unit norm (the span is what matters)."""
+    s0 = 1j * w
+    prev2 = np.zeros(B.shape, dtype=complex)
+    prev = lu.solve(B.astype(complex))
+    out = [prev]
+    Z1 = C + 2 * s0 * M
+    for _ in range(count - 1):
+        nxt = -lu.solve(Z1 @ prev + M @ prev2)
+        scale = np.linalg.norm(nxt)
+        if scale == 0 or not np.isfinite(scale):
+            break
+        prev2, prev = prev / scale, nxt / scale
+        out.append(prev)
+    return np.hstack(out)
+
+
+def extend_basis(V: np.ndarray, W: np.ndarray, drop: float = 1e-10) -> np.ndarray:
+    """V (orthonormal columns) extended by the directions of W (real) not already in it."""
+    W = W / np.maximum(np.linalg.norm(W, axis=0), 1e-300)
+    for _ in range(2):  # classical Gram-Schmidt twice is as good as modified once
+        if V.shape[1]:
+            W = W - V @ (V.T @ W)
+    U, S, _ = scipy.linalg.svd(W, full_matrices=False)
+    U = U[:, S > drop]
+    if V.shape[1]:
+        U = U - V @ (V.T @ U)
+        U, _ = np.linalg.qr(U)
+    return np.hstack([V, U])
+
+
+def reduced_solve(Kr, Mr, Cr, Br, w: np.ndarray) -> np.ndarray:
+    """q (n_freqs x r x n_inputs) of the projected system at angular frequencies w."""
+    Z = Kr[None] - (w**2)[:, None, None] * Mr[None] + 1j * w[:, None, None] * Cr[None]
+    return np.linalg.solve(Z, np.broadcast_to(Br.astype(complex), (len(w),) + Br.shape))
+
+
+def residuals(KV, MV, CV, B: np.ndarray, q: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """||(K - w^2 M + i w C) V q - B||_F / ||B||_F per frequency."""
+    R = (np.einsum("nr,fri->fni", KV, q) - (w**2)[:, None, None] * np.einsum("nr,fri->fni", MV, q)
+         + 1j * w[:, None, None] * np.einsum("nr,fri->fni", CV, q) - B[None])
+    return np.linalg.norm(R, axis=(1, 2)) / np.linalg.norm(B)
+
+
+def project(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, *, rtol: float = RTOL,
+            n_moments: int = MOMENTS, max_shifts: int = MAX_SHIFTS) -> Projection | None:
+    """X(w) at every frequency within ``rtol`` relative residual, or None if ``max_shifts``
+    factorisations do not get there."""
+    K, M, C = (scipy.sparse.csr_matrix(A) for A in (K, M, C))
+    B = np.asarray(B, dtype=float)
+    freqs = np.asarray(freqs_hz, dtype=float)
+    w = 2 * np.pi * freqs
+    V = np.zeros((K.shape[0], 0))
+    KV = MV = CV = V
+    shifts: list[int] = []
+    # Start at the two ends and the (log) middle of the band.
+    start = sorted({0, len(freqs) - 1, int(np.argmin(np.abs(np.log(freqs / np.sqrt(freqs[0] * freqs[-1])))))})
+    queue = start
+    while True:
+        for k in queue:
+            lu = factorise(K, M, C, w[k])
+            X = moments(lu, M, C, B, w[k], n_moments)
+            new = extend_basis(V, np.hstack([X.real, X.imag]))
+            added = new[:, V.shape[1]:]
+            V = new
+            KV, MV, CV = (np.hstack([P, A @ added]) for P, A in ((KV, K), (MV, M), (CV, C)))
+            shifts.append(k)
+        Kr, Mr, Cr = V.T @ KV, V.T @ MV, V.T @ CV
+        q = reduced_solve(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T), Cr, V.T @ B, w)
+        res = residuals(KV, MV, CV, B, q, w)
+        # At a shift X is in the basis: what residual is left there is round-off.
+        open_ = (res > rtol) & ~np.isin(np.arange(len(w)), shifts)
+        if not open_.any():
+            break
+        if len(shifts) >= max_shifts:
+            return None
+        queue = _next_shifts(np.where(open_, res, 0.0), rtol, set(shifts))
+    states = np.einsum("nr,fri->fni", V, q)
+    return Projection(states=states, residual=res, shifts_hz=freqs[sorted(shifts)],
+                      basis_size=V.shape[1])
+
+
+def _next_shifts(res: np.ndarray, rtol: float, used: set[int], most: int = 4) -> list[int]:
+    """The worst frequency of each run of unconverged frequencies, worst runs first."""
+    bad = res > rtol
+    runs, k = [], 0
+    while k < len(res):
+        if bad[k]:
+            j = k
+            while j < len(res) and bad[j]:
+                j += 1
+            worst = k + int(np.argmax(res[k:j]))
+            runs.append((res[worst], worst))
+            k = j
+        else:
+            k += 1
+    picks = [i for _, i in sorted(runs, reverse=True) if i not in used]
+    return picks[:most]

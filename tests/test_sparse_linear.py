@@ -1,0 +1,92 @@
+"""Sparse frequency domain (issue 8): coloured finite differences and the Krylov projection.
+
+References: MuJoCo's own per-DOF finite differences (mjd_inverseFD) for the linearisation, and
+one sparse factorisation per frequency for the projected FRF.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse
+from conftest import SCENARIOS
+
+from satsim.modelgen import generate
+from satsim.scenario import load_raw, validate
+from satsim.simulation import krylov, linear, sparsity
+from satsim.simulation.plant import compile_plant
+
+#: Coloured and per-DOF centred differences evaluate the same functions at points that differ
+#: by round-off only: they agree to a few ulp of the largest entry.
+COLOURED_RTOL = 1e-12
+#: Projected FRF against direct solves (the direct solves carry ~1e-7 round-off on the cube).
+PROJECTION_RTOL = 1e-5
+
+CASES = {
+    "cube_elastic_5": ("cube_elastic", ["model.cube.cells=5"]),
+    "cube_rigid_4": ("cube_rigid", ["model.cube.cells=4"]),
+    "plate_elastic_7x8": ("plate_elastic", ["model.plate.mesh=[7,8]"]),
+    "plate_rigid_7x8": ("plate_rigid", ["model.plate.mesh=[7,8]"]),  # isolator; subtree sensor
+}
+
+
+def plant_of(name: str, overrides: list[str]):
+    scenario = validate(load_raw(SCENARIOS / f"{name}.yaml", overrides))
+    return compile_plant(generate(scenario))
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_coloured_equals_per_dof(case):
+    plant = plant_of(*CASES[case])
+    fast = linear.linearize(plant)
+    ref = linear.linearize(plant, coloured=False)
+    assert fast.method.startswith("coloured"), fast.method
+    n_colours = int(fast.method.split("(")[1].split()[0])
+    assert n_colours < plant.model.nv / 2  # the point of it
+    for field in ("K", "C", "Sq", "Sv", "Sa", "B"):
+        a, b = getattr(fast, field), getattr(ref, field)
+        scale = max(np.abs(b).max(), 1e-300)
+        assert np.abs(a - b).max() <= COLOURED_RTOL * scale, field
+
+
+def test_colouring_is_valid():
+    """No row of the pattern holds two columns of one colour."""
+    plant = plant_of("cube_elastic", ["model.cube.cells=5"])
+    pat = sparsity.inverse_dynamics_pattern(plant.model)
+    P = scipy.sparse.vstack([pat.force, pat.sensor]).tocsr()
+    colour = sparsity.colour_columns(P)
+    for i in range(P.shape[0]):
+        cols = P.indices[P.indptr[i]:P.indptr[i + 1]]
+        assert len(set(colour[cols])) == len(cols)
+
+
+def test_unknown_parts_fall_back_to_per_dof():
+    """A model with contacts on has no pattern: linearize differences every DOF and says so."""
+    plant = plant_of("plate_elastic", ["model.plate.mesh=[7,8]"])
+    m = plant.model
+    m.opt.disableflags &= ~int(__import__("mujoco").mjtDisableBit.mjDSBL_CONTACT)
+    assert sparsity.inverse_dynamics_pattern(m) is None
+    assert linear.linearize(plant).method.startswith("finite differences per DOF")
+
+
+@pytest.mark.parametrize("case", ["cube_elastic_5", "plate_elastic_7x8"])
+def test_projection_equals_direct_solves(case):
+    plant = plant_of(*CASES[case])
+    lin = linear.linearize(plant)
+    freqs = np.arange(1.0, 201.0, 1.0)
+    K, M, C = lin.sparse
+    proj = krylov.project(K, M, C, lin.B, freqs)
+    assert proj is not None
+    assert len(proj.shifts_hz) < len(freqs) / 5
+    direct = np.stack([linear.solve_dynamic(lin, f, lin.B.astype(complex)) for f in freqs])
+    err = np.linalg.norm(proj.states - direct, axis=(1, 2)) / np.linalg.norm(direct, axis=(1, 2))
+    assert err.max() < PROJECTION_RTOL
+    # frf_all takes the projection for these sizes and gives the same outputs.
+    h = linear.frf_all(lin, freqs)
+    w = 2 * np.pi * freqs
+    s = (np.einsum("sn,fni->fsi", lin.Sq, direct)
+         + 1j * w[:, None, None] * np.einsum("sn,fni->fsi", lin.Sv, direct)
+         - (w**2)[:, None, None] * np.einsum("sn,fni->fsi", lin.Sa, direct))
+    ref = np.einsum("os,fsi->foi", lin.W0, s) + 1j * w[:, None, None] * np.einsum(
+        "os,fsi->foi", lin.W1, s) + lin.Wu[None]
+    assert np.abs(h - ref).max() <= PROJECTION_RTOL * np.abs(ref).max()
