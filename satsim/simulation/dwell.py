@@ -7,7 +7,9 @@ in chunks of steps so memory stays bounded; frequencies that finish drop out of 
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import mujoco
@@ -214,17 +216,23 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
                 np.array([p.total for p in plans]), control, on_chunk, timestep=h,
                 nthread=analysis.threads, diverged=diverged, progress=progress)
 
-    response = np.empty((len(plans), n_out), dtype=complex)
-    first, second = np.empty_like(response), np.empty_like(response)
     model_poles = linear.poles(lin)
-    for i, plan in enumerate(plans):
+
+    def fits(i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Window, first half, second half of line i (the halves measure the transient)."""
+        plan = plans[i]
         t = (plan.settle + np.arange(plan.window)) * h
         combine = _combiner(plant, plan.freq_hz, amp * fundamental[i], input_index)
-        f = plan.freq_hz
-        response[i] = combine(fit_harmonic(t, windows[i], f, model_poles).amplitude)
         half = plan.window // 2
-        first[i] = combine(fit_harmonic(t[:half], windows[i][:half], f, model_poles).amplitude)
-        second[i] = combine(fit_harmonic(t[half:], windows[i][half:], f, model_poles).amplitude)
+        return tuple(combine(fit_harmonic(t[part], windows[i][part], plan.freq_hz,
+                                          model_poles).amplitude)
+                     for part in (slice(None), slice(None, half), slice(half, None)))
+
+    # The least-squares fits release the GIL: spread them over the same threads as the steps.
+    with ThreadPoolExecutor(max_workers=analysis.threads or os.cpu_count() or 1) as pool:
+        fitted = list(pool.map(fits, range(len(plans))))
+    response, first, second = (np.array([f[k] for f in fitted]).reshape(len(plans), n_out)
+                               for k in range(3))
     traces = ()
     if keep is not None:
         traces = tuple(_trace(m, plans[i].freq_hz, plant.input_names[input_index], kept[i])
