@@ -261,11 +261,7 @@ def solve_dynamic(lin: LinearModel, freq_hz: float, rhs: np.ndarray) -> np.ndarr
     if lin.nv <= DENSE_SOLVE_MAX_NV:
         return np.linalg.solve(lin.K - w**2 * lin.M + 1j * w * lin.C, rhs)
     K, M, C = lin.sparse
-    Z = (K - w**2 * M + 1j * w * C).tocsc()
-    # K, M, C are structurally symmetric: a minimum-degree ordering on A^T + A fills far less
-    # than SuperLU's default COLAMD on closed plate assemblies (measured 3-30x faster).
-    lu = scipy.sparse.linalg.splu(Z, permc_spec="MMD_AT_PLUS_A")
-    return lu.solve(np.asarray(rhs, dtype=complex))
+    return krylov.factorise(K, M, C, w).solve(np.asarray(rhs, dtype=complex))
 
 
 def steady_state(lin: LinearModel, freq_hz: float, force: np.ndarray) -> np.ndarray:
