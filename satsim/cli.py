@@ -1,4 +1,4 @@
-"""Command line: ``python -m satsim {run,validate,modes,generate,compare,replay}``."""
+"""Command line: ``python -m satsim {run,validate,modes,generate,compare,replay,study,optimize}``."""
 
 from __future__ import annotations
 
@@ -48,7 +48,27 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("generate", help="write the generated MJCF only")
     _add_common(p)
     p.add_argument("--out", type=Path, required=True, help="MJCF file to write")
+    p = sub.add_parser("study", help="run many cases (grid or random) of a study file; results "
+                       "table and plots")
+    _add_study(p)
+    p = sub.add_parser("optimize", help="find the parameters of a study file that minimise its "
+                       "objective under its constraints")
+    _add_study(p)
     return parser
+
+
+def _add_study(p: argparse.ArgumentParser) -> None:
+    p.add_argument("study", type=Path, help="study YAML file (docs/study.md)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a field of the study file (e.g. --set sampling.samples=500)")
+    p.add_argument("--out", type=Path, help="output folder (default runs/<name>/)")
+    p.add_argument("--backend", choices=["local", "dask"],
+                   help="where cases run (default: the file's execution.backend, else local)")
+    p.add_argument("--address", help="Dask scheduler address, e.g. tcp://host:8786 "
+                   "(implies --backend dask)")
+    p.add_argument("--workers", type=int, help="local processes, or LocalCluster workers "
+                   "(default all cores)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def _load(args):
@@ -190,6 +210,76 @@ def _run_runup(args, raw, scenario, cases, out: Path) -> int:
     return 0
 
 
+def _load_study(args, purpose: str):
+    from satsim.study import load_study
+
+    execution = {}  # command-line flags override the file's execution section
+    if args.address is not None:
+        execution.update(backend="dask", address=args.address)
+    if args.backend is not None:
+        execution["backend"] = args.backend
+        if args.backend == "local":
+            execution["address"] = None
+    if args.workers is not None:
+        execution["workers"] = args.workers
+    return load_study(args.study, args.overrides, purpose=purpose, execution=execution)
+
+
+def cmd_study(args) -> int:
+    from satsim.study import prepare_cases, run_study
+
+    study = _load_study(args, "study")
+    cases = prepare_cases(study)  # every case validated before any runs
+    out = args.out or Path("runs") / study.spec.name
+    with tqdm(total=len(cases), unit="case", disable=args.quiet, desc=study.spec.name,
+              file=sys.stderr) as bar:
+        summary = run_study(study, cases, out, progress=bar.update)
+    failed = len(summary["failed_cases"])
+    print(f"wrote {out}/ ({summary['cases']} cases{f', {failed} failed' if failed else ''}, "
+          f"{summary['execution']['backend']}, {summary['wall_time_s']:.1f} s)")
+    best = summary.get("best_feasible_case")
+    if best is not None:
+        values = ", ".join(f"{k} = {v:.6g}" for k, v in best["values"].items())
+        name = study.spec.objective.output
+        print(f"best feasible case {best['case']}: {values}: {name} = {best['outputs'][name]:.6g}")
+    return 0
+
+
+def cmd_optimize(args) -> int:
+    from satsim.study import run_optimize
+
+    study = _load_study(args, "optimize")
+    spec = study.spec
+    opt = spec.optimizer
+    # An upper bound: differential evolution usually converges before maxiter.
+    total = (opt.popsize * len(spec.parameters) * (opt.maxiter + 1) + opt.polish_maxiter
+             + (1 + (spec.reference is not None)) * (1 + len(spec.verify)))
+    out = args.out or Path("runs") / spec.name
+    with tqdm(total=total, unit="case", disable=args.quiet, desc=spec.name,
+              file=sys.stderr) as bar:
+        def progress(n: int) -> None:
+            bar.update(min(n, bar.total - bar.n))
+
+        result = run_optimize(study, out, progress=progress)
+        bar.total = bar.n  # converged before the bound: end the bar full
+        bar.refresh()
+    ref = result["reference"]
+    print(f"{'':<24}{'optimum':>14}" + (f"  {ref['label']}" if ref else ""))
+    rows = [(k, result["optimum"]["values"][k], ref["values"][k] if ref else None)
+            for k in result["optimum"]["values"]]
+    rows += [(k, v, ref["outputs"][k] if ref else None)
+             for k, v in result["optimum"]["outputs"].items()]
+    for name, a, b in rows:
+        fa = "n/a" if a is None else f"{a:.6g}"
+        fb = "" if not ref else ("n/a" if b is None else f"{b:.6g}")
+        print(f"{name:<24}{fa:>14}  {fb}")
+    print(f"feasible: optimum {result['optimum']['feasible']}"
+          + (f", {ref['label']} {ref['feasible']}" if ref else ""))
+    print(f"wrote {out}/ ({result['search']['evaluations']} cases, "
+          f"{result['wall_time_s']:.1f} s)")
+    return 0
+
+
 def cmd_compare(args) -> int:
     from satsim.outputs.compare import compare_runs
 
@@ -211,7 +301,8 @@ def cmd_replay(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     handler = {"run": cmd_run, "validate": cmd_validate, "modes": cmd_modes,
-               "generate": cmd_generate, "replay": cmd_replay, "compare": cmd_compare}[args.command]
+               "generate": cmd_generate, "replay": cmd_replay, "compare": cmd_compare,
+               "study": cmd_study, "optimize": cmd_optimize}[args.command]
     try:
         return handler(args)
     except SatsimError as err:

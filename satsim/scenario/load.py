@@ -106,13 +106,13 @@ def parse_override(text: str) -> tuple[str, Any]:
 #: Units named in range messages, by field name.
 _UNITS = {"mass": "kg", "stiffness": "N/m", "damping": "N s/m", "timestep_s": "s",
           "start_hz": "Hz", "stop_hz": "Hz", "frequencies_hz": "Hz", "force_amplitude_n": "N",
-          "min_time_s": "s"}
+          "min_time_s": "s", "phases_deg": "deg"}
 
 #: Model kinds: pydantic puts the discriminator tag into error locations; we drop it.
 _MODEL_KINDS = ("lumped", "plate", "isolator", "cube")
 
 
-def _describe(err: dict[str, Any], allowed_keys: dict[tuple, list[str]]) -> str:
+def describe_error(err: dict[str, Any], allowed_keys: dict[tuple, list[str]]) -> str:
     loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p in ("list", "grid")))
     if len(loc) >= 2 and loc[0] == "model" and loc[1] in _MODEL_KINDS:
         loc = loc[:1] + loc[2:]
@@ -223,7 +223,7 @@ def validate(data: Any, *, source: str = "scenario") -> Scenario:
         return Scenario.model_validate(data)
     except pydantic.ValidationError as exc:
         keys = _allowed_keys() | _model_keys(data)
-        problems = [_describe(e, keys) for e in exc.errors(include_url=False)]
+        problems = [describe_error(e, keys) for e in exc.errors(include_url=False)]
         raise ScenarioError(list(dict.fromkeys(problems))) from None
 
 

@@ -1,0 +1,157 @@
+"""One case: parameter values -> scenarios -> runs -> the study's outputs (a pure function)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from satsim.analysis.frf import SweepFrf, band_mean, band_mean_db
+from satsim.errors import SatsimError
+from satsim.pipeline import CaseResult, run_case
+from satsim.scenario.load import set_path, validate
+from satsim.scenario.schema import LumpedModel, Scenario
+from satsim.study.spec import OutputDef, OutputKind
+
+#: Modes below this (rigid-body modes, a free wheel's spin) are not counted by ``mode``.
+MODE_FLOOR_HZ = 0.01
+
+
+@dataclass(frozen=True)
+class Evaluator:
+    """Everything a worker needs to run cases; plain data, pickled to the workers (no files).
+
+    Attributes:
+      scenarios: base scenario mapping by scenario name (as a case starts from).
+      paths: {parameter: {scenario: key path}}.
+      outputs: the outputs to collect, in column order.
+      keep_frf: also return each scenario's FRF (for overlay plots).
+    """
+
+    scenarios: dict[str, dict[str, Any]]
+    paths: dict[str, dict[str, str]]
+    outputs: tuple[OutputDef, ...]
+    keep_frf: bool = False
+
+    def case_scenarios(self, values: dict[str, Any]) -> dict[str, Scenario]:
+        """The validated scenarios of one case."""
+        return {scen: validate(case_raw(raw, self.paths, values, scen))
+                for scen, raw in self.scenarios.items()}
+
+
+def case_raw(base: dict[str, Any], paths: dict[str, dict[str, str]], values: dict[str, Any],
+             scenario: str) -> dict[str, Any]:
+    """Scenario ``scenario``'s mapping for one case: ``base`` with each parameter's value set
+    at its key path ({parameter: {scenario: key path}}) in that scenario."""
+    raw = base
+    for name, value in values.items():
+        path = paths[name].get(scenario)
+        if path is not None:
+            raw = set_path(raw, path, value)
+    return raw
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One case's result: outputs by name (NaN where the case failed, with ``error``)."""
+
+    index: int
+    values: dict[str, Any]
+    outputs: dict[str, float]
+    error: str = ""
+    frf: dict[str, SweepFrf] | None = None
+
+
+def _band(freqs: np.ndarray, band: list[float] | None) -> np.ndarray:
+    if band is None:
+        return np.ones(len(freqs), dtype=bool)
+    return (freqs >= band[0] - 1e-9) & (freqs <= band[1] + 1e-9)
+
+
+def _stage(model: LumpedModel, name: str) -> int:
+    return [s.name for s in model.chain].index(name)
+
+
+def stage_mode_hz(model: LumpedModel, case: CaseResult, stage: str) -> float:
+    """Frequency of the mode that strains ``stage``'s spring most.
+
+    In the chain's joint coordinates (each slide joint relative to the stage below) spring i
+    stores k_i phi_i^2 / 2 of a mass-normalised mode's w^2 / 2 strain energy; the mode with the
+    largest share k_i phi_i^2 / w^2 is the stage's mode."""
+    i = _stage(model, stage)
+    md = case.modes
+    w2 = (2 * np.pi * md.frequencies_hz) ** 2
+    share = model.chain[i].stiffness * md.shapes[i] ** 2 / w2
+    return float(md.frequencies_hz[int(np.argmax(share))])
+
+
+def support_hz(model: LumpedModel, stage: str) -> float:
+    """sqrt(k_stage / M) / 2 pi, M = the mass the stage carries (itself and every stage above):
+    the stage's stiffness as a rigid-body mode of everything on it (its static stiffness)."""
+    i = _stage(model, stage)
+    mass = sum(s.mass for s in model.chain[i:])
+    return float(np.sqrt(model.chain[i].stiffness / mass) / (2 * np.pi))
+
+
+def measure(out: OutputDef, scenario: Scenario, case: CaseResult | None) -> float:
+    """One output of one scenario's run (``case`` None for outputs that need no run)."""
+    kind = out.kind
+    if kind is OutputKind.SUPPORT_HZ:
+        return support_hz(scenario.model, out.stage)
+    if kind is OutputKind.MODE_HZ:
+        if out.stage is not None:
+            return stage_mode_hz(scenario.model, case, out.stage)
+        f = case.modes.frequencies_hz
+        f = f[f > MODE_FLOOR_HZ]
+        return float(f[out.mode - 1]) if out.mode <= len(f) else float("nan")
+    f = case.frf.freqs_hz
+    o = case.frf.output(out.output)
+    if kind is OutputKind.BAND_MEAN_DB:
+        return band_mean_db(f, o.response, *out.band_hz)
+    if kind is OutputKind.BAND_MEAN:
+        return band_mean(f, np.abs(o.response), *out.band_hz)
+    sel = _band(f, out.band_hz)
+    db = o.db[sel]
+    i = int(np.argmax(db))
+    return float(db[i]) if kind is OutputKind.PEAK_DB else float(f[sel][i])
+
+
+_COMBINE = {"mean": np.mean, "max": np.max, "min": np.min, "sum": np.sum}
+
+
+def evaluate(ev: Evaluator, values: dict[str, Any]
+             ) -> tuple[dict[str, float], dict[str, SweepFrf]]:
+    """Outputs of one case by name (column order), and the FRFs kept (``ev.keep_frf``)."""
+    scenarios = ev.case_scenarios(values)
+    only = next(iter(scenarios)) if len(scenarios) == 1 else None
+    wanted = {o.scenario or only for o in ev.outputs if o.needs_case}
+    results = {name: run_case(sc) for name, sc in scenarios.items() if name in wanted}
+    got: dict[str, float] = {}
+    for out in ev.outputs:
+        if out.kind is OutputKind.COMBINE:
+            got[out.name] = float(_COMBINE[out.how or "mean"]([got[n] for n in out.of]))
+        else:
+            scen = out.scenario or only
+            got[out.name] = measure(out, scenarios[scen], results.get(scen))
+    frf = {}
+    if ev.keep_frf:
+        for scen, res in results.items():
+            used = {o.output for o in ev.outputs if (o.scenario or only) == scen and o.output}
+            frf[scen] = dataclasses.replace(
+                res.frf, outputs=tuple(o for o in res.frf.outputs if o.name in used))
+    return got, frf
+
+
+def evaluate_chunk(ev: Evaluator, chunk: list[tuple[int, dict[str, Any]]]) -> list[Outcome]:
+    """Run a chunk of cases (the unit of work a backend sends to a worker)."""
+    out = []
+    for index, values in chunk:
+        try:
+            outputs, frf = evaluate(ev, values)
+            out.append(Outcome(index, values, outputs, frf=frf or None))
+        except SatsimError as err:
+            nan = {o.name: float("nan") for o in ev.outputs}
+            out.append(Outcome(index, values, nan, error=str(err).replace("\n", "; ")))
+    return out
