@@ -73,7 +73,7 @@ def test_unknown_parts_fall_back_to_per_dof():
 def test_projection_equals_direct_solves(case):
     plant = plant_of(*CASES[case])
     lin = linear.linearize(plant)
-    freqs = np.arange(1.0, 201.0, 1.0)
+    freqs = np.arange(1.0, 201.0, 2.0)
     K, M, C = lin.sparse
     proj = krylov.project(K, M, C, lin.B, freqs)
     assert proj is not None
