@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -214,17 +215,24 @@ def _model_keys(data: Any) -> dict[tuple, list[str]]:
     return table
 
 
-def validate(data: Any, *, source: str = "scenario") -> Scenario:
-    """Validate a parsed scenario mapping; raise ScenarioError with one line per problem."""
+def validate_mapping(cls: type[pydantic.BaseModel], data: Any, source: str,
+                     allowed_keys: Callable[[dict], dict[tuple, list[str]]]):
+    """``cls`` validated from a parsed mapping; ScenarioError with one line per problem, each
+    naming its key path (``allowed_keys(data)`` lists the keys allowed at each path)."""
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: expected a mapping at the top level, got "
                             f"{type(data).__name__}")
     try:
-        return Scenario.model_validate(data)
+        return cls.model_validate(data)
     except pydantic.ValidationError as exc:
-        keys = _allowed_keys() | _model_keys(data)
+        keys = allowed_keys(data)
         problems = [describe_error(e, keys) for e in exc.errors(include_url=False)]
         raise ScenarioError(list(dict.fromkeys(problems))) from None
+
+
+def validate(data: Any, *, source: str = "scenario") -> Scenario:
+    """Validate a parsed scenario mapping; raise ScenarioError with one line per problem."""
+    return validate_mapping(Scenario, data, source, lambda d: _allowed_keys() | _model_keys(d))
 
 
 def load_raw(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> dict[str, Any]:

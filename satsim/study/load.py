@@ -8,12 +8,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-import pydantic
-
 from satsim.errors import ScenarioError
 from satsim.modelgen import generate
 from satsim.pipeline import run_frequencies
-from satsim.scenario.load import describe_error, format_path, load_raw, set_path, split_path, validate
+from satsim.scenario.load import (
+    format_path,
+    load_raw,
+    set_path,
+    split_path,
+    validate,
+    validate_mapping,
+)
 from satsim.scenario.schema import LumpedModel, Method, Scenario
 from satsim.study.evaluate import case_raw
 from satsim.study.spec import (
@@ -88,15 +93,7 @@ def _allowed_keys(data: Any) -> dict[tuple, list[str]]:
 
 def validate_spec(data: Any, *, source: str = "study") -> StudySpec:
     """Validate a parsed study mapping; ScenarioError with one line per problem."""
-    if not isinstance(data, dict):
-        raise ScenarioError(f"{source}: expected a mapping at the top level, got "
-                            f"{type(data).__name__}")
-    try:
-        return StudySpec.model_validate(data)
-    except pydantic.ValidationError as exc:
-        keys = _allowed_keys(data)
-        problems = [describe_error(e, keys) for e in exc.errors(include_url=False)]
-        raise ScenarioError(list(dict.fromkeys(problems))) from None
+    return validate_mapping(StudySpec, data, source, _allowed_keys)
 
 
 def _resolve(source: Path, name: str) -> Path:
