@@ -88,3 +88,30 @@ def test_multisine_log_frames_follow_frames_per_period():
     # Top line 200 Hz would need 3200 frames: capped at MAX_RECORDED_FRAMES.
     decim = recording_decimation(100_000, 1e-5, 200.0, 16)
     assert 100_000 / decim <= MAX_RECORDED_FRAMES < 100_000 / (decim - 1)
+
+
+def test_short_dwell_on_a_mesh_with_many_modes_near_the_drive():
+    """Cube (dozens of modes): a two-cycle window cannot tell every free decay from the drive;
+    the fit keeps only the decays it can separate and stays on the linearised FRF (before
+    that it erred by tens of dB at 16-18 Hz, between the isolator modes)."""
+    raw = load_raw(SCENARIOS / "cube_elastic_dwell.yaml",
+                   ["model.cube.cells=5", "analysis.frequencies_hz=[16.0, 18.0]"])
+    result = run_case(validate(raw))
+    for name in ("accel_top", "accel_side"):
+        out = result.frf.output(name)
+        assert np.max(np.abs(to_db(out.response) - to_db(out.linear))) < 0.5, name
+
+
+def test_separable_prefix_drops_decays_that_look_like_the_drive():
+    from satsim.analysis.harmonic import MIN_DRIVE_SEPARATION, separable_prefix
+
+    t = np.linspace(0.0, 0.1, 2001)
+    drive = np.column_stack([np.cos(2 * np.pi * 20 * t), np.sin(2 * np.pi * 20 * t)])
+    far = np.column_stack([np.cos(2 * np.pi * 300 * t), np.sin(2 * np.pi * 300 * t)])
+    near = np.column_stack([np.cos(2 * np.pi * 21 * t), np.sin(2 * np.pi * 21 * t)])
+    assert separable_prefix(far, drive) == 2
+    assert separable_prefix(np.hstack([far, near]), drive) == 2  # 21 Hz in 2 cycles: too close
+    # The kept columns leave at least MIN_DRIVE_SEPARATION of the drive outside their span.
+    Q, _ = np.linalg.qr(far)
+    left = np.linalg.norm(drive - Q @ (Q.T @ drive), axis=0) / np.linalg.norm(drive, axis=0)
+    assert np.all(left >= MIN_DRIVE_SEPARATION)

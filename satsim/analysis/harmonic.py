@@ -30,7 +30,8 @@ def transient_columns(t: np.ndarray, freq_hz: float, poles: np.ndarray | None) -
     decaying less than e-fold over the window), zero poles (the offset covers them), poles
     above Nyquist, and poles that have decayed by e^-40 within the first sample spacing.
     Slow poles that look like the offset or a drift stay in: they are collinear with each
-    other, not with the drive, so least squares still separates the drive.
+    other, not with the drive, so least squares still separates the drive. Columns come
+    farthest from the drive frequency first (see ``separable_prefix``).
     """
     if poles is None or len(poles) == 0:
         return np.zeros((len(t), 0))
@@ -40,7 +41,8 @@ def transient_columns(t: np.ndarray, freq_hz: float, poles: np.ndarray | None) -
     w = 2 * np.pi * freq_hz
     bandwidth = 2 * np.pi / span
     cols = []
-    for s in np.asarray(poles, dtype=complex):
+    ordered = np.asarray(poles, dtype=complex)
+    for s in ordered[np.argsort(-np.abs(np.abs(ordered.imag) - w), kind="stable")]:
         sigma, wd = s.real, abs(s.imag)
         slow = -sigma * span < 1.0
         if abs(s) < 1e-9 * (w + 1.0):
@@ -56,6 +58,24 @@ def transient_columns(t: np.ndarray, freq_hz: float, poles: np.ndarray | None) -
     return np.column_stack(cols) if cols else np.zeros((len(t), 0))
 
 
+#: Least share of the drive's cos/sin columns that the free-decay columns may leave unexplained
+#: (norm ratio). Below it the window cannot tell the drive from the transients: a few-cycle
+#: window on a mesh with dozens of modes near the drive made the fit err by 70 dB (cube).
+MIN_DRIVE_SEPARATION = 0.5
+
+
+def separable_prefix(transient: np.ndarray, drive: np.ndarray) -> int:
+    """How many leading transient columns keep every drive column at least
+    MIN_DRIVE_SEPARATION (norm ratio) outside their span."""
+    if transient.shape[1] == 0:
+        return 0
+    Q, _ = np.linalg.qr(transient)
+    c2 = (Q.T @ drive) ** 2  # (m x n_drive) energy of each drive column along q_j
+    left = 1.0 - np.cumsum(c2, axis=0) / np.sum(drive**2, axis=0)
+    ok = np.all(left >= MIN_DRIVE_SEPARATION**2, axis=1)
+    return int(np.argmin(ok)) if not ok.all() else transient.shape[1]
+
+
 def fit_harmonic(t: np.ndarray, y: np.ndarray, freq_hz: float,
                  poles: np.ndarray | None = None) -> HarmonicFit:
     """Fit offset + a cos(wt) + b sin(wt) (+ free decays at ``poles``) to each column of y.
@@ -68,8 +88,10 @@ def fit_harmonic(t: np.ndarray, y: np.ndarray, freq_hz: float,
     y = np.asarray(y, dtype=float)
     y2 = y.reshape(len(t), -1)
     w = 2 * np.pi * freq_hz
-    A = np.column_stack([np.ones_like(t), np.cos(w * t), np.sin(w * t),
-                         transient_columns(t, freq_hz, poles)])
+    drive = np.column_stack([np.cos(w * t), np.sin(w * t)])
+    T = transient_columns(t, freq_hz, poles)
+    T = T[:, :separable_prefix(T, drive)]
+    A = np.column_stack([np.ones_like(t), drive, T])
     coef, *_ = np.linalg.lstsq(A, y2, rcond=None)
     resid = y2 - A @ coef
     coef = coef[:3]

@@ -444,7 +444,7 @@ def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:
         return s[s.imag >= 0]
     md = modes(lin, count)
     w = 2 * np.pi * md.frequencies_hz
-    z = np.clip(np.nan_to_num(md.damping_ratios), 0, None)
+    z = np.clip(np.nan_to_num(md.damping_ratios), 0, 1e6)  # > 1: overdamped, a real pole
     return -z * w + 1j * w * np.sqrt(np.clip(1 - z**2, 0, None))
 
 
