@@ -199,7 +199,10 @@ def _run_runup(args, raw, scenario, cases, out: Path) -> int:
         def progress(t: float) -> None:
             bar.update(t - bar.n)
 
-        result = run_runup(scenario, progress=progress)
+        def stage(text: str) -> None:  # what runs besides the time stepping (simulated s)
+            bar.set_postfix_str(text)
+
+        result = run_runup(scenario, progress=progress, stage=stage)
         bar.close()
         (tmp / "model.xml").write_text(result.generated.xml)
         (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))

@@ -21,13 +21,13 @@ def shortened(path):
     """Overrides that keep a run short: two frequencies, short settle and dwell (a run-up:
     a 0.6 s profile, 0.1 s settling)."""
     scenario = load_scenario(path)
-    if scenario.analysis.method.value == "run_up":
-        return ["--set", "analysis.run_up.profile.duration_s=0.6",
-                "--set", "analysis.settle.min_time_s=0.1"]
-    hi = min(150.0, 1.0 / (25 * scenario.analysis.timestep_s))
     extra = []
     if scenario.model.kind == "cube":
-        extra = ["--set", "model.cube.cells=5"]  # the shipped 10 cells are for the main job
+        extra = ["--set", "model.cube.cells=5"]  # the shipped 8 cells are for the main job
+    if scenario.analysis.method.value == "run_up":
+        return ["--set", "analysis.run_up.profile.duration_s=0.6",
+                "--set", "analysis.settle.min_time_s=0.1", *extra]
+    hi = min(150.0, 1.0 / (25 * scenario.analysis.timestep_s))
     # 40 Hz keeps the longest dwell at 0.125 s (the plate scenarios step at 8e-6 s).
     return ["--set", f"analysis.frequencies_hz=[40.0, {hi}]",
             "--set", "analysis.settle={cycles: 2, min_time_s: 0.0}",

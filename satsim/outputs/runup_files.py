@@ -11,14 +11,25 @@ import numpy as np
 
 import satsim
 from satsim.analysis.frf import to_db
-from satsim.runup import QUASI_STEADY_MIN_RATIO, WINDOW_REVOLUTIONS, RunUpResult, significant
+from satsim.runup import (
+    QUASI_STEADY_MIN_RATIO,
+    RINGING_DECAY_TIMES,
+    WINDOW_REVOLUTIONS,
+    RunUpResult,
+    mean_over_speed,
+    resultant,
+    resultant_groups,
+    significant,
+)
 
 CSV_FILE = "runup.csv"
 PLOTS = {"orders": "runup_orders.png", "waterfall": "waterfall.png",
          "campbell": "campbell.png"}
 #: Phase reference of every amplitude in runup.csv.
 PHASE_CONVENTION = ("y(t) = amp * sin(order * phi(t) + phase), phi = wheel angle from the "
-                    "rotor's local +x (where the static imbalance sits) at phi = 0")
+                    "rotor's local +x (where the static imbalance sits) at phi = 0; with "
+                    "several wheels phi is the schedule's angle (phi(0) = 0) and wheel w "
+                    "turns at wheel_phases_deg[w] + phi")
 
 
 def _has_exact(result: RunUpResult, c: int) -> bool:
@@ -28,7 +39,11 @@ def _has_exact(result: RunUpResult, c: int) -> bool:
 def column_units(result: RunUpResult) -> dict[str, str]:
     """Unit of every runup.csv column."""
     units = {"time_s": "s", "wheel_speed_rpm": "rpm", "order": "1", "frequency_hz": "Hz",
-             "near_resonance": "1 if within a mode's band (else 0)"}
+             "near_resonance": "1 if within a mode's band (else 0)",
+             "sweep_transient": ("1 if within max(2 zeta f_n, sqrt(sweep rate)) of a mode "
+                                 "that the order crosses faster than quasi-steady or within "
+                                 f"{RINGING_DECAY_TIMES:g} decay times after the crossing "
+                                 "(else 0)")}
     for name, unit in zip(result.output_names, result.output_units):
         units[f"{name}_amp"] = unit
         units[f"{name}_db"] = f"dB re 1 {unit}"
@@ -39,7 +54,15 @@ def column_units(result: RunUpResult) -> dict[str, str]:
             units[f"{name}_at_rest_amp"] = unit
         if _has_exact(result, result.output_names.index(name)):
             units[f"{name}_exact_amp"] = unit
+    for base, cols in _groups(result).items():
+        unit = result.output_units[cols[0]]
+        units[f"{base}_amp"] = f"{unit} (resultant: sqrt of the sum of the squared x, y, z amps)"
+        units[f"{base}_linear_amp"] = unit
     return units
+
+
+def _groups(result: RunUpResult) -> dict[str, tuple[int, ...]]:
+    return resultant_groups(result.output_names, result.output_units)
 
 
 def runup_columns(result: RunUpResult) -> dict[str, np.ndarray]:
@@ -52,6 +75,7 @@ def runup_columns(result: RunUpResult) -> dict[str, np.ndarray]:
         "order": np.tile(tr.orders, nw),
         "frequency_hz": tr.frequency_hz.reshape(-1),
         "near_resonance": result.near_resonance.reshape(-1).astype(int),
+        "sweep_transient": result.sweep_transient.reshape(-1).astype(int),
     }
     for c, name in enumerate(result.output_names):
         a = tr.amplitude[:, :, c].reshape(-1)
@@ -65,7 +89,32 @@ def runup_columns(result: RunUpResult) -> dict[str, np.ndarray]:
             cols[f"{name}_at_rest_amp"] = np.abs(result.at_rest[:, :, c].reshape(-1))
         if _has_exact(result, c):
             cols[f"{name}_exact_amp"] = np.abs(result.exact[:, :, c].reshape(-1))
+    for base, group in _groups(result).items():
+        cols[f"{base}_amp"] = resultant(tr.amplitude, group).reshape(-1)
+        cols[f"{base}_linear_amp"] = resultant(result.linear, group).reshape(-1)
     return cols
+
+
+def resultant_summary(result: RunUpResult) -> dict[str, Any]:
+    """Per resultant quantity and order: its mean over the speed range (tracked, linearised
+    spinning model, model at rest) and its peak."""
+    tr = result.track
+    out: dict[str, Any] = {}
+    for base, group in _groups(result).items():
+        for j, h in enumerate(tr.orders):
+            amp = resultant(tr.amplitude[:, j], group)
+            k = int(np.argmax(amp))
+            entry = {"unit": result.output_units[group[0]],
+                     "mean_over_speed": mean_over_speed(tr.rpm, amp),
+                     "mean_over_speed_linear": mean_over_speed(
+                         tr.rpm, resultant(result.linear[:, j], group)),
+                     "peak": {"rpm": float(tr.rpm[k]), "frequency_hz": float(tr.frequency_hz[k, j]),
+                              "amplitude": float(amp[k])}}
+            if result.at_rest is not None:
+                entry["mean_over_speed_at_rest"] = mean_over_speed(
+                    tr.rpm, resultant(result.at_rest[:, j], group))
+            out[f"{base}@{h:g}"] = entry
+    return out
 
 
 def write_runup_csv(path: Path, result: RunUpResult) -> None:
@@ -92,10 +141,12 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
     imb = sc.excitation.imbalance
     tr = result.track
     sig = significant(result)
-    far = ~result.near_resonance
+    far = ~(result.near_resonance | result.sweep_transient)
+    steady = ~result.sweep_transient
     peaks: dict[str, Any] = {}
     err_lin: dict[str, Any] = {}
     err_lin_far: dict[str, Any] = {}
+    err_lin_steady: dict[str, Any] = {}
     err_exact: dict[str, Any] = {}
     for c, name in enumerate(result.output_names):
         for j, h in enumerate(tr.orders):
@@ -109,6 +160,8 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
             every = np.ones(len(tr.time_s), dtype=bool)
             err_lin[key] = _max_err(tr.amplitude[:, j, c], result.linear[:, j, c], every)
             err_lin_far[key] = _max_err(tr.amplitude[:, j, c], result.linear[:, j, c], far[:, j])
+            err_lin_steady[key] = _max_err(tr.amplitude[:, j, c], result.linear[:, j, c],
+                                           steady[:, j])
             if _has_exact(result, c):
                 err_exact[key] = _max_err(tr.amplitude[:, j, c], result.exact[:, j, c], every)
     dist = result.disturbance
@@ -128,11 +181,17 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
             "window_revolutions": WINDOW_REVOLUTIONS,
             "decimation": result.record.decimation,
             "windows": len(tr.time_s),
+            "motor_reaction": a.run_up.motor_reaction,
             **result.notes,
         },
         "disturbance": {"static_kg_m": dist.static, "dynamic_kg_m2": dist.dynamic,
                         "harmonics": [x.model_dump() for x in imb.harmonics],
                         "harmonic_phases_rad": dist.phases.tolist(), "seed": dist.seed,
+                        "wheel_phases_deg": np.degrees(result.phases_rad).tolist(),
+                        "wheel_phases_source": ("excitation.imbalance.phases_deg"
+                                                if imb.phases_deg is not None else
+                                                "default: wheel 0 at 0, others drawn from the "
+                                                "seed (satsim.runup.wheel_phases)"),
                         "source": imb.source},
         "phase_convention": PHASE_CONVENTION,
         "units": column_units(result),
@@ -140,6 +199,10 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
         "peaks": peaks,
         "max_abs_error_db_vs_linear": err_lin,
         "max_abs_error_db_vs_linear_away_from_resonance": err_lin_far,
+        "windows_away_from_resonance": int(far.sum()),
+        "max_abs_error_db_vs_linear_outside_sweep_transients": err_lin_steady,
+        "windows_outside_sweep_transients": int(steady.sum()),
+        "order_resultants": resultant_summary(result),
         "quasi_steady": {
             "criterion": (f"time in the half-power band >= {QUASI_STEADY_MIN_RATIO:g} decay "
                           "time constants: sweep rate <= 4 pi zeta^2 f^2 / "
@@ -154,14 +217,17 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
                            "quasi_steady": c.quasi_steady} for c in result.crossings],
         },
         "wall_time_s": round(result.wall_time_s if wall_time_s is None else wall_time_s, 3),
+        "wall_time_s_by_stage": result.stage_times_s,
     }
     if err_exact:
         out["max_abs_error_db_vs_exact"] = err_exact
     camp = result.campbell
     if camp is not None:
         out["natural_frequencies_hz_at_rest"] = camp.freqs_hz[0].tolist()
-        out["natural_frequencies_hz_at_top_speed"] = camp.freqs_hz[-1].tolist()
-        out["whirl_at_top_speed"] = camp.whirl[-1].tolist()
+        out["damping_ratios_at_rest"] = camp.damping_ratios[0].tolist()
+        if camp.spinning:
+            out["natural_frequencies_hz_at_top_speed"] = camp.freqs_hz[-1].tolist()
+            out["whirl_at_top_speed"] = camp.whirl[-1].tolist()
         out["top_speed_rpm"] = float(camp.rpm[-1])
     return out
 

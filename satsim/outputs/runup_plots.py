@@ -29,6 +29,16 @@ def _panels(n: int, width: float = 8.0, height: float = 2.6):
     return fig, axes.flat
 
 
+def _flagged(result: RunUpResult) -> tuple[np.ndarray, str]:
+    """Windows drawn hollow: near a resonance or in a sweep transient; with the modes at rest
+    of a dense modal spectrum (cube) nearly every window is near some damped mode, so there
+    only the sweep transients."""
+    camp = result.campbell
+    if camp is not None and not camp.spinning:
+        return result.sweep_transient, "sweep transient (crossing faster than quasi-steady)"
+    return result.near_resonance | result.sweep_transient, "near resonance or sweep transient"
+
+
 def plot_orders(path: Path, result: RunUpResult) -> None:
     """Tracked order amplitude (dB re 1 unit) against wheel speed, with the linearised and
     analytic predictions; windows near a resonance are marked hollow."""
@@ -36,11 +46,12 @@ def plot_orders(path: Path, result: RunUpResult) -> None:
     track = result.track
     items = [(j, c) for c in range(len(result.output_names)) for j in range(len(track.orders))
              if sig[j, c]]
+    hollow, hollow_label = _flagged(result)
     fig, axes = _panels(max(1, len(items)))
     for ax, (j, c) in zip(axes, items):
         name, unit = result.output_names[c], result.output_units[c]
         rpm = track.rpm
-        near = result.near_resonance[:, j]
+        near = hollow[:, j]
         y = to_db(track.amplitude[:, j, c])
         ax.plot(rpm, to_db(result.linear[:, j, c]), "-", color="tab:orange", lw=1.2,
                 label="linearised MuJoCo (spinning)")
@@ -53,7 +64,7 @@ def plot_orders(path: Path, result: RunUpResult) -> None:
         ax.plot(rpm[~near], y[~near], "o", ms=2.5, color="tab:blue", label="MuJoCo run-up")
         if near.any():
             ax.plot(rpm[near], y[near], "o", ms=2.5, mfc="none", color="tab:blue",
-                    label="near resonance")
+                    label=hollow_label)
         ax.set_title(f"{name}, order {track.orders[j]:g}", fontsize=9)
         ax.set_ylabel(f"dB re 1 {unit}")
         ax.set_xlabel("wheel speed (rpm)")
@@ -105,7 +116,11 @@ def plot_campbell(path: Path, result: RunUpResult) -> None:
     rpm_top = float(np.max(result.track.rpm)) if camp is None else float(camp.rpm[-1])
     rpm = np.linspace(0.0, rpm_top, 50)
     seen = set()
-    if camp is not None:
+    if camp is not None and not camp.spinning:
+        for j in range(camp.freqs_hz.shape[1]):
+            ax.axhline(camp.freqs_hz[0, j], color="0.45", lw=0.8,
+                       label=None if j else "modes at rest (no gyroscopic shift)")
+    elif camp is not None:
         for j in range(camp.freqs_hz.shape[1]):
             # Colour each curve by its whirl sense where the rotor spins.
             for k in range(len(camp.rpm) - 1):
@@ -129,11 +144,15 @@ def plot_campbell(path: Path, result: RunUpResult) -> None:
     ax.set_xlabel("wheel speed (rpm)")
     ax.set_ylabel("frequency (Hz)")
     ax.set_xlim(0, rpm_top * 1.08)
+    if camp is not None and not camp.spinning:
+        ax.set_ylim(0, 1.1 * max(h for h in result.track.orders) * rpm_top / 60.0)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
-    ax.set_title(f"{result.scenario.name}: Campbell diagram (damped frequencies of MuJoCo's "
-                 "model linearised while spinning)\ncircles: order crossings (red: faster "
-                 "than quasi-steady)", fontsize=9)
+    what = ("damped frequencies of MuJoCo's model linearised while spinning"
+            if camp is None or camp.spinning else
+            "modes of MuJoCo's model linearised at rest, as horizontal lines")
+    ax.set_title(f"{result.scenario.name}: Campbell diagram ({what})\ncircles: order "
+                 "crossings (red: faster than quasi-steady)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

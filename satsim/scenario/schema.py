@@ -278,6 +278,13 @@ class CubeModel(Strict):
 Model = Annotated[LumpedModel | PlateModel | IsolatorModel | CubeModel,
                   Field(discriminator="kind")]
 
+
+def wheel_count(model: LumpedModel | PlateModel | IsolatorModel | CubeModel) -> int:
+    """Flywheels in a model: one per cube wheel unit, one on an isolator, none otherwise."""
+    if isinstance(model, CubeModel):
+        return len(model.wheels)
+    return 1 if isinstance(model, IsolatorModel) else 0
+
 # -------------------------------------------------------------------------------- analysis
 
 
@@ -366,13 +373,20 @@ class Harmonic(Strict):
 
 
 class Imbalance(Strict):
-    """Wheel disturbance model. Defaults: Honeywell HR12 (12 N m s) as tabulated in Basilisk's
-    reaction-wheel library: U_s = 1.5e-6 kg m (static), U_d = 2.2e-7 kg m^2 (dynamic)."""
+    """Wheel disturbance model (the same for every wheel of the model). Defaults: Honeywell
+    HR12 (12 N m s) as tabulated in Basilisk's reaction-wheel library: U_s = 1.5e-6 kg m
+    (static), U_d = 2.2e-7 kg m^2 (dynamic).
+
+    ``phases_deg``: each wheel's angle at t = 0 (where its imbalance starts), one per wheel
+    in model order (model.wheels for a cube, one for an isolator). Default: wheel 0 at 0,
+    the others drawn uniformly in [0, 360) from ``seed`` (satsim.runup.wheel_phases).
+    """
 
     static: NonNegativeFloat = 1.5e-6  # U_s, kg m: radial force U_s Omega^2
     dynamic: NonNegativeFloat = 2.2e-7  # U_d, kg m^2: radial torque U_d Omega^2
     harmonics: list[Harmonic] = []
-    seed: Annotated[int, Field(strict=True, ge=0)] = 0  # phases of the harmonics
+    seed: Annotated[int, Field(strict=True, ge=0)] = 0  # phases of the harmonics and wheels
+    phases_deg: list[Annotated[float, Field(strict=True, ge=-360, le=360)]] | None = None
     method: ImbalanceMethod = ImbalanceMethod.APPLIED
     source: str = "Honeywell HR12, Basilisk simulation framework reaction wheel table"
 
@@ -396,10 +410,18 @@ class SpeedProfile(Strict):
 
 
 class RunUp(Strict):
-    """A run-up sweep: wheel speed profile and order tracking settings."""
+    """A run-up sweep: wheel speed profile and order tracking settings.
+
+    ``motor_reaction``: where the motor's feedforward torque I dOmega/dt reacts.
+    ``structure``: on the wheel's housing (a real motor; on a free-floating satellite the
+    run-up turns the whole satellite). ``inertial``: on inertial space (an ideal attitude
+    control absorbs the spin-up momentum; the structure sees the imbalance loads, the
+    gyroscopic coupling and the servo's drift corrections only).
+    """
 
     profile: SpeedProfile = SpeedProfile()
     orders: Annotated[list[PositiveFloat], Field(min_length=1)] = [1.0]
+    motor_reaction: Literal["structure", "inertial"] = "structure"
 
 
 class Analysis(Strict):
@@ -441,7 +463,9 @@ class Analysis(Strict):
 class Log(Strict):
     """Time-domain logs: log.mcap (MCAP, JSON-schema channels) and recording.rrd (Rerun).
 
-    Of each dwell the last ``periods`` periods are kept, ``frames_per_period`` frames each.
+    Of each dwell the last ``periods`` periods are kept, ``frames_per_period`` frames each. Of a
+    multisine the last period is kept, with ``frames_per_period`` frames per period of its
+    highest line (at most 1000 frames).
     ``magnify`` scales deformations in the Rerun view (default: automatic, so the largest
     displacement shows as ~5 % of the model's size).
     """
@@ -478,3 +502,14 @@ class Scenario(Strict):
     excitation: Excitation = Excitation()
     outputs: Outputs = Outputs()
     study: Study | None = None
+
+    @model_validator(mode="after")
+    def _one_phase_per_wheel(self) -> Scenario:
+        phases = self.excitation.imbalance.phases_deg
+        n = wheel_count(self.model)
+        if phases is not None and len(phases) != n:
+            raise ValueError(
+                f"@excitation.imbalance.phases_deg: {len(phases)} angle(s) given for the "
+                f"{n} wheel(s) of model.kind {self.model.kind!r}; allowed: a list of {n} "
+                f"angle(s) in degrees, one per wheel in model order")
+        return self

@@ -129,33 +129,59 @@ def speed_schedule(profile: SpeedProfile) -> SpeedSchedule:
 
 
 @dataclass(frozen=True)
-class WheelDrive:
-    """How the simulation drives the wheel and applies loads.
+class DrivenWheel:
+    """One wheel as the drive sees it.
 
     Attributes:
+      names: the wheel's element names (motor, servo, load actuators, sensors).
       spin_inertia: rotor inertia about the hinge (kg m^2): feedforward torque = I dOmega/dt.
       servo: PD gains when the speed is prescribed, None for torque control (open loop).
-      applied: loads fed as controls (the whole model for method applied; the harmonic
-        table only for method physical), or None.
-      load_via_xfrc: apply the loads as xfrc_applied on the (fixed) platform instead of the
-        load actuators (rigid mount: actuators on a body without DOFs do nothing).
+      phase: the wheel's angle at t = 0 (rad): its angle is phase + phi(t), phi the
+        schedule's angle; the imbalance (rotor's local +x) starts there.
+      frame: (3 x 3) mount frame e1, e2, a in platform axes (for xfrc_applied loads).
       site_offset: (3,) wheel_com in the platform frame (xfrc acts at the platform's com).
-      frame: (3 x 3) mount frame e1, e2, a in platform axes.
-      hold_compensation: divide each order's applied loads by sinc(f h): the held (zero-order
-        hold) staircase then has the intended fundamental.
-      spinning: the wheel follows the schedule; False holds it at rest (angle 0) while the
-        applied loads still follow the schedule: the paper's view of imbalance as forces on
-        a structure without gyroscopic coupling (a check, not a physical run).
     """
 
+    names: rotor.WheelNames
     spin_inertia: float
     servo: rotor.ServoGains | None
+    phase: float
+    frame: np.ndarray
+    site_offset: np.ndarray
+
+    @staticmethod
+    def of(wheel: rotor.Wheel, phase: float = 0.0) -> DrivenWheel:
+        return DrivenWheel(wheel.names, wheel.rotor.spin_inertia, wheel.servo, float(phase),
+                           wheel.frame, wheel.site_offset)
+
+
+@dataclass(frozen=True)
+class WheelDrive:
+    """How the simulation drives the wheels and applies loads. Every wheel follows the same
+    speed schedule, each from its own starting angle.
+
+    Attributes:
+      wheels: the driven wheels (their load actuators, in order, are the plant's inputs).
+      applied: loads fed as controls (the whole model for method applied; the harmonic
+        table only for method physical), or None; the same model for every wheel.
+      load_via_xfrc: apply the loads as xfrc_applied on the (fixed) platform instead of the
+        load actuators (rigid mount: actuators on a body without DOFs do nothing).
+      hold_compensation: divide each order's applied loads by sinc(f h): the held (zero-order
+        hold) staircase then has the intended fundamental.
+      spinning: the wheels follow the schedule; False holds them at rest while the applied
+        loads still follow the schedule: the paper's view of imbalance as forces on a
+        structure without gyroscopic coupling (a check, not a physical run).
+    """
+
+    wheels: tuple[DrivenWheel, ...]
     applied: WheelDisturbance | None
     load_via_xfrc: bool
-    site_offset: np.ndarray
-    frame: np.ndarray
     hold_compensation: bool = True
     spinning: bool = True
+
+    @property
+    def load_actuators(self) -> tuple[str, ...]:
+        return tuple(n for w in self.wheels for n in w.names.loads)
 
 
 @dataclass(frozen=True)
@@ -186,36 +212,48 @@ class RunUpRecord:
 
 def _controls(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, t_mid: np.ndarray,
               h: float) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
-    """(chunk x nu) ctrl, (chunk x nbody*6) xfrc_applied or None, (chunk x 6) load values."""
+    """(chunk x nu) ctrl, (chunk x nbody*6) xfrc_applied or None, (chunk x 6 n_wheels) load
+    values (wheels in order)."""
     m = plant.model
     phi, omega, alpha = schedule(t_mid)
     ctrl = np.zeros((len(t_mid), m.nu))
     if drive.spinning:
-        ctrl[:, m.actuator(rotor.MOTOR).id] = drive.spin_inertia * alpha
-        if drive.servo is not None:
-            ctrl[:, m.actuator(rotor.SERVO_ANGLE).id] = phi
-            ctrl[:, m.actuator(rotor.SERVO_SPEED).id] = omega
+        for w in drive.wheels:
+            ctrl[:, m.actuator(w.names.motor).id] = w.spin_inertia * alpha
+            if w.servo is not None:
+                ctrl[:, m.actuator(w.names.servo_angle).id] = w.phase + phi
+                ctrl[:, m.actuator(w.names.servo_speed).id] = omega
     if drive.applied is None:
         return ctrl, None, None
     gain = (lambda _h, f: 1.0 / np.sinc(f * h)) if drive.hold_compensation else None
-    loads = wheel_loads(drive.applied, phi, omega, alpha, order_gain=gain)
+    loads = _wheel_loads(drive, phi, omega, alpha, gain)
     if not drive.load_via_xfrc:
-        for k, name in enumerate(rotor.LOAD_ACTUATORS):
+        for k, name in enumerate(drive.load_actuators):
             ctrl[:, m.actuator(name).id] = loads[:, k]
         return ctrl, None, loads
-    body = m.body(rotor.PLATFORM).id
     xfrc = np.zeros((len(t_mid), m.nbody, 6))
-    force = loads[:, :3] @ drive.frame.T
-    torque = loads[:, 3:] @ drive.frame.T
-    # The platform is fixed, so its frame is the world's; xfrc acts at its com (frame origin).
-    xfrc[:, body, :3] = force
-    xfrc[:, body, 3:] = torque + np.cross(drive.site_offset, force)
+    for i, w in enumerate(drive.wheels):
+        body = m.body(w.names.platform).id
+        part = loads[:, 6 * i:6 * i + 6]
+        force = part[:, :3] @ w.frame.T
+        torque = part[:, 3:] @ w.frame.T
+        # The platform is fixed, so its frame is the world's; xfrc acts at its com.
+        xfrc[:, body, :3] = force
+        xfrc[:, body, 3:] = torque + np.cross(w.site_offset, force)
     return ctrl, xfrc.reshape(len(t_mid), -1), loads
+
+
+def _wheel_loads(drive: WheelDrive, phi: np.ndarray, omega: np.ndarray, alpha: np.ndarray,
+                 gain=None) -> np.ndarray:
+    """(n x 6 n_wheels) applied loads of every wheel (angle phase + phi), wheels in order."""
+    return np.hstack([wheel_loads(drive.applied, w.phase + phi, omega, alpha, order_gain=gain)
+                      for w in drive.wheels])
 
 
 def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
              initial_state: np.ndarray, decimation: int,
-             progress: Callable[[float], None] | None = None) -> RunUpRecord:
+             progress: Callable[[float], None] | None = None,
+             diverged: Callable[[int, np.ndarray], str] | None = None) -> RunUpRecord:
     """Step the model through the whole schedule with ``mujoco.rollout``, in chunks.
 
     Args:
@@ -226,13 +264,15 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
       initial_state: (nstate,) full-physics state at t = 0.
       decimation: keep every ``decimation``-th step's outputs.
       progress: called with the simulated time (s) after each chunk.
+      diverged: (step, last finite state) -> message for SimulationDiverged (default: the
+        step and the timestep).
     """
     m = plant.model
     h = float(m.opt.timestep)
     total = round(schedule.duration / h)
-    if np.any(plant.Wu) and plant.input_names != rotor.LOAD_ACTUATORS:
+    if np.any(plant.Wu) and plant.input_names != drive.load_actuators:
         raise ValueError("outputs with direct input terms need the load actuators as the "
-                         f"plant's inputs {rotor.LOAD_ACTUATORS}, got {plant.input_names}")
+                         f"plant's inputs {drive.load_actuators}, got {plant.input_names}")
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     nstate = mujoco.mj_stateSize(m, spec)
     cspec = mujoco.mjtState.mjSTATE_CTRL.value
@@ -243,8 +283,10 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
     state = np.array(initial_state, dtype=float)
     data = mujoco.MjData(m)
     n_out = len(plant.output_names)
-    adr_angle = int(m.sensor(rotor.ANGLE_SENSOR).adr[0])
-    adr_speed = int(m.sensor(rotor.SPEED_SENSOR).adr[0])
+    # The reference angle phi is the first wheel's measured angle less its starting angle.
+    ref = drive.wheels[0]
+    adr_angle = int(m.sensor(ref.names.angle_sensor).adr[0])
+    adr_speed = int(m.sensor(ref.names.speed_sensor).adr[0])
     per_step = (nstate + m.nsensordata + ncontrol) * 8
     chunk_max = max(256, CHUNK_BUDGET_BYTES // per_step)
     chunk_max -= chunk_max % decimation
@@ -260,7 +302,7 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
             out_state, sens = pool.rollout(m, data, state[None], control[None],
                                            control_spec=cspec)
             out_state, sens = out_state[0], sens[0]
-            _check(out_state, sens, done, h)
+            _check(out_state, sens, done, h, diverged)
             sel = np.flatnonzero(steps % decimation == 0)
             s = sens[sel]
             y = s @ plant.W0.T + plant.offsets
@@ -269,11 +311,11 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
                 # midpoint, hold-compensated); the states see its fundamental, the load at
                 # t_k itself. Direct feedthrough (D, Wu) gets the same: no delay, no gain.
                 phi, om, al = schedule(t[sel])
-                fundamental = wheel_loads(drive.applied, phi, om, al)
+                fundamental = _wheel_loads(drive, phi, om, al)
                 y += (fundamental - loads[sel]) @ D.T + fundamental @ plant.Wu.T
             keep_t.append(t[sel])
             if drive.spinning:
-                keep_a.append(s[:, adr_angle])
+                keep_a.append(s[:, adr_angle] - ref.phase)
                 keep_w.append(s[:, adr_speed])
             else:  # the loads' angle and speed
                 phi_ref, om_ref, _ = schedule(t[sel])
@@ -293,40 +335,45 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
 
 
 def feedthrough(plant: Plant, drive: WheelDrive, state: np.ndarray) -> np.ndarray:
-    """(n_outputs x 6) direct dependence of the outputs' sensor part on each applied load
-    channel at a fixed state (accelerations and force sensors read the current load)."""
+    """(n_outputs x 6 n_wheels) direct dependence of the outputs' sensor part on each applied
+    load channel at a fixed state (accelerations and force sensors read the current load)."""
     m = plant.model
     d = mujoco.MjData(m)
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    out = np.zeros((len(plant.output_names), 6))
-    body = m.body(rotor.PLATFORM).id
-    for k in range(7):
+    channels = [(w, k) for w in drive.wheels for k in range(6)]
+    out = np.zeros((len(plant.output_names), len(channels)))
+    for col in range(len(channels) + 1):
         mujoco.mj_setState(m, d, np.asarray(state, float), spec)
         d.ctrl[:] = 0
         d.xfrc_applied[:] = 0
-        if k < 6:
+        if col < len(channels):
+            w, k = channels[col]
             unit = np.zeros(6)
             unit[k] = 1.0
             if drive.load_via_xfrc:
-                f, tq = drive.frame @ unit[:3], drive.frame @ unit[3:]
-                d.xfrc_applied[body] = np.concatenate([f, tq + np.cross(drive.site_offset, f)])
+                f, tq = w.frame @ unit[:3], w.frame @ unit[3:]
+                d.xfrc_applied[m.body(w.names.platform).id] = np.concatenate(
+                    [f, tq + np.cross(w.site_offset, f)])
             else:
-                d.ctrl[m.actuator(rotor.LOAD_ACTUATORS[k]).id] = 1.0
+                d.ctrl[m.actuator(w.names.loads[k]).id] = 1.0
         mujoco.mj_forward(m, d)
         y = plant.W0 @ d.sensordata
-        if k < 6:
-            out[:, k] = y
+        if col < len(channels):
+            out[:, col] = y
         else:
             out -= y[:, None]
     return out
 
 
-def _check(state: np.ndarray, sens: np.ndarray, step0: int, h: float) -> None:
+def _check(state: np.ndarray, sens: np.ndarray, step0: int, h: float,
+           diverged: Callable[[int, np.ndarray], str] | None = None) -> None:
     ok = np.isfinite(state).all(axis=1) & np.isfinite(sens).all(axis=1)
     ok &= np.diff(np.concatenate([[(step0 - 0.5) * h], state[:, 0]])) > 0
     bad = np.flatnonzero(~ok)
     if bad.size:
         k = step0 + int(bad[0])
+        if diverged is not None:
+            raise SimulationDiverged(diverged(k, state[max(int(bad[0]) - 1, 0)]))
         raise SimulationDiverged(
             f"run-up simulation diverged at step {k} (t = {k * h:.6g} s): reduce "
             f"analysis.timestep_s (now {h:g} s) or use analysis.integrator: implicitfast")
@@ -335,29 +382,42 @@ def _check(state: np.ndarray, sens: np.ndarray, step0: int, h: float) -> None:
 # ------------------------------------------------------------ linearisation while spinning
 
 
-def hinge_dof(model: mujoco.MjModel) -> int:
-    return int(model.jnt_dofadr[model.joint(rotor.HINGE).id])
+def wheel_names(model: mujoco.MjModel) -> tuple[rotor.WheelNames, ...]:
+    """The wheels of a compiled run-up model (hinges ``<prefix>wheel_spin``), in model order."""
+    joints = (model.joint(i).name for i in range(model.njnt))
+    return tuple(rotor.WheelNames(p) for p in rotor.wheel_prefixes(joints))
+
+
+def hinge_dof(model: mujoco.MjModel, prefix: str = "") -> int:
+    return int(model.jnt_dofadr[model.joint(prefix + rotor.HINGE).id])
+
+
+def hinge_dofs(model: mujoco.MjModel) -> np.ndarray:
+    """DOF index of every wheel's hinge, wheels in model order."""
+    return np.array([hinge_dof(model, n.prefix) for n in wheel_names(model)], dtype=int)
 
 
 def linearize_spinning(plant: Plant, speed: float) -> linear.LinearModel:
-    """MuJoCo's linearisation about the wheel spinning steadily at ``speed`` (rad/s) relative
-    to the platform, everything else at rest at qpos0 (an equilibrium for a balanced rotor).
+    """MuJoCo's linearisation about every wheel spinning steadily at ``speed`` (rad/s)
+    relative to its platform, everything else at rest at qpos0 (an equilibrium for balanced
+    rotors).
 
     C contains the gyroscopic coupling (d Coriolis / d qvel at the spinning state), K and C the
-    spin servo (actuator forces are part of the dynamics: flg_actuation), B the generalised
+    spin servos (actuator forces are part of the dynamics: flg_actuation), B the generalised
     force per unit of each plant input (the load actuators). Same conventions as
-    ``linear.linearize``; use a balanced rotor (with imbalance the motion is periodic).
+    ``linear.linearize``; use balanced rotors (with imbalance the motion is periodic).
     """
     m = plant.model
     d = mujoco.MjData(m)
     mujoco.mj_resetData(m, d)
     qvel = np.zeros(m.nv)
-    qvel[hinge_dof(m)] = speed
     base_ctrl = np.zeros(m.nu)
     names = {m.actuator(i).name: i for i in range(m.nu)}
-    if rotor.SERVO_SPEED in names:
-        base_ctrl[names[rotor.SERVO_SPEED]] = speed
-        base_ctrl[names[rotor.SERVO_ANGLE]] = d.qpos[m.jnt_qposadr[m.joint(rotor.HINGE).id]]
+    for w in wheel_names(m):
+        qvel[hinge_dof(m, w.prefix)] = speed
+        if w.servo_speed in names:
+            base_ctrl[names[w.servo_speed]] = speed
+            base_ctrl[names[w.servo_angle]] = d.qpos[m.jnt_qposadr[m.joint(w.hinge).id]]
     return linear.linearize(plant, qvel=qvel, ctrl=base_ctrl)
 
 
