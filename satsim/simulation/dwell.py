@@ -216,7 +216,7 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
                 np.array([p.total for p in plans]), control, on_chunk, timestep=h,
                 nthread=analysis.threads, diverged=diverged, progress=progress)
 
-    model_poles = linear.poles(lin)
+    model_poles = lin.free_decay_poles
 
     def fits(i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Window, first half, second half of line i (the halves measure the transient)."""

@@ -57,6 +57,11 @@ class LinearModel:
         """(K, M, C) as sparse matrices (the linearisation is mostly zeros on meshes)."""
         return tuple(scipy.sparse.csc_matrix(A) for A in (self.K, self.M, self.C))
 
+    @functools.cached_property
+    def free_decay_poles(self) -> np.ndarray:
+        """``poles(self)``, computed once: every dwell of every input fits the same decays."""
+        return poles(self)
+
 
 def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
               ctrl: np.ndarray | None = None, coloured: bool = True) -> LinearModel:
