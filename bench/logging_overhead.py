@@ -7,6 +7,8 @@ are timed apart. Logging must cost at most 10 % of the simulation.
 
     python bench/logging_overhead.py                    # plate_rigid, one measured period
     python bench/logging_overhead.py scenarios/isolator_rigid.yaml --repeat 2
+    python bench/logging_overhead.py scenarios/cube_elastic_runup.yaml \
+        --set analysis.run_up.profile.duration_s=0.6 --set model.cube.cells=5   # a run-up
 
 Other jobs sharing the cores make wall times noisy: CPU times are steadier (but count both
 threads of a sine dwell, while logging runs on one).
@@ -35,6 +37,8 @@ SHORTEN = {
     ISOLATOR: ["analysis.frequencies_hz={spacing: log, start_hz: 1.0, stop_hz: 200.0, count: 12}"],
 }
 NO_LOGS = ["outputs.log.mcap=false", "outputs.log.rerun=false"]
+#: The shipped run-up scenarios turn their logs off; the runs with logs turn them on.
+LOGS = ["outputs.log.mcap=true", "outputs.log.rerun=true"]
 
 
 def timed_run(scenario: Path, sets: list[str], out: Path) -> tuple[float, float]:
@@ -52,24 +56,34 @@ def timed_run(scenario: Path, sets: list[str], out: Path) -> tuple[float, float]
 
 
 def in_process(scenario: Path, sets: list[str], out: Path) -> dict:
-    """In this process: the simulation without logs, with traces recorded, and write_logs."""
+    """In this process: the simulation without logs, with traces recorded, and write_logs
+    (a run-up: run_runup and write_runup_logs)."""
     from satsim.outputs.logs import MCAP_FILE, RRD_FILE, write_logs
+    from satsim.outputs.runup_logs import write_runup_logs
     from satsim.pipeline import run_case
+    from satsim.runup import run_runup
     from satsim.scenario import load_raw, study_cases, validate
+    from satsim.scenario.schema import Method
 
     def simulate(extra: list[str]):
         raw = load_raw(scenario, [*sets, *extra])
         sc = validate(raw, source=str(scenario))
         t0, c0 = time.perf_counter(), time.process_time()
-        results = [run_case(case, study_value=v) for v, case in study_cases(raw, sc)]
+        if sc.analysis.method is Method.RUN_UP:
+            results = run_runup(sc)
+        else:
+            results = [run_case(case, study_value=v) for v, case in study_cases(raw, sc)]
         return raw, sc, results, (time.perf_counter() - t0, time.process_time() - c0)
 
     _, _, _, plain = simulate(NO_LOGS)
-    raw, sc, results, recorded = simulate([])
+    raw, sc, results, recorded = simulate(LOGS)
     out.mkdir(parents=True, exist_ok=True)
+    text = yaml.safe_dump(raw, sort_keys=False)
     t0, c0 = time.perf_counter(), time.process_time()
-    summary = write_logs(out, scenario_text=yaml.safe_dump(raw, sort_keys=False), scenario=sc,
-                         results=results)
+    if sc.analysis.method is Method.RUN_UP:
+        summary = write_runup_logs(out, scenario_text=text, result=results)
+    else:
+        summary = write_logs(out, scenario_text=text, scenario=sc, results=results)
     logs = (time.perf_counter() - t0, time.process_time() - c0)
     sizes = {p.name: p.stat().st_size for p in (out / MCAP_FILE, out / RRD_FILE) if p.exists()}
     return {"plain": plain, "recorded": recorded, "logs": logs, "frames": summary.frames,
@@ -97,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
             # Alternate the order so a drifting machine load biases neither side.
             pair = [(False, tmp / f"off{i}"), (True, tmp / f"on{i}")]
             for logs_on, out in (pair if i % 2 == 0 else pair[::-1]):
-                t = timed_run(scenario, sets if logs_on else [*sets, *NO_LOGS], out)
+                t = timed_run(scenario, [*sets, *(LOGS if logs_on else NO_LOGS)], out)
                 (with_logs if logs_on else without).append(t)
             (w0, c0), (w1, c1) = without[-1], with_logs[-1]
             print(f"{i + 1:>6}  {w0:>13.2f}  {w1:>10.2f}  {w1 / w0:>6.3f}  {c0:>12.2f}  "

@@ -206,6 +206,11 @@ def _run_runup(args, raw, scenario, cases, out: Path) -> int:
         bar.close()
         (tmp / "model.xml").write_text(result.generated.xml)
         (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
+        if scenario.outputs.log.mcap or scenario.outputs.log.rerun:
+            from satsim.outputs.runup_logs import write_runup_logs
+
+            write_runup_logs(tmp, scenario_text=(tmp / "scenario.yaml").read_text(),
+                             result=result)
         summary = write_runup(tmp, result, plot=scenario.outputs.plot,
                               wall_time_s=time.perf_counter() - t0)
         write_summary(tmp / "summary.json", summary)

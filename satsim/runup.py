@@ -143,7 +143,8 @@ class RunUpResult:
 
     Attributes:
       scenario, generated: the scenario and the simulated model.
-      record: decimated time series (sim.RunUpRecord).
+      record: decimated time series (sim.RunUpRecord); with outputs.log.mcap or .rerun on,
+        its ``trace`` holds the frames for the logs (sim.log_steps).
       track: order tracks (analysis.order_tracking.OrderTrack), n_win windows x n_ord orders.
       output_names, output_units: (n_out,) as in the model (units N, m/s^2, N m).
       linear: (n_win x n_ord x n_out) complex steady-state prediction of the linearised
@@ -674,9 +675,17 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     def diverged(step: int, last: np.ndarray) -> str:
         return divergence_message(plant, slin.rest, a, "run-up", step, last)
 
+    log = scenario.outputs.log
+    frames = None
+    if log.mcap or log.rerun:  # frames for log.mcap / recording.rrd (outputs.runup_logs)
+        frames = sim.log_steps(schedule, float(plant.model.opt.timestep),
+                               top_order=max([*orders, *load_orders, 1.0]),
+                               frames_per_period=log.frames_per_period, periods=log.periods)
+
     say("time stepping")
     record = sim.simulate(plant, drive, schedule, initial_state=x0, decimation=decimation,
-                          progress=progress, diverged=diverged if slin is not None else None)
+                          keep_frames=frames, progress=progress,
+                          diverged=diverged if slin is not None else None)
 
     # Order tracking, after the settling time.
     settle_t = max(a.settle.min_time_s, a.settle.cycles * 2 * np.pi / w0)

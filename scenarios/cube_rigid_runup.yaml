@@ -40,4 +40,4 @@ excitation:
     dynamic: 2.2e-7
     method: applied
     seed: 0
-outputs: {plot: true, log: {mcap: false, rerun: false}}
+outputs: {plot: true, log: {mcap: true, rerun: true}}   # log.mcap, recording.rrd: docs/logging.md "Run-ups"

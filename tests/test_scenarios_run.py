@@ -49,6 +49,9 @@ def test_shortened_run(tmp_path, path, capsys):
         assert set(header) <= set(summary["units"])
         if scenario.outputs.plot:
             assert (out / "runup_orders.png").stat().st_size > 1000
+        log = scenario.outputs.log
+        assert (out / "log.mcap").is_file() == log.mcap
+        assert (out / "recording.rrd").is_file() == log.rerun
         assert not list(tmp_path.glob(".run.*")), "scratch folder left behind"
         return
     for name in ("model.xml", "frf.csv", "summary.json", "scenario.yaml"):

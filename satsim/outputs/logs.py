@@ -3,8 +3,10 @@
 Both are built from the decimated dwell traces (``CaseResult.traces``). The dwells, which
 each restart at t = 0 in simulation, are laid end to end on one time line (in the order
 case, input, frequency); every message also carries its dwell's own ``t_s``, ``freq_hz``,
-``input`` and ``case``. ``mcap`` and ``rerun`` are imported only here, and only when a log
-is written, so the physics stays importable without them. Channels, entities and units:
+``input`` and ``case``. A run-up (``satsim.outputs.runup_logs``) is one trace on its own
+time line, with a frequency per frame and its own channels added through a
+``LogExtension``. ``mcap`` and ``rerun`` are imported only here, and only when a log is
+written, so the physics stays importable without them. Channels, entities and units:
 docs/logging.md.
 """
 
@@ -135,8 +137,9 @@ def _drive_directions(model: mujoco.MjModel) -> np.ndarray:
     return out
 
 
-def model_info(generated) -> ModelInfo:
-    """Describe ``generated`` (a GeneratedModel) for the logs."""
+def model_info(generated, *, absolute_outputs: bool = False) -> ModelInfo:
+    """Describe ``generated`` (a GeneratedModel) for the logs; ``absolute_outputs``: its
+    output units are already absolute (a run-up's N, m/s^2), not per newton of drive."""
     plant = compile_plant(generated)
     m = plant.model
     per_actuator = _drive_directions(m)
@@ -176,7 +179,7 @@ def model_info(generated) -> ModelInfo:
     return ModelInfo(
         model=m, input_names=tuple(plant.input_names), G=G, drive_world=drive_world,
         output_names=tuple(plant.output_names),
-        value_units=tuple(value_unit(u) for u in plant.output_units),
+        value_units=tuple(u if absolute_outputs else value_unit(u) for u in plant.output_units),
         W0=np.asarray(plant.W0), offsets=np.asarray(plant.offsets), complete=~rate_part,
         bodies=bodies,
         body_names=tuple(_name(m, mujoco.mjtObj.mjOBJ_BODY, int(b), "body") for b in bodies),
@@ -272,7 +275,9 @@ def max_displacement(info: ModelInfo, qpos: np.ndarray, true: Poses) -> float:
 
 @dataclass(frozen=True)
 class Segment:
-    """One dwell trace on the run's time line: timeline t = offset_s + (t_dwell - t0_s)."""
+    """One dwell trace on the run's time line: timeline t = offset_s + (t_dwell - t0_s).
+
+    ``input_index`` is -1 for a trace without a drive input (a run-up)."""
 
     case: int
     input_index: int
@@ -299,8 +304,10 @@ def layout(results, infos: list[ModelInfo]) -> list[Segment]:
                 continue
             h = float(tr.state_time_s[0] - t[0])
             step = float(t[1] - t[0]) if len(t) > 1 else h
-            seg = Segment(case=c, input_index=info.input_names.index(tr.input_name), trace=tr,
-                          offset_s=offset, t0_s=float(t[0]))
+            index = (info.input_names.index(tr.input_name)
+                     if tr.input_name in info.input_names else -1)
+            seg = Segment(case=c, input_index=index, trace=tr, offset_s=offset,
+                          t0_s=float(t[0]))
             out.append(seg)
             offset = seg.end_s + step
     return out
@@ -308,6 +315,17 @@ def layout(results, infos: list[ModelInfo]) -> list[Segment]:
 
 def _ns(t_s: np.ndarray) -> np.ndarray:
     return np.round(np.asarray(t_s) * _NS).astype(np.int64)
+
+
+def frame_freqs(trace) -> np.ndarray:
+    """(n,) frequency of each frame (Hz): a dwell's drive frequency, or a run-up's per frame."""
+    return np.broadcast_to(np.asarray(trace.freq_hz, dtype=float), np.shape(trace.time_s))
+
+
+def _freq_meta(trace):
+    """A trace's frequency for the timeline metadata: a number, or [first, last] per frame."""
+    f = np.asarray(trace.freq_hz, dtype=float)
+    return float(f) if f.ndim == 0 else [float(f[0]), float(f[-1])]
 
 
 # ------------------------------------------------------------------------------ entry
@@ -324,20 +342,56 @@ class LogSummary:
     magnify_auto: bool = True
 
 
-def write_logs(folder: Path, *, scenario_text: str, scenario, results) -> LogSummary:
+class LogExtension:
+    """What a caller adds to ``write_logs`` (a run-up: satsim.outputs.runup_logs); these
+    defaults add nothing.
+
+    Attributes:
+      absolute_outputs: the outputs' units are absolute (N, m/s^2), not per newton of drive.
+      frequency_label: name of the ``series/drive_frequency_hz`` series.
+      timeline_text: what the ``time`` timeline is (Rerun's run info).
+    """
+
+    absolute_outputs = False
+    frequency_label = "drive frequency (Hz)"
+    timeline_text = ("Time line `time`: the dwells laid end to end (each dwell restarts at "
+                     "t = 0 in simulation); `series/drive_frequency_hz` says which dwell is on "
+                     "screen. FRF curves are on the `frequency_mHz` timeline (millihertz).")
+
+    def metadata(self) -> dict[str, dict[str, str]]:
+        """More MCAP metadata records, name -> {key: text}."""
+        return {}
+
+    def mcap(self, ch: _Channels, infos: list[ModelInfo], segments: list[Segment]) -> None:
+        """Add MCAP channels and messages (``ch.channel``, ``ch.add``)."""
+
+    def rerun(self, rr, rec, infos: list[ModelInfo], segments: list[Segment]) -> None:
+        """Log more Rerun entities into the recording stream ``rec``."""
+
+    def views(self, rrb) -> list:
+        """More tabs for the default Rerun layout."""
+        return []
+
+
+def write_logs(folder: Path, *, scenario_text: str, scenario, results,
+               extension: LogExtension | None = None) -> LogSummary:
     """Write ``log.mcap`` and/or ``recording.rrd`` into ``folder``.
 
     Args:
       folder: the run folder (being written).
       scenario_text: the scenario YAML as run (stored in both files).
       scenario: the validated Scenario; ``scenario.outputs.log`` says what to write.
-      results: list of satsim.pipeline.CaseResult, one per study case, with ``traces``.
+      results: list of satsim.pipeline.CaseResult, one per study case, with ``traces``
+        (anything with ``generated``, ``traces``, ``frf`` (None: no FRF curves) and
+        ``study_value``).
+      extension: more channels and views (see LogExtension), e.g. a run-up's.
     """
     folder = Path(folder)
     if not results:
         raise ValueError("write_logs: results is empty; give one CaseResult per study case")
     log = scenario.outputs.log
-    infos = [model_info(r.generated) for r in results]
+    ext = extension or LogExtension()
+    infos = [model_info(r.generated, absolute_outputs=ext.absolute_outputs) for r in results]
     segments = layout(results, infos)
     true = [poses(infos[s.case], np.asarray(s.trace.qpos)) for s in segments]
     files: list[Path] = []
@@ -345,7 +399,8 @@ def write_logs(folder: Path, *, scenario_text: str, scenario, results) -> LogSum
     if log.mcap:
         path = folder / MCAP_FILE
         messages = _write_mcap(path, scenario_text=scenario_text, scenario=scenario,
-                               results=results, infos=infos, segments=segments, true=true)
+                               results=results, infos=infos, segments=segments, true=true,
+                               ext=ext)
         files.append(path)
     magnify, auto = 1.0, log.magnify is None
     if log.rerun:
@@ -358,7 +413,8 @@ def write_logs(folder: Path, *, scenario_text: str, scenario, results) -> LogSum
             magnify = float(log.magnify)
         path = folder / RRD_FILE
         _write_rrd(path, scenario_text=scenario_text, scenario=scenario, results=results,
-                   infos=infos, segments=segments, true=true, magnify=magnify, auto=auto)
+                   infos=infos, segments=segments, true=true, magnify=magnify, auto=auto,
+                   ext=ext)
         files.append(path)
     frames = sum(len(s.trace.time_s) for s in segments)
     return LogSummary(tuple(files), frames, messages, magnify, auto)
@@ -402,9 +458,13 @@ def _simulation_meta(scenario, infos: list[ModelInfo]) -> dict[str, str]:
 
 _COMMON = {
     "t_s": {"type": "number", "description": "time within this dwell (s); each dwell starts "
-            "at t = 0 in simulation; the message log time is the run's continuous time line"},
-    "freq_hz": {"type": "number", "description": "drive frequency of this dwell (Hz)"},
-    "input": {"type": "string", "description": "the drive input swept in this dwell"},
+            "at t = 0 in simulation; the message log time is the run's continuous time line "
+            "(a run-up: its simulation time)"},
+    "freq_hz": {"type": "number", "description": "drive frequency of this dwell (Hz); in a "
+                "run-up the wheel rotation frequency (order 1) of the speed schedule at this "
+                "frame (Hz)"},
+    "input": {"type": "string", "description": "the drive input swept in this dwell "
+              "('run_up' in a run-up)"},
     "case": {"type": "integer", "description": "study case index (0 without a study); "
              "metadata record 'cases' gives its parameter value"},
 }
@@ -479,7 +539,7 @@ def _rows(template: str, table: np.ndarray, topic: str) -> list[str]:
 
 
 def _write_mcap(path: Path, *, scenario_text: str, scenario, results, infos, segments,
-                true) -> dict[str, int]:
+                true, ext: LogExtension) -> dict[str, int]:
     mcap_writer = _require("mcap.writer", "mcap", "mcap")
     with open(path, "wb") as fh:
         writer = mcap_writer.Writer(fh)
@@ -497,7 +557,7 @@ def _write_mcap(path: Path, *, scenario_text: str, scenario, results, infos, seg
             "description": "dwells laid end to end; log_time (ns) = (offset_s + t_s - t0_s) "
                            "* 1e9 for each segment",
             "segments": json.dumps([{
-                "case": s.case, "input": s.trace.input_name, "freq_hz": s.trace.freq_hz,
+                "case": s.case, "input": s.trace.input_name, "freq_hz": _freq_meta(s.trace),
                 "offset_s": s.offset_s, "t0_s": s.t0_s, "end_s": s.end_s,
                 "frames": len(s.trace.time_s)} for s in segments]),
         })
@@ -511,9 +571,12 @@ def _write_mcap(path: Path, *, scenario_text: str, scenario, results, infos, seg
                     "cells": json.dumps(f.cells.tolist()),
                     "description": "cells: vertex ids (local to the flex, the order of the "
                                    "/flex points) of each triangle (dim 2, 3) or edge (dim 1)"})
+        for name, record in ext.metadata().items():
+            writer.add_metadata(name, record)
         ch = _Channels(writer)
         for seg, p in zip(segments, true):
             _segment_messages(ch, infos[seg.case], seg, p)
+        ext.mcap(ch, infos, segments)
         writer.finish()
     return dict(ch.counts)
 
@@ -526,20 +589,9 @@ def _jsonable(value):
         return repr(value)
 
 
-def _segment_messages(ch: _Channels, info: ModelInfo, seg: Segment, p: Poses) -> None:
-    """All messages of one dwell, channel by channel."""
-    tr = seg.trace
-    t_s = np.asarray(tr.time_s, dtype=float)
-    ts_s = np.asarray(tr.state_time_s, dtype=float)
-    ns_sens, ns_state = _ns(seg.timeline(t_s)), _ns(seg.timeline(ts_s))
-    common = {"t_s": _F, "freq_hz": float(tr.freq_hz), "input": tr.input_name, "case": seg.case}
-    drive = np.asarray(tr.drive_n, dtype=float)
-    sens = np.asarray(tr.sensordata, dtype=float)
-    qpos, qvel = np.asarray(tr.qpos, dtype=float), np.asarray(tr.qvel, dtype=float)
-    xyz = dict.fromkeys("xyz", _F)
-    stamp = {"sec": _I, "nsec": _I}
-    sec_nsec = np.column_stack([ns_state // _NS, ns_state % _NS])
-
+def _drive_messages(ch: _Channels, info: ModelInfo, seg: Segment, drive: np.ndarray,
+                    ns_sens: np.ndarray, t_s: np.ndarray, common: dict) -> None:
+    """/drive: the swept input's drive signal (dwells and multisines)."""
     drive_id = ch.channel("/drive", "satsim.Drive", _schema(
         "satsim.Drive", "Applied drive force of the swept input, held over the step "
         "[t_s, t_s + timestep] (MuJoCo zero-order hold)",
@@ -553,9 +605,29 @@ def _segment_messages(ch: _Channels, info: ModelInfo, seg: Segment, p: Poses) ->
         fmt = _template({"force_n": _F, "force_world_n": None, **common})
         table = np.column_stack([drive, t_s])
     else:
-        fmt = _template({"force_n": _F, "force_world_n": xyz, **common})
+        fmt = _template({"force_n": _F, "force_world_n": dict.fromkeys("xyz", _F), **common})
         table = np.column_stack([drive, drive[:, None] * direction[None, :], t_s])
     ch.add(drive_id, "/drive", ns_sens, _rows(fmt, table, "/drive"))
+
+
+def _segment_messages(ch: _Channels, info: ModelInfo, seg: Segment, p: Poses) -> None:
+    """All messages of one dwell, channel by channel."""
+    tr = seg.trace
+    t_s = np.asarray(tr.time_s, dtype=float)
+    ts_s = np.asarray(tr.state_time_s, dtype=float)
+    ns_sens, ns_state = _ns(seg.timeline(t_s)), _ns(seg.timeline(ts_s))
+    # Every table ends with the columns t_s, freq_hz (the frame's time and frequency).
+    common = {"t_s": _F, "freq_hz": _F, "input": tr.input_name, "case": seg.case}
+    freq = frame_freqs(tr)
+    t_s, ts_s = np.column_stack([t_s, freq]), np.column_stack([ts_s, freq])
+    sens = np.asarray(tr.sensordata, dtype=float)
+    qpos, qvel = np.asarray(tr.qpos, dtype=float), np.asarray(tr.qvel, dtype=float)
+    xyz = dict.fromkeys("xyz", _F)
+    stamp = {"sec": _I, "nsec": _I}
+    sec_nsec = np.column_stack([ns_state // _NS, ns_state % _NS])
+    if tr.drive_n is not None:
+        _drive_messages(ch, info, seg, np.asarray(tr.drive_n, dtype=float), ns_sens, t_s,
+                        common)
 
     for name, adr, site in info.accelerometers:
         topic = f"/accel/{name}"
@@ -645,8 +717,8 @@ def _segment_messages(ch: _Channels, info: ModelInfo, seg: Segment, p: Poses) ->
         if not np.isfinite(v).all():
             raise ValueError(f"{topic}: non-finite values in the trace; the simulation diverged")
         ch.add(cid, topic, ns_state, [
-            fmt % (sec, nsec, base64.b64encode(v[k].tobytes()).decode(), t)
-            for k, ((sec, nsec), t) in enumerate(zip(sec_nsec.tolist(), ts_s.tolist()))])
+            fmt % (sec, nsec, base64.b64encode(v[k].tobytes()).decode(), *tail)
+            for k, ((sec, nsec), tail) in enumerate(zip(sec_nsec.tolist(), ts_s.tolist()))])
 
 
 def read_flex_points(message: dict) -> np.ndarray:
@@ -700,20 +772,21 @@ def _path(*parts: str) -> str:
 
 
 def _blueprint(rrb, magnify: float, auto: bool, has_hinges: bool, has_other: bool,
-               center: np.ndarray, size: float):
+               center: np.ndarray, size: float, *, frf: bool = True, extra: list = (),
+               frequency_label: str = LogExtension.frequency_label):
     how = "auto" if auto else "outputs.log.magnify"
     eye = rrb.archetypes.EyeControls3D(position=(center + size * np.array(EYE_OFFSET)).tolist(),
                                        look_target=center.tolist(), eye_up=[0.0, 1.0, 0.0])
     views = [rrb.TimeSeriesView(origin="series/force", name="forces (N)"),
              rrb.TimeSeriesView(origin="series/accel", name="accelerations (m/s²)")]
-    tabs = [rrb.TimeSeriesView(origin="frf", name="FRF (dB) — timeline frequency_mHz"),
-            rrb.TextDocumentView(origin="info", name="run info")]
+    tabs = [*extra, rrb.TextDocumentView(origin="info", name="run info")]
+    if frf:
+        tabs.insert(0, rrb.TimeSeriesView(origin="frf", name="FRF (dB) — timeline frequency_mHz"))
     if has_other:
         tabs.insert(0, rrb.TimeSeriesView(origin="series/output", name="other outputs"))
     if has_hinges:
         tabs.insert(0, rrb.TimeSeriesView(origin="series/hinge", name="hinges (rad, rad/s)"))
-    tabs.insert(0, rrb.TimeSeriesView(origin="series/drive_frequency_hz",
-                                      name="drive frequency (Hz)"))
+    tabs.insert(0, rrb.TimeSeriesView(origin="series/drive_frequency_hz", name=frequency_label))
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial3DView(origin="world", eye_controls=eye,
@@ -724,7 +797,7 @@ def _blueprint(rrb, magnify: float, auto: bool, has_hinges: bool, has_other: boo
 
 
 def _write_rrd(path: Path, *, scenario_text: str, scenario, results, infos, segments, true,
-               magnify: float, auto: bool) -> None:
+               magnify: float, auto: bool, ext: LogExtension) -> None:
     rr = _require("rerun", "rerun", "rerun-sdk")
     import rerun.blueprint as rrb
 
@@ -738,12 +811,15 @@ def _write_rrd(path: Path, *, scenario_text: str, scenario, results, infos, segm
     has_other = any(u != "N" for i in infos for u in i.value_units)
     first = infos[0].model if infos else None
     center = np.asarray(first.stat.center, dtype=float) if first else np.zeros(3)
-    rec.save(path, default_blueprint=_blueprint(rrb, magnify, auto, has_hinges, has_other,
-                                                center, max((i.extent for i in infos),
-                                                            default=1.0)))
+    has_frf = any(r.frf is not None for r in results)
+    rec.save(path, default_blueprint=_blueprint(
+        rrb, magnify, auto, has_hinges, has_other, center,
+        max((i.extent for i in infos), default=1.0), frf=has_frf, extra=ext.views(rrb),
+        frequency_label=ext.frequency_label))
     try:
         size = max((i.extent for i in infos), default=1.0)
-        amp = max((float(np.max(np.abs(s.trace.drive_n))) for s in segments), default=0.0)
+        amp = max((float(np.max(np.abs(s.trace.drive_n))) for s in segments
+                   if s.trace.drive_n is not None), default=0.0)
         arrow = ARROW_FRACTION * size / amp if amp > 0 else 0.0
         rec.send_recording_name(scenario.name)
         rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Y_UP, static=True)
@@ -756,9 +832,7 @@ def _write_rrd(path: Path, *, scenario_text: str, scenario, results, infos, segm
             (f"**Displacements magnified ×{magnify:.6g}** ({how}); model size (MuJoCo "
              f"stat.extent) {size:.4g} m."),
             f"Drive arrows: {arrow:.4g} m per N." if arrow else "",
-            ("Time line `time`: the dwells laid end to end (each dwell restarts at t = 0 in "
-             "simulation); `series/drive_frequency_hz` says which dwell is on screen. FRF "
-             "curves are on the `frequency_mHz` timeline (millihertz)."),
+            ext.timeline_text,
             "", "| setting | value |", "|---|---|",
             *(f"| {k} | {v} |" for k, v in {**sim, **ver}.items()),
         ])
@@ -770,23 +844,28 @@ def _write_rrd(path: Path, *, scenario_text: str, scenario, results, infos, segm
             scenario=scenario.name, timestep_s=float(sim["timestep_s"]),
             integrator=sim["integrator"], satsim_version=ver["satsim"],
             mujoco_version=ver["mujoco"]))
-        _rrd_series_styles(rr, rec, infos)
+        _rrd_series_styles(rr, rec, infos, drive=any(s.trace.drive_n is not None
+                                                     for s in segments),
+                           frequency_label=ext.frequency_label)
         for c, info in enumerate(infos):
             segs = [(s, p) for s, p in zip(segments, true) if s.case == c]
             start = segs[0][0].offset_s if segs else 0.0
             _rrd_geometry(rr, rec, info, start)
             if segs:
                 _rrd_case(rr, rec, info, segs, magnify, arrow)
-        _rrd_frf(rr, rec, results, scenario)
+        if has_frf:
+            _rrd_frf(rr, rec, results, scenario)
+        ext.rerun(rr, rec, infos, segments)
         rec.flush()
     finally:
         rec.disconnect()
 
 
-def _rrd_series_styles(rr, rec, infos: list[ModelInfo]) -> None:
-    rec.log("series/force/drive", rr.SeriesLines(names="drive force (N)"), static=True)
-    rec.log("series/drive_frequency_hz", rr.SeriesLines(names="drive frequency (Hz)"),
-            static=True)
+def _rrd_series_styles(rr, rec, infos: list[ModelInfo], *, drive: bool = True,
+                       frequency_label: str = LogExtension.frequency_label) -> None:
+    if drive:
+        rec.log("series/force/drive", rr.SeriesLines(names="drive force (N)"), static=True)
+    rec.log("series/drive_frequency_hz", rr.SeriesLines(names=frequency_label), static=True)
     seen = set()
     for info in infos:
         for name, _, _ in info.accelerometers:
@@ -932,8 +1011,38 @@ def _rrd_case(rr, rec, info: ModelInfo, segs, magnify: float, arrow: float) -> N
             labels=[name for name, _ in info.tendons], show_labels=False))
         rec.reset_time()
 
-    # Drive arrows: one per driven site actuator, at its (magnified) site position.
-    drive = cat([np.asarray(s.trace.drive_n, dtype=float) for s, _ in segs])
+    drive = None
+    if all(s.trace.drive_n is not None for s, _ in segs):  # dwells (a run-up has none)
+        drive = cat([np.asarray(s.trace.drive_n, dtype=float) for s, _ in segs])
+        _rrd_drive(rr, rec, info, segs, bounds, drive, vis, sens_idx, float(t_sens[0]), arrow)
+
+    # Scalar series.
+    sens = cat([np.asarray(s.trace.sensordata, dtype=float) for s, _ in segs])
+    qvel = cat([np.asarray(s.trace.qvel, dtype=float) for s, _ in segs])
+    freq = cat([frame_freqs(s.trace) for s, _ in segs])
+
+    def series(path: str, values: np.ndarray, idx) -> None:
+        rec.send_columns(path, indexes=idx, columns=rr.Scalars.columns(scalars=values))
+
+    if drive is not None:
+        series("series/force/drive", drive, sens_idx)
+    series("series/drive_frequency_hz", freq, sens_idx)
+    for name, adr, _ in info.accelerometers:
+        for i, a in enumerate("xyz"):
+            series(_path("series/accel", name, a), sens[:, adr + i], sens_idx)
+    if info.output_names:
+        values = sens @ info.W0.T + info.offsets
+        for i, (o, u) in enumerate(zip(info.output_names, info.value_units)):
+            series(_output_path(o, u), values[:, i], sens_idx)
+    for name, qadr, dadr in info.hinges:
+        series(_path("series/hinge", name, "angle"), qpos[:, qadr], state_idx)
+        series(_path("series/hinge", name, "speed"), qvel[:, dadr], state_idx)
+
+
+def _rrd_drive(rr, rec, info: ModelInfo, segs, bounds, drive: np.ndarray, vis: Poses, sens_idx,
+               t0: float, arrow: float) -> None:
+    """Drive arrows: one per driven site actuator, at its (magnified) site position."""
+    m = info.model
     per_act = _drive_directions(m)
     arrows_v, arrows_o, counts = [], [], []
     for (a, b), (seg, _) in zip(bounds, segs):
@@ -946,31 +1055,10 @@ def _rrd_case(rr, rec, info: ModelInfo, segs, magnify: float, arrow: float) -> N
     if sum(counts):
         rec.send_columns("world/drive", indexes=sens_idx, columns=rr.Arrows3D.columns(
             vectors=np.concatenate(arrows_v), origins=np.concatenate(arrows_o)).partition(counts))
-        rec.set_time("time", duration=float(t_sens[0]))
+        rec.set_time("time", duration=t0)
         rec.log("world/drive", rr.Arrows3D.from_fields(colors=[[220, 30, 30, 255]],
                                                         radii=[0.006 * info.extent]))
         rec.reset_time()
-
-    # Scalar series.
-    sens = cat([np.asarray(s.trace.sensordata, dtype=float) for s, _ in segs])
-    qvel = cat([np.asarray(s.trace.qvel, dtype=float) for s, _ in segs])
-    freq = cat([np.full(len(s.trace.time_s), float(s.trace.freq_hz)) for s, _ in segs])
-
-    def series(path: str, values: np.ndarray, idx) -> None:
-        rec.send_columns(path, indexes=idx, columns=rr.Scalars.columns(scalars=values))
-
-    series("series/force/drive", drive, sens_idx)
-    series("series/drive_frequency_hz", freq, sens_idx)
-    for name, adr, _ in info.accelerometers:
-        for i, a in enumerate("xyz"):
-            series(_path("series/accel", name, a), sens[:, adr + i], sens_idx)
-    if info.output_names:
-        values = sens @ info.W0.T + info.offsets
-        for i, (o, u) in enumerate(zip(info.output_names, info.value_units)):
-            series(_output_path(o, u), values[:, i], sens_idx)
-    for name, qadr, dadr in info.hinges:
-        series(_path("series/hinge", name, "angle"), qpos[:, qadr], state_idx)
-        series(_path("series/hinge", name, "speed"), qvel[:, dadr], state_idx)
 
 
 def _rrd_frf(rr, rec, results, scenario) -> None:

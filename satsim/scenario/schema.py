@@ -465,7 +465,11 @@ class Log(Strict):
 
     Of each dwell the last ``periods`` periods are kept, ``frames_per_period`` frames each. Of a
     multisine the last period is kept, with ``frames_per_period`` frames per period of its
-    highest line (at most 1000 frames).
+    highest line (at most 1000 frames). A run-up keeps ``frames_per_period`` frames per period
+    of its highest order at the current speed (equally spaced in wheel angle) over the whole
+    sweep if that is at most 2000 frames (``simulation.runup.MAX_LOG_FRAMES``); otherwise
+    bursts of ``periods`` periods of that order at that rate, as many as fit in 2000 frames
+    (62 with the defaults), starting at evenly spaced times.
     ``magnify`` scales deformations in the Rerun view (default: automatic, so the largest
     displacement shows as ~5 % of the model's size).
     """

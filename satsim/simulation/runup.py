@@ -11,6 +11,7 @@ work per step. Outputs are decimated as they come out of each chunk.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -22,6 +23,7 @@ from satsim.errors import SimulationDiverged
 from satsim.modelgen import rotor
 from satsim.scenario.schema import SpeedProfile
 from satsim.simulation import linear
+from satsim.simulation.dwell import Trace
 from satsim.simulation.plant import Plant
 from satsim.theory.imbalance import WheelDisturbance, wheel_loads
 
@@ -33,6 +35,11 @@ STEP_TRANSITION_FRACTION = 0.25
 
 #: Bytes of rollout buffers per chunk (state + sensordata + control).
 CHUNK_BUDGET_BYTES = 32 * 2**20
+
+#: Most frames a run-up keeps for its logs (log.mcap, recording.rrd); see ``log_steps``.
+MAX_LOG_FRAMES = 2000
+#: ``RunUpTrace.input_name``: a run-up has no single drive input.
+RUN_UP_INPUT = "run_up"
 
 
 # ------------------------------------------------------------------------------ schedules
@@ -184,6 +191,57 @@ class WheelDrive:
         return tuple(n for w in self.wheels for n in w.names.loads)
 
 
+def log_steps(schedule: SpeedSchedule, timestep: float, *, top_order: float,
+              frames_per_period: int, periods: float,
+              max_frames: int = MAX_LOG_FRAMES) -> np.ndarray:
+    """Steps (sorted indices from 0) whose frames a run-up keeps for its logs.
+
+    Candidates: ``frames_per_period`` frames per period of order ``top_order`` at the current
+    speed, i.e. a frame each time top_order times the schedule's angle passes a multiple of
+    2 pi / frames_per_period (equally spaced in wheel angle; at most one per step; step 0
+    always). All are kept if there are at most ``max_frames``; else bursts of
+    ceil(frames_per_period * periods) consecutive candidates (``periods`` periods of that
+    order) are kept, max_frames // burst of them, starting at times j T / n_bursts (T the
+    run's duration, j = 0 .. n_bursts - 1): the whole sweep is sampled and each burst
+    resolves the vibration at its speed.
+    """
+    total = round(schedule.duration / timestep)
+    phi = schedule(np.arange(total) * timestep)[0]
+    cycle = np.floor(np.abs(phi - phi[0]) * (top_order * frames_per_period / (2 * np.pi)))
+    candidates = np.flatnonzero(np.diff(cycle, prepend=-1.0) > 0)
+    if len(candidates) <= max_frames:
+        return candidates
+    size = min(max(1, math.ceil(frames_per_period * periods - 1e-9)), max_frames)
+    bursts = max_frames // size
+    first = np.searchsorted(candidates, np.round(np.arange(bursts) * total / bursts))
+    keep = (first[:, None] + np.arange(size)[None, :]).ravel()
+    return candidates[np.unique(keep[keep < len(candidates)])]
+
+
+@dataclass(frozen=True)
+class RunUpTrace(Trace):
+    """Frames of a run-up kept for its logs (the steps of ``log_steps``).
+
+    A dwell Trace (time_s, sensordata, state_time_s, qpos, qvel as there) with ``freq_hz``
+    per frame: (n,) the schedule's wheel rotation frequency Omega / 2 pi (order 1) at time_s
+    (Hz); ``input_name`` RUN_UP_INPUT and ``drive_n`` None (no single drive). Besides:
+
+    Attributes:
+      ctrl: (n x nu) every actuator's control held over the step: motor feedforward torque
+        (N m), servo angle (rad) and speed (rad/s) set points, load actuators (N, N m).
+      loads: (n x 6 n_wheels) the applied load channels held over the step (N, N m, along
+        each wheel's mount frame e1, e2, a), also where they go in as xfrc_applied (rigid
+        mount); None without applied loads. load_names: their names (the load actuators,
+        wheels in order).
+      schedule_speed: (n,) the schedule's speed at state_time_s (rad/s).
+    """
+
+    ctrl: np.ndarray
+    loads: np.ndarray | None
+    load_names: tuple[str, ...]
+    schedule_speed: np.ndarray
+
+
 @dataclass(frozen=True)
 class RunUpRecord:
     """Decimated samples of one run-up.
@@ -197,6 +255,7 @@ class RunUpRecord:
       rates: (n x n_outputs) W1 s, whose time derivative completes each output.
       output_names: (n_outputs,); timestep_s, decimation: step and samples kept per step.
       steps: time steps simulated.
+      trace: the frames kept for the logs (``simulate``'s ``keep_frames``), or None.
     """
 
     time_s: np.ndarray
@@ -208,6 +267,7 @@ class RunUpRecord:
     timestep_s: float
     decimation: int
     steps: int
+    trace: RunUpTrace | None = None
 
 
 def _controls(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, t_mid: np.ndarray,
@@ -252,6 +312,7 @@ def _wheel_loads(drive: WheelDrive, phi: np.ndarray, omega: np.ndarray, alpha: n
 
 def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
              initial_state: np.ndarray, decimation: int,
+             keep_frames: np.ndarray | None = None,
              progress: Callable[[float], None] | None = None,
              diverged: Callable[[int, np.ndarray], str] | None = None) -> RunUpRecord:
     """Step the model through the whole schedule with ``mujoco.rollout``, in chunks.
@@ -263,6 +324,8 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
         model's timestep.
       initial_state: (nstate,) full-physics state at t = 0.
       decimation: keep every ``decimation``-th step's outputs.
+      keep_frames: sorted steps whose full frames (sensors, controls, loads, state) are kept
+        as ``RunUpRecord.trace`` for the logs (see ``log_steps``), or None.
       progress: called with the simulated time (s) after each chunk.
       diverged: (step, last finite state) -> message for SimulationDiverged (default: the
         step and the timestep).
@@ -291,6 +354,7 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
     chunk_max = max(256, CHUNK_BUDGET_BYTES // per_step)
     chunk_max -= chunk_max % decimation
     keep_t, keep_a, keep_w, keep_y, keep_r = [], [], [], [], []
+    frames = []
     done = 0
     with rollout.Rollout(nthread=0) as pool:
         while done < total:
@@ -323,15 +387,33 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
                 keep_w.append(om_ref)
             keep_y.append(y)
             keep_r.append(s @ plant.W1.T)
+            if keep_frames is not None:
+                lo, hi = np.searchsorted(keep_frames, [done, done + n])
+                pick = np.asarray(keep_frames[lo:hi], dtype=int) - done
+                frames.append((t[pick], ctrl[pick], None if loads is None else loads[pick],
+                               sens[pick], out_state[pick]))
             state = out_state[-1]
             done += n
             if progress:
                 progress(done * h)
     cat = np.concatenate
+    trace = _trace(m, drive, schedule, frames) if keep_frames is not None else None
     return RunUpRecord(time_s=cat(keep_t), angle=cat(keep_a), speed=cat(keep_w),
                        outputs=cat(keep_y).reshape(-1, n_out), rates=cat(keep_r).reshape(-1, n_out),
                        output_names=plant.output_names, timestep_s=h, decimation=decimation,
-                       steps=total)
+                       steps=total, trace=trace)
+
+
+def _trace(m: mujoco.MjModel, drive: WheelDrive, schedule: SpeedSchedule,
+           frames: list[tuple]) -> RunUpTrace:
+    t, ctrl, sens, x = (np.concatenate([f[k] for f in frames]) for k in (0, 1, 3, 4))
+    loads = None if drive.applied is None else np.concatenate([f[2] for f in frames])
+    state_t = x[:, 0]
+    return RunUpTrace(freq_hz=schedule(t)[1] / (2 * np.pi), input_name=RUN_UP_INPUT, time_s=t,
+                      drive_n=None, sensordata=sens, state_time_s=state_t,
+                      qpos=x[:, 1:1 + m.nq], qvel=x[:, 1 + m.nq:1 + m.nq + m.nv], ctrl=ctrl,
+                      loads=loads, load_names=drive.load_actuators,
+                      schedule_speed=schedule(state_t)[1])
 
 
 def feedthrough(plant: Plant, drive: WheelDrive, state: np.ndarray) -> np.ndarray:
