@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from satsim.analysis.harmonic import fit_harmonic
 from satsim.scenario.schema import Analysis, InitialState
@@ -228,8 +229,10 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
                                           model_poles).amplitude)
                      for part in (slice(None), slice(None, half), slice(half, None)))
 
-    # The least-squares fits release the GIL: spread them over the same threads as the steps.
-    with ThreadPoolExecutor(max_workers=analysis.threads or os.cpu_count() or 1) as pool:
+    # The least-squares fits release the GIL: spread them over the same threads as the steps,
+    # each with a one-thread BLAS (nested BLAS threads oversubscribe the cores).
+    with (threadpool_limits(limits=1, user_api="blas"),
+          ThreadPoolExecutor(max_workers=analysis.threads or os.cpu_count() or 1) as pool):
         fitted = list(pool.map(fits, range(len(plans))))
     response, first, second = (np.array([f[k] for f in fitted]).reshape(len(plans), n_out)
                                for k in range(3))
