@@ -125,7 +125,7 @@ if __name__ == "__main__":
     thread_speedup("isolator_rigid", "isolator (nv 7), 3 inputs", {}, 16)
     thread_speedup("plate_rigid", "plate-isolator (12 cells), 3 inputs",
                    {"analysis.settle.cycles": 1, "analysis.dwell.cycles": 2,
-                    "analysis.settle.min_time_s": 0, "analysis.dwell.min_time_s": 0}, 4)
+                    "analysis.settle.min_time_s": 0, "analysis.dwell.min_time_s": 0}, 8)
     mesh_growth()
     frequency_count()
     if not quick:

@@ -150,4 +150,4 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
                      method=scenario.analysis.method.value,
                      extra={"steps": steps, "inputs": len(per_input)})
     return CaseResult(scenario=scenario, study_value=study_value, generated=generated,
-                      frf=sweep, modes=linear.modes(lin), traces=tuple(traces))
+                      frf=sweep, modes=lin.default_modes, traces=tuple(traces))

@@ -58,6 +58,11 @@ class LinearModel:
         return tuple(scipy.sparse.csc_matrix(A) for A in (self.K, self.M, self.C))
 
     @functools.cached_property
+    def default_modes(self) -> Modes:
+        """``modes(self)``, computed once (reports and free-decay poles share it)."""
+        return modes(self)
+
+    @functools.cached_property
     def free_decay_poles(self) -> np.ndarray:
         """``poles(self)``, computed once: every dwell of every input fits the same decays."""
         return poles(self)
@@ -447,7 +452,7 @@ def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:
                       [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
         s = np.linalg.eigvals(A)
         return s[s.imag >= 0]
-    md = modes(lin, count)
+    md = lin.default_modes if count is None else modes(lin, count)
     w = 2 * np.pi * md.frequencies_hz
     z = np.clip(np.nan_to_num(md.damping_ratios), 0, 1e6)  # > 1: overdamped, a real pole
     return -z * w + 1j * w * np.sqrt(np.clip(1 - z**2, 0, None))
