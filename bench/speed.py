@@ -37,36 +37,48 @@ def scenario(name: str, **analysis):
     return validate(raw)
 
 
-def step_costs(name: str, nstep: int = 2000) -> None:
+def step_costs(name: str, nstep: int = 1000, repeats: int = 5) -> None:
+    """Raw mj_step vs the harness, alternated ``repeats`` times; the fastest of each (this
+    machine's speed drifts by tens of % within seconds, alternating keeps both under the same
+    drift)."""
     _, plant, lin = build(scenario(name))
     m = plant.model
     d = mujoco.MjData(m)
-    t0 = time.perf_counter()
-    mujoco.mj_step(m, d, nstep)
-    raw = (time.perf_counter() - t0) / nstep
     x0 = state_at(m, np.zeros(m.nv), np.zeros(m.nv))
-    t0 = time.perf_counter()
-    run_chunked(m, x0[None], np.array([nstep]), lambda i, t: np.zeros((len(i), t.shape[1], m.nu)),
-                lambda *a: None, timestep=m.opt.timestep, nthread=1)
-    harness = (time.perf_counter() - t0) / nstep
-    print(f"{name:<14} nv {m.nv:>5}  raw mj_step {raw * 1e6:8.1f} us ({raw * 1e6 / m.nv:.3f} "
-          f"us/DOF)  harness {harness * 1e6:8.1f} us  overhead ratio {harness / raw:5.2f}")
-
-
-def thread_speedup(name: str, label: str, overrides: dict, count: int) -> None:
-    grid = {"spacing": "log", "start_hz": 40.0, "stop_hz": 200.0, "count": count}
-    times = {}
-    for n in (1, 2):
-        raw = load_raw(ROOT / "scenarios" / f"{name}.yaml",
-                       [f"{k}={v}" for k, v in overrides.items()])
-        raw["analysis"].update(frequencies_hz=grid, threads=n, method="sine_dwell")
-        raw["outputs"] = {"plot": False, "log": {"mcap": False, "rerun": False}}
-        sc = validate(raw)
+    raws, harnesses = [], []
+    for _ in range(repeats):
         t0 = time.perf_counter()
-        run_case(sc)
-        times[n] = time.perf_counter() - t0
-    print(f"{label} sine dwell, {count} lines: 1 thread {times[1]:.1f} s, 2 threads "
-          f"{times[2]:.1f} s, speed-up {times[1] / times[2]:.2f}x")
+        mujoco.mj_step(m, d, nstep)
+        raws.append((time.perf_counter() - t0) / nstep)
+        t0 = time.perf_counter()
+        run_chunked(m, x0[None], np.array([nstep]),
+                    lambda i, t: np.zeros((len(i), t.shape[1], m.nu)), lambda *a: None,
+                    timestep=m.opt.timestep, nthread=1)
+        harnesses.append((time.perf_counter() - t0) / nstep)
+    raw, harness = min(raws), min(harnesses)
+    print(f"{name:<14} nv {m.nv:>5}  raw mj_step {raw * 1e6:8.1f} us ({raw * 1e6 / m.nv:.3f} "
+          f"us/DOF)  harness {harness * 1e6:8.1f} us  overhead ratio {harness / raw:5.2f} "
+          f"(fastest of {repeats} alternated)")
+
+
+def thread_speedup(name: str, label: str, overrides: dict, count: int, repeats: int = 2) -> None:
+    """Whole run_case (linearisation, dwells, fits) with 1 and 2 threads, alternated
+    ``repeats`` times; the fastest of each."""
+    grid = {"spacing": "log", "start_hz": 40.0, "stop_hz": 200.0, "count": count}
+    times: dict[int, list[float]] = {1: [], 2: []}
+    for _ in range(repeats):
+        for n in (1, 2):
+            raw = load_raw(ROOT / "scenarios" / f"{name}.yaml",
+                           [f"{k}={v}" for k, v in overrides.items()])
+            raw["analysis"].update(frequencies_hz=grid, threads=n, method="sine_dwell")
+            raw["outputs"] = {"plot": False, "log": {"mcap": False, "rerun": False}}
+            sc = validate(raw)
+            t0 = time.perf_counter()
+            run_case(sc)
+            times[n].append(time.perf_counter() - t0)
+    one, two = min(times[1]), min(times[2])
+    print(f"{label} sine dwell, {count} lines: 1 thread {one:.1f} s, 2 threads {two:.1f} s, "
+          f"speed-up {one / two:.2f}x (fastest of {repeats} alternated)")
 
 
 def cube_fd_vs_td() -> None:
