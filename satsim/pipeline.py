@@ -111,7 +111,14 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     record = (dwell.Recording(log.frames_per_period, log.periods)
               if dwell_on and (log.mcap or log.rerun) else None)
     lin_all, unit_states = linear.frf_all(lin, freqs, keep_states=True, progress=progress)
-    for name in dict.fromkeys(r.input for r in reports):
+    names = list(dict.fromkeys(r.input for r in reports))
+    dwells = {}
+    if method is Method.SINE_DWELL:  # every input's dwells in one batch over the threads
+        results = dwell.sine_dwells(plant, lin, freqs, scenario.analysis,
+                                    input_indices=[plant.input_index(n) for n in names],
+                                    progress=progress, record=record)
+        dwells = dict(zip(names, results))
+    for name in names:
         j = plant.input_index(name)
         lin_h = lin_all[:, :, j]
         if method is Method.MULTISINE:
@@ -122,8 +129,7 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
             per_input[name] = (lin_h, res.response, (res.previous, res.response))
             steps += res.steps
         elif dwell_on:
-            result = dwell.sine_dwell(plant, lin, freqs, scenario.analysis, input_index=j,
-                                      progress=progress, record=record)
+            result = dwells[name]
             traces.extend(result.traces)
             per_input[name] = (lin_h, result.response, (result.first_half, result.second_half))
             steps += int(result.steps.sum())

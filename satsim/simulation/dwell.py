@@ -160,21 +160,37 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
                *, input_index: int = 0,
                progress: Callable[[int], None] | None = None,
                record: Recording | None = None) -> DwellResult:
-    """Run one sine dwell per frequency and fit the steady-state amplitude and phase.
+    """Run one sine dwell per frequency of one drive input (see ``sine_dwells``)."""
+    return sine_dwells(plant, lin, freqs_hz, analysis, input_indices=[input_index],
+                       progress=progress, record=record)[0]
+
+
+def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
+                analysis: Analysis, *, input_indices: list[int],
+                progress: Callable[[int], None] | None = None,
+                record: Recording | None = None) -> list[DwellResult]:
+    """Run one sine dwell per (input, frequency) and fit the steady-state amplitude and phase.
+
+    Every input's dwells run in one batch, so the threads share all of them (the longest
+    dwell no longer bounds each input's batch).
 
     Args:
       plant: compiled model with output maps.
       lin: its linearisation (initial states, divergence hints).
       freqs_hz: (n_freqs,) drive frequencies.
       analysis: timestep, settling, dwell and thread settings.
-      input_index: which drive input is excited.
-      progress: called with the number of frequencies finished since the last call.
+      input_indices: the drive inputs, each excited on its own.
+      progress: called with the number of dwells finished since the last call.
       record: keep decimated traces of the end of each dwell (for logs).
+    Returns:
+      one DwellResult per input, in the order of ``input_indices``.
     """
     m = plant.model
     h = analysis.timestep_s
-    plans = [plan_dwell(float(f), analysis) for f in freqs_hz]
-    pattern = plant.G[input_index]  # ctrl per unit drive, (nu,)
+    freq_plans = [plan_dwell(float(f), analysis) for f in freqs_hz]
+    plans = [p for _ in input_indices for p in freq_plans]  # member = (input, frequency)
+    member_input = np.repeat(np.asarray(input_indices, dtype=int), len(freq_plans))
+    patterns = plant.G[member_input]  # ctrl per unit drive, (members x nu)
     n_out = len(plant.output_names)
     # Per sample: the sensor part W0 s + offset and the rate part W1 s (differentiated after
     # the fit, exactly, as i w times its amplitude).
@@ -183,21 +199,21 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
     windows = [np.empty((p.window, 2 * n_out)) for p in plans]
     omega = 2 * np.pi * np.array([p.freq_hz for p in plans])
     amp = analysis.force_amplitude_n
-    feed = feedthrough(plant, lin, input_index)
+    feeds = {j: feedthrough(plant, lin, j) for j in input_indices}
     fundamental = np.array([drive_fundamental(p.freq_hz, h) for p in plans])
     keep = [_record_steps(p, h, record) for p in plans] if record else None
     kept: list[list[tuple]] = [[] for _ in plans]
 
     def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
         drive = amp * drive_samples(omega[idx, None], t, h)
-        return drive[:, :, None] * pattern[None, None, :]
+        return drive[:, :, None] * patterns[idx, None, :]
 
     def on_chunk(i, step0, t, ctrl, state, sens) -> None:
         drive = amp * drive_samples(omega[i], t, h)
         # Sensors read the held sample u_k at t_k; replace it by the drive's fundamental at
         # t_k so direct-feedthrough outputs share the states' timing.
         u_fund = amp * fundamental[i] * np.sin(omega[i] * t)
-        y = sens @ W.T + offsets + np.outer(u_fund - drive, feed)
+        y = sens @ W.T + offsets + np.outer(u_fund - drive, feeds[member_input[i]])
         lo = plans[i].settle - step0  # index of the first window sample in this chunk
         take = slice(max(lo, 0), len(t))
         start = max(-lo, 0)
@@ -213,17 +229,17 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
         return divergence_message(plant, lin, analysis, f"sine dwell at {plans[i].freq_hz:g} Hz",
                                   step, last)
 
-    run_chunked(m, initial_states(plant, lin, plans, analysis, input_index),
-                np.array([p.total for p in plans]), control, on_chunk, timestep=h,
+    x0 = np.vstack([initial_states(plant, lin, freq_plans, analysis, j) for j in input_indices])
+    run_chunked(m, x0, np.array([p.total for p in plans]), control, on_chunk, timestep=h,
                 nthread=analysis.threads, diverged=diverged, progress=progress)
 
     model_poles = lin.free_decay_poles
 
     def fits(i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Window, first half, second half of line i (the halves measure the transient)."""
+        """Window, first half, second half of dwell i (the halves measure the transient)."""
         plan = plans[i]
         t = (plan.settle + np.arange(plan.window)) * h
-        combine = _combiner(plant, plan.freq_hz, amp * fundamental[i], input_index)
+        combine = _combiner(plant, plan.freq_hz, amp * fundamental[i], int(member_input[i]))
         half = plan.window // 2
         return tuple(combine(fit_harmonic(t[part], windows[i][part], plan.freq_hz,
                                           model_poles).amplitude)
@@ -234,14 +250,19 @@ def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, anal
     with (threadpool_limits(limits=1, user_api="blas"),
           ThreadPoolExecutor(max_workers=analysis.threads or os.cpu_count() or 1) as pool):
         fitted = list(pool.map(fits, range(len(plans))))
-    response, first, second = (np.array([f[k] for f in fitted]).reshape(len(plans), n_out)
-                               for k in range(3))
-    traces = ()
-    if keep is not None:
-        traces = tuple(_trace(m, plans[i].freq_hz, plant.input_names[input_index], kept[i])
-                       for i in range(len(plans)))
-    return DwellResult(np.array([p.freq_hz for p in plans]), response, first, second,
-                       np.array([p.total for p in plans]), traces)
+    results = []
+    nf = len(freq_plans)
+    for k, j in enumerate(input_indices):
+        rows = range(k * nf, (k + 1) * nf)
+        response, first, second = (np.array([fitted[i][c] for i in rows]).reshape(nf, n_out)
+                                   for c in range(3))
+        traces = ()
+        if keep is not None:
+            traces = tuple(_trace(m, plans[i].freq_hz, plant.input_names[j], kept[i])
+                           for i in rows)
+        results.append(DwellResult(np.array([p.freq_hz for p in freq_plans]), response, first,
+                                   second, np.array([p.total for p in freq_plans]), traces))
+    return results
 
 
 def _record_steps(plan: DwellPlan, h: float, record: Recording) -> np.ndarray:
