@@ -6,6 +6,7 @@ one sparse factorisation per frequency for the projected FRF.
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 import scipy.sparse
@@ -64,7 +65,7 @@ def test_unknown_parts_fall_back_to_per_dof():
     """A model with contacts on has no pattern: linearize differences every DOF and says so."""
     plant = plant_of("plate_elastic", ["model.plate.mesh=[7,8]"])
     m = plant.model
-    m.opt.disableflags &= ~int(__import__("mujoco").mjtDisableBit.mjDSBL_CONTACT)
+    m.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     assert sparsity.inverse_dynamics_pattern(m) is None
     assert linear.linearize(plant).method.startswith("finite differences per DOF")
 

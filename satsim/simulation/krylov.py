@@ -132,6 +132,8 @@ def project(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, *, rtol: float = RTOL,
         if len(shifts) >= max_shifts:
             return None
         queue = _next_shifts(np.where(open_, res, 0.0), rtol, set(shifts))
+        if not queue:  # every open frequency is a shift already: round-off bound
+            return None
     states = np.einsum("nr,fri->fni", V, q)
     return Projection(states=states, residual=res, shifts_hz=freqs[sorted(shifts)],
                       basis_size=V.shape[1])
