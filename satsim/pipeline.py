@@ -6,7 +6,7 @@ No files are written here; ``satsim.outputs`` writes what this returns.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -30,6 +30,9 @@ class CaseResult:
     frf: SweepFrf
     modes: linear.Modes
     traces: tuple[dwell.Trace, ...] = ()  # decimated dwell samples, when logs are on
+    #: input name -> (n_freqs x n_outputs) complex FRF of every output (``generated.outputs``
+    #: order) per unit of that input: the run's main result (time domain, else linear).
+    components: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 def build(scenario: Scenario) -> tuple[GeneratedModel, Plant, linear.LinearModel]:
@@ -156,4 +159,6 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
                      method=scenario.analysis.method.value,
                      extra={"steps": steps, "inputs": len(per_input)})
     return CaseResult(scenario=scenario, study_value=study_value, generated=generated,
-                      frf=sweep, modes=lin.default_modes, traces=tuple(traces))
+                      frf=sweep, modes=lin.default_modes, traces=tuple(traces),
+                      components={n: (lin_h if h is None else h)
+                                  for n, (lin_h, h, _) in per_input.items()})
