@@ -21,3 +21,16 @@ class SimulationDiverged(SatsimError):
     """A time-domain simulation produced non-finite or exploding values."""
 
     exit_code = 3
+
+
+class DataFileError(SatsimError):
+    """A data file given on the command line (a run folder, a measured FRF) cannot be read or
+    matched; nothing has been written."""
+
+    exit_code = 2
+
+
+class OutputError(SatsimError):
+    """A result cannot be written faithfully in the requested file format."""
+
+    exit_code = 1
