@@ -38,9 +38,17 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--count", type=int, default=None, help="number of modes (default all)")
     p.add_argument("--png", type=Path, default=None,
                    help="write the first six plate mode shapes (plate models) to this PNG")
-    p = sub.add_parser("compare", help="overlay two runs' FRFs; change of their band means")
+    p.add_argument("--uff", type=Path, default=None,
+                   help="write nodes, mode shapes and trace lines to this universal file "
+                        "(datasets 15, 55, 82; docs/uff.md)")
+    p.add_argument("--rerun", type=Path, default=None, metavar="RRD",
+                   help="write a Rerun recording animating each mode (one timeline per mode)")
+    p = sub.add_parser("compare", help="overlay two runs' FRFs (change of their band means), "
+                       "or correlate a run with a measured FRF file")
     p.add_argument("run_a", type=Path, help="reference run folder (e.g. runs/cube_rigid)")
-    p.add_argument("run_b", type=Path, help="run folder to compare (e.g. runs/cube_elastic)")
+    p.add_argument("run_b", type=Path, metavar="RUN_B|MEASURED",
+                   help="run folder to compare (e.g. runs/cube_elastic), or a measured FRF "
+                        "file: UFF dataset 58 (.uff/.unv) or a CSV in the frf.csv layout")
     p.add_argument("--out", type=Path, help="folder for compare.png/json (default "
                    "runs/compare_<A>_vs_<B>/)")
     p = sub.add_parser("replay", help="open a run's recording.rrd in the Rerun viewer")
@@ -104,6 +112,16 @@ def cmd_modes(args) -> int:
         args.png.parent.mkdir(parents=True, exist_ok=True)
         plot_mode_shapes(args.png, plant.model, result, count=6, skip_below_hz=0.1,
                          title=f"{scenario.name}: plate-normal mode shapes")
+    if args.uff is not None:
+        from satsim.outputs.uff_modes import write_modes_uff
+
+        n = write_modes_uff(args.uff, plant.model, result, name=scenario.name)
+        print(f"wrote {args.uff} ({n} modes)", file=sys.stderr)
+    if args.rerun is not None:
+        from satsim.outputs.mode_recording import write_mode_recording
+
+        n = write_mode_recording(args.rerun, plant.model, result, name=scenario.name)
+        print(f"wrote {args.rerun} ({n} modes)", file=sys.stderr)
     dominant = [max(shares, key=lambda g: shares[g][i]) if shares else ""
                 for i in range(len(result.frequencies_hz))]
     normal = 1  # world y: the plate normal (the paper's Y)
@@ -145,6 +163,7 @@ def cmd_run(args) -> int:
     from satsim.outputs.run_folder import atomic_directory
     from satsim.outputs.summary import build_summary, write_summary
     from satsim.outputs.tables import write_frf_csv
+    from satsim.outputs.uff_frf import write_frf_uff
     from satsim.pipeline import run_case, run_frequencies
 
     raw, scenario, cases = _load(args)
@@ -169,6 +188,7 @@ def cmd_run(args) -> int:
         sweeps = [(r.study_value, r.frf) for r in results]
         study_col = scenario.study.parameter if scenario.study else None
         write_frf_csv(tmp / "frf.csv", sweeps, study_col)
+        write_frf_uff(tmp, results, study_parameter=study_col)
         if scenario.outputs.plot:
             label = (scenario.study.label or scenario.study.parameter) if scenario.study else None
             plot_frf(tmp / "frf.png", sweeps, title=scenario.name, study_label=label)
@@ -291,11 +311,29 @@ def cmd_optimize(args) -> int:
 def cmd_compare(args) -> int:
     from satsim.outputs.compare import compare_runs
 
+    if args.run_b.is_file():
+        return _compare_measured(args)
     out = args.out or Path("runs") / f"compare_{args.run_a.name}_vs_{args.run_b.name}"
     result = compare_runs(args.run_a, args.run_b, out)
     for key, unit in (("mean_accel_change_percent", "%"), ("mean_transmissibility_change_db", "dB")):
         for sensor, value in result.get(key, {}).items():
             print(f"{key.replace('_', ' ')} [{sensor}]: {value:+.1f} {unit}")
+    print(f"wrote {out}/compare.png, compare.json")
+    return 0
+
+
+def _compare_measured(args) -> int:
+    """satsim compare RUN_DIR MEASURED: correlation with a measured FRF file."""
+    from satsim.outputs.compare_measured import compare_measured
+
+    out = args.out or Path("runs") / f"compare_{args.run_a.name}_vs_{args.run_b.stem}"
+    result = compare_measured(args.run_a, args.run_b, out)
+    for row in result["matched"]:
+        shifts = ", ".join(f"{p['model_hz']:.4g} Hz {p['shift_percent']:+.2f} %"
+                           for p in row["peaks"] if p["shift_percent"] is not None)
+        print(f"{row['output']}: FRAC {row['frac']:.4f}, mean |dB diff| "
+              f"{row['mean_abs_db_difference']:.2f} dB over {row['band_hz'][0]:.4g}-"
+              f"{row['band_hz'][1]:.4g} Hz" + (f"; peak shifts {shifts}" if shifts else ""))
     print(f"wrote {out}/compare.png, compare.json")
     return 0
 
