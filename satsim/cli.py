@@ -85,14 +85,23 @@ def _load(args):
     return raw, scenario, study_cases(raw, scenario)
 
 
-def cmd_validate(args) -> int:
-    from satsim.modelgen import generate
+def _checked(cases) -> list:
+    """The model each case steps, after every check the run makes before stepping."""
+    from satsim.preflight import check
 
+    return [check(case) for _, case in cases]
+
+
+def cmd_validate(args) -> int:
     _, scenario, cases = _load(args)
-    for _, case in cases:
-        generate(case)  # model-level checks (mesh, stability limit) raise ScenarioError
-    print(f"{args.scenario}: ok ({scenario.name}, {len(cases)} case(s), "
-          f"{len(scenario.analysis.frequencies())} frequencies)")
+    _checked(cases)
+    a = scenario.analysis
+    if a.method is Method.RUN_UP:
+        p = a.run_up.profile
+        what = f"run-up {p.start_rpm:g} -> {p.stop_rpm:g} rpm in {p.duration_s:g} s"
+    else:
+        what = f"{len(a.frequencies())} frequencies"
+    print(f"{args.scenario}: ok ({scenario.name}, {len(cases)} case(s), {what})")
     return 0
 
 
@@ -148,11 +157,10 @@ def cmd_modes(args) -> int:
 
 
 def cmd_generate(args) -> int:
-    from satsim.modelgen import generate
-
-    _, scenario, _ = _load(args)
+    _, _, cases = _load(args)
+    generated = _checked(cases)[0]  # what `run` steps and writes (a study: its first case)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(generate(scenario).xml)
+    args.out.write_text(generated.xml)
     print(f"wrote {args.out}")
     return 0
 
@@ -167,6 +175,7 @@ def cmd_run(args) -> int:
     from satsim.pipeline import run_case, run_frequencies
 
     raw, scenario, cases = _load(args)
+    _checked(cases)
     out = args.out or Path("runs") / scenario.name
     if scenario.analysis.method is Method.RUN_UP:
         return _run_runup(args, raw, scenario, cases, out)
@@ -210,8 +219,6 @@ def _run_runup(args, raw, scenario, cases, out: Path) -> int:
     from satsim.outputs.summary import write_summary
     from satsim.runup import run_runup
 
-    if scenario.study is not None:
-        raise ScenarioError("study: not supported with analysis.method: run_up")
     t0 = time.perf_counter()
     duration = scenario.analysis.run_up.profile.duration_s
     with atomic_directory(out) as tmp, tqdm(total=duration, unit="s", disable=args.quiet,

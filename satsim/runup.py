@@ -27,7 +27,6 @@ from satsim.errors import ScenarioError
 from satsim.modelgen import GeneratedModel, generate, rotor
 from satsim.modelgen.isolator import isolator_geometry, spin_axis
 from satsim.scenario.schema import (
-    MIN_STEPS_PER_PERIOD,
     CubeModel,
     ImbalanceMethod,
     InitialState,
@@ -195,44 +194,85 @@ def mount_of(scenario: Scenario) -> str:
     return str(getattr(scenario.model, "mount", "isolator"))
 
 
-def _check(scenario: Scenario, rigid: bool) -> None:
+#: Where a run-up's wheels may be mounted (``model.mount``, or run_runup's ``mount``).
+MOUNTS = ("isolator", "rigid")
+
+
+def check_runup(scenario: Scenario, *, mount: str | None = None) -> None:
+    """Refuse a run-up that cannot run, before any stepping: what needs the model or the
+    speed schedule (the schema has checked the rest: excitation, model kind, time step).
+
+    Raises:
+      ScenarioError: one line per problem, each naming its key path (``mount``: run_runup's
+        argument of that name), the bad value and what is allowed.
+    """
+    mount = mount_of(scenario) if mount is None else mount
     a, model = scenario.analysis, scenario.model
     problems = []
     if a.method is not Method.RUN_UP:
-        problems.append(f"analysis.method: {a.method.value!r} is not a run-up; run_runup needs "
+        problems.append(f"analysis.method: {a.method.value!r} is not a run-up; allowed: "
                         f"'run_up'")
-    if scenario.excitation.kind != "imbalance":
-        problems.append(f"excitation.kind: {scenario.excitation.kind!r} cannot drive a run-up; "
-                        f"allowed: 'imbalance'")
-    if not isinstance(model, IsolatorModel | CubeModel):
-        problems.append(f"model.kind: run_up needs a flywheel model ('isolator' or 'cube'), "
-                        f"got {model.kind!r}")
-    elif rigid and not isinstance(model, IsolatorModel):
+    if mount not in MOUNTS:
+        problems.append(f"model.mount: {mount!r} is not allowed; allowed: 'isolator', 'rigid'")
+    elif mount == "rigid" and not isinstance(model, IsolatorModel):
         problems.append("model.mount: 'rigid' mounts a single wheel on the ground; allowed "
                         "with model.kind: 'isolator' only")
-    elif rigid and model.plate is not None:
+    elif mount == "rigid" and model.plate is not None:
         problems.append("model.mount: 'rigid' mounts the wheel on the ground; remove model.plate")
-    p = a.run_up.profile
+    rpm = a.run_up.top_speed_rpm()
     if isinstance(model, CubeModel) and a.run_up.motor_reaction == "structure":
-        h = wheel_momentum(model, max(p.start_rpm, p.stop_rpm) * sim.RPM)
+        h = wheel_momentum(model, rpm * sim.RPM)
         problems.append(
             f"analysis.run_up.motor_reaction: 'structure' lets the wheels' spin-up torque turn "
             f"the free-floating cube (net wheel momentum {np.linalg.norm(h):.3g} N m s at "
-            f"{max(p.start_rpm, p.stop_rpm):g} rpm), and the order tracks and linear "
+            f"{rpm:g} rpm), and the order tracks and linear "
             f"predictions assume it at rest; allowed for model.kind 'cube': 'inertial' (an "
             f"ideal attitude control absorbs the spin-up momentum)")
-    dist = disturbance_model(scenario.excitation.imbalance)
-    top = max(p.start_rpm, p.stop_rpm) * sim.RPM / (2 * np.pi)
-    hmax = max([*a.run_up.orders, *dist.orders(), 1.0])
-    limit = 1.0 / (MIN_STEPS_PER_PERIOD * a.timestep_s)
-    if hmax * top > limit:
-        problems.append(
-            f"analysis.timestep_s: order {hmax:g} at {max(p.start_rpm, p.stop_rpm):g} rpm is "
-            f"{hmax * top:g} Hz, which timestep_s = {a.timestep_s:g} cannot resolve: allowed "
-            f"frequencies are <= 1/({MIN_STEPS_PER_PERIOD} * timestep_s) = {limit:g} Hz; lower "
-            f"the timestep, the speed or the orders")
+    problems += window_problems(scenario)
     if problems:
         raise ScenarioError(problems)
+
+
+def settling_time(scenario: Scenario) -> float:
+    """Time (s) before order tracking starts: the larger of ``analysis.settle.min_time_s``
+    and ``analysis.settle.cycles`` revolutions at the start speed."""
+    a = scenario.analysis
+    w0 = a.run_up.profile.start_rpm * sim.RPM
+    return max(a.settle.min_time_s, a.settle.cycles * 2 * np.pi / w0)
+
+
+def window_problems(scenario: Scenario) -> list[str]:
+    """Why the sweep leaves no order-tracking window after settling (the windows ``_windows``
+    takes from the record, predicted from the speed schedule); [] when it leaves some."""
+    prof = scenario.analysis.run_up.profile
+    schedule = sim.speed_schedule(prof)
+    settle_t = settling_time(scenario)
+    if prof.kind == "linear":
+        hop, span = 2 * np.pi * WINDOW_HOP, 2 * np.pi * WINDOW_REVOLUTIONS
+        phi_settle = float(schedule(min(settle_t, prof.duration_s))[0])
+        phi_end = float(schedule(prof.duration_s)[0])
+        first = np.ceil(phi_settle / hop - 1e-9) * hop
+        if settle_t < prof.duration_s and first + span <= phi_end:
+            return []
+        revs = max(phi_end - phi_settle, 0.0) / (2 * np.pi)
+        return [f"analysis.run_up.profile.duration_s: {prof.duration_s:g} s leaves no "
+                f"{WINDOW_REVOLUTIONS:g}-revolution order-tracking window after settling "
+                f"({settle_t:g} s, analysis.settle): the wheel turns {revs:.3g} revolutions "
+                f"after it; allowed: at least {WINDOW_REVOLUTIONS + WINDOW_HOP:g} (windows "
+                f"start every {WINDOW_HOP:g}); lengthen duration_s or shorten analysis.settle"]
+    for t0, t1, level in schedule.plateaus:
+        steady = t1 - (t0 + settle_t)
+        if steady <= 0:
+            return [f"analysis.settle: settling time {settle_t:g} s is longer than a plateau's "
+                    f"steady part ({t1 - t0:.4g} s); lengthen "
+                    f"analysis.run_up.profile.duration_s, lower analysis.run_up.profile.steps "
+                    f"or shorten analysis.settle.min_time_s"]
+        if level * steady < 2 * np.pi:
+            return [f"analysis.run_up.profile.duration_s: the plateau at {level / sim.RPM:g} rpm "
+                    f"turns the wheel {level * steady / (2 * np.pi):.3g} revolutions after "
+                    f"settling; allowed: at least 1; lengthen duration_s, lower "
+                    f"analysis.run_up.profile.steps or shorten analysis.settle"]
+    return []
 
 
 def wheel_momentum(model: CubeModel, speed: float) -> np.ndarray:
@@ -476,7 +516,7 @@ def runup_model(scenario: Scenario, *, mount: str | None = None,
     """The MJCF a run-up simulates (``balanced``: the same without the rotor's imbalance, the
     model that is linearised); for ``satsim generate`` and model checks."""
     mount = mount_of(scenario) if mount is None else mount
-    if mount not in ("isolator", "rigid"):
+    if mount not in MOUNTS:
         raise ScenarioError(f"model.mount: {mount!r} is not allowed; allowed: 'isolator', 'rigid'")
     imb = scenario.excitation.imbalance
     physical = imb.method is ImbalanceMethod.PHYSICAL and not balanced
@@ -498,7 +538,7 @@ def sweep_crossings(scenario: Scenario, *, mount: str | None = None) -> tuple[Cr
     """The order-line crossings of a run-up scenario and their quasi-steady measure, from the
     linearised model alone (no time stepping): a check to run before a long sweep."""
     mount = mount_of(scenario) if mount is None else mount
-    _check(scenario, mount == "rigid")
+    check_runup(scenario, mount=mount)
     prof = scenario.analysis.run_up.profile
     bplant = compile_plant(runup_model(scenario, mount=mount, balanced=True).generated)
     if bplant.model.nv < 2:
@@ -639,10 +679,8 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
             stage(text)
 
     mount = mount_of(scenario) if mount is None else mount
-    if mount not in ("isolator", "rigid"):
-        raise ScenarioError(f"model.mount: {mount!r} is not allowed; allowed: 'isolator', 'rigid'")
+    check_runup(scenario, mount=mount)
     rigid = mount == "rigid"
-    _check(scenario, rigid)
     if not spin and scenario.excitation.imbalance.method is ImbalanceMethod.PHYSICAL:
         raise ScenarioError("excitation.imbalance.method: 'physical' imbalance needs the wheel "
                             "to spin (spin=False works with 'applied' only)")
@@ -688,7 +726,7 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
                           diverged=diverged if slin is not None else None)
 
     # Order tracking, after the settling time.
-    settle_t = max(a.settle.min_time_s, a.settle.cycles * 2 * np.pi / w0)
+    settle_t = settling_time(scenario)
     windows, taper = _windows(scenario, record, schedule, settle_t)
     track = ot.track_orders(record.time_s, record.angle, record.speed, record.outputs, orders,
                             windows, taper=taper,

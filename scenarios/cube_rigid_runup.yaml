@@ -24,7 +24,6 @@ model:
              platform_mass: 1.5}
 analysis:
   method: run_up
-  frequencies_hz: [16.7, 133.3]   # unused by a run-up (the schema requires the key)
   timestep_s: 2.0e-5
   integrator: Euler
   settle: {initial_state: linear_steady_state, cycles: 2, min_time_s: 0.05}

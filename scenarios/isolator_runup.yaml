@@ -22,7 +22,6 @@ model:
   flywheel: {mass: 8.0, radius: 0.12, thickness: 0.06, mount_angle_deg: 0.0, mount_axis: x}
 analysis:
   method: run_up
-  frequencies_hz: [16.7, 133.3]   # unused by a run-up (the schema requires the key)
   timestep_s: 1.0e-4
   integrator: RK4
   settle: {initial_state: linear_steady_state, cycles: 4, min_time_s: 0.5}

@@ -14,6 +14,7 @@ from conftest import SCENARIOS
 
 from satsim.analysis import order_tracking as ot
 from satsim.analysis.frf import to_db
+from satsim.cli import main
 from satsim.errors import ScenarioError
 from satsim.modelgen import generate, rotor
 from satsim.modelgen.isolator import isolator_geometry
@@ -336,21 +337,66 @@ def test_fast_sweep_is_flagged():
     assert not all(c.quasi_steady for c in sweep_crossings(fast))
 
 
-@pytest.mark.parametrize("change,message", [
-    ({"excitation": {"kind": "unit_force"}},
+@pytest.mark.parametrize("overrides,message", [
+    (["excitation.kind=unit_force"],
      "excitation.kind: 'unit_force' cannot drive a run-up; allowed: 'imbalance'"),
-    ({"analysis": {"timestep_s": 5e-4}},
+    (["analysis.timestep_s=5e-4"],
      ("analysis.timestep_s: order 1 at 8000 rpm is 133.333 Hz, which timestep_s = 0.0005 "
       "cannot resolve: allowed frequencies are <= 1/(20 * timestep_s) = 100 Hz; lower the "
       "timestep, the speed or the orders")),
+    (["analysis.run_up.profile.duration_s=0.2"],
+     ("analysis.run_up.profile.duration_s: 0.2 s leaves no 4-revolution order-tracking window "
+      "after settling (0.5 s, analysis.settle): the wheel turns 0 revolutions after it; "
+      "allowed: at least 6 (windows start every 2); lengthen duration_s or shorten "
+      "analysis.settle")),
+    (["analysis.run_up.profile={kind: stepped, steps: 50, duration_s: 1.0}"],
+     ("analysis.settle: settling time 0.5 s is longer than a plateau's steady part (0.02 s); "
+      "lengthen analysis.run_up.profile.duration_s, lower analysis.run_up.profile.steps or "
+      "shorten analysis.settle.min_time_s")),
+    (["analysis.run_up.profile={kind: stepped, steps: 4, duration_s: 2.0}",
+      "analysis.settle={cycles: 0, min_time_s: 0.4}", "analysis.run_up.profile.start_rpm=10"],
+     ("analysis.run_up.profile.duration_s: the plateau at 10 rpm turns the wheel 0.0167 "
+      "revolutions after settling; allowed: at least 1; lengthen duration_s, lower "
+      "analysis.run_up.profile.steps or shorten analysis.settle")),
+    (["study={parameter: model.isolator.leg_damping, values: [50.0, 100.0]}"],
+     ("study: not supported with analysis.method 'run_up' (one run-up per run); allowed with "
+      "'sine_dwell', 'frequency_domain', 'multisine'")),
 ])
-def test_runup_rejects_bad_scenarios(change, message):
+@pytest.mark.parametrize("command", ["validate", "run", "generate"])
+def test_runup_rejects_bad_scenarios(tmp_path, capsys, command, overrides, message):
+    """What a run-up refuses, validate and generate refuse too: before any step, exit 2."""
+    out = tmp_path / "out" / ("model.xml" if command == "generate" else "run")
+    args = [command, str(SCENARIOS / "isolator_runup.yaml"),
+            *[a for o in overrides for a in ("--set", o)]]
+    args += {"validate": [], "run": ["--out", str(out), "--quiet"],
+             "generate": ["--out", str(out)]}[command]
+    assert main(args) == 2
+    assert capsys.readouterr().err == f"satsim {command}: error: {message}\n"
+    assert not (tmp_path / "out").exists()
+
+
+def test_two_problems_two_lines(capsys):
+    assert main(["validate", str(SCENARIOS / "isolator_runup.yaml"),
+                 "--set", "excitation.kind=unit_force", "--set", "analysis.timestep_s=5e-4"]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 2
+    assert lines[0].startswith("satsim validate: error: excitation.kind: 'unit_force' ")
+    assert lines[1].startswith("analysis.timestep_s: order 1 at 8000 rpm ")
+
+
+def test_runup_needs_no_frequency_grid():
+    """The FRF methods' frequencies_hz is not a run-up field; an FRF method needs it."""
     raw = copy.deepcopy(load_raw(SCENARIOS / "isolator_runup.yaml"))
-    for section, values in change.items():
-        raw[section] = {**raw[section], **values}
+    assert "frequencies_hz" not in raw["analysis"]
+    validate(raw)
+    raw["analysis"]["method"] = "sine_dwell"
+    raw["excitation"]["kind"] = "unit_force"
     with pytest.raises(ScenarioError) as err:
-        run_runup(validate(raw))
-    assert str(err.value) == message
+        validate(raw)
+    assert err.value.problems == [
+        "analysis.frequencies_hz: required field is missing for analysis.method 'sine_dwell'; "
+        "allowed: a list of frequencies in Hz or a grid {spacing: linear|log, start_hz, "
+        "stop_hz, count}"]
 
 
 def test_physical_imbalance_needs_spin():

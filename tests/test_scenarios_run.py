@@ -39,6 +39,11 @@ def shortened(path):
 def test_shortened_run(tmp_path, path, capsys):
     out = tmp_path / "run"
     assert main(["run", str(path), "--out", str(out), "--quiet", *shortened(path)]) == 0
+    # `generate` writes the model the run stepped, byte for byte (run-ups: motor, servo
+    # and load actuators included; studies: the first case).
+    generated = tmp_path / "generated" / "model.xml"
+    assert main(["generate", str(path), "--out", str(generated), *shortened(path)]) == 0
+    assert generated.read_bytes() == (out / "model.xml").read_bytes()
     scenario = load_scenario(path)
     if scenario.analysis.method.value == "run_up":
         for name in RUNUP_FILES:

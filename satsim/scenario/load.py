@@ -226,8 +226,23 @@ def validate_mapping(cls: type[pydantic.BaseModel], data: Any, source: str,
         return cls.model_validate(data)
     except pydantic.ValidationError as exc:
         keys = allowed_keys(data)
-        problems = [describe_error(e, keys) for e in exc.errors(include_url=False)]
+        problems = [describe_error(e, keys)
+                    for e in _one_per_problem(exc.errors(include_url=False))]
         raise ScenarioError(list(dict.fromkeys(problems))) from None
+
+
+def _one_per_problem(errors: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """pydantic errors with every multi-problem model-validator error ("@a: ...\n@b: ...")
+    split into one error per problem."""
+    out = []
+    for err in errors:
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "value_error" and msg.startswith("@") and "\n@" in msg:
+            out.extend({**err, "msg": part if part.startswith("@") else "@" + part}
+                       for part in msg.split("\n@"))
+        else:
+            out.append(err)
+    return out
 
 
 def validate(data: Any, *, source: str = "scenario") -> Scenario:

@@ -42,6 +42,19 @@ class Method(str, enum.Enum):
     RUN_UP = "run_up"  # wheel speed sweep with imbalance excitation (analysis.run_up)
 
 
+#: Methods that compute an FRF on ``analysis.frequencies_hz`` (a run-up sweeps wheel speed).
+FRF_METHODS = (Method.SINE_DWELL, Method.FREQUENCY_DOMAIN, Method.MULTISINE)
+#: Methods that step MuJoCo through sines of ``analysis.frequencies_hz``.
+TIME_DOMAIN_FRF_METHODS = (Method.SINE_DWELL, Method.MULTISINE)
+
+
+class ExcitationKind(str, enum.Enum):
+    """What drives the model."""
+
+    UNIT_FORCE = "unit_force"  # the paper's unit forces at the drive inputs (FRF methods)
+    IMBALANCE = "imbalance"  # wheel imbalance loads (run_up)
+
+
 class InitialState(str, enum.Enum):
     """Where each dwell starts."""
 
@@ -390,11 +403,19 @@ class Imbalance(Strict):
     method: ImbalanceMethod = ImbalanceMethod.APPLIED
     source: str = "Honeywell HR12, Basilisk simulation framework reaction wheel table"
 
+    def orders(self) -> tuple[float, ...]:
+        """Orders with a non-zero load, ascending (1 if there is any imbalance); the same set
+        as ``satsim.theory.imbalance.disturbance_model(self).orders()``."""
+        out = {1.0} if self.static > 0 or self.dynamic > 0 else set()
+        out |= {float(h.harmonic) for h in self.harmonics
+                if max(h.radial_force, h.axial_force, h.radial_torque) > 0}
+        return tuple(sorted(out))
+
 
 class Excitation(Strict):
     """What drives the model: the paper's unit forces, or wheel imbalance."""
 
-    kind: Literal["unit_force", "imbalance"] = "unit_force"
+    kind: ExcitationKind = ExcitationKind.UNIT_FORCE
     imbalance: Imbalance = Imbalance()
 
 
@@ -423,12 +444,16 @@ class RunUp(Strict):
     orders: Annotated[list[PositiveFloat], Field(min_length=1)] = [1.0]
     motor_reaction: Literal["structure", "inertial"] = "structure"
 
+    def top_speed_rpm(self) -> float:
+        return max(self.profile.start_rpm, self.profile.stop_rpm)
+
 
 class Analysis(Strict):
-    """How the response is computed."""
+    """How the response is computed. ``frequencies_hz`` belongs to the FRF methods (required
+    there); a run-up takes its frequencies from ``run_up`` (wheel speed times order)."""
 
     method: Method = Method.SINE_DWELL
-    frequencies_hz: Frequencies
+    frequencies_hz: Frequencies | None = None
     timestep_s: Annotated[float, Field(strict=True, gt=0, le=0.01)] = 1e-4
     integrator: Integrator = Integrator.RK4
     force_amplitude_n: PositiveFloat = 1.0
@@ -436,19 +461,29 @@ class Analysis(Strict):
     dwell: Dwell = Dwell()
     multisine: Multisine = Multisine()  # used when method is multisine
     run_up: RunUp = RunUp()  # used when method is run_up
-    threads: Annotated[int, Field(strict=True, ge=0, le=256)] = 0  # 0 = all cores
+    threads: Annotated[int, Field(strict=True, ge=0, le=256)] = 0  # 0 = all available cores
 
     def frequencies(self) -> np.ndarray:
-        """Drive frequencies in Hz, sorted, duplicates removed."""
+        """Drive frequencies in Hz, sorted, duplicates removed (empty for a run-up without
+        ``frequencies_hz``)."""
         f = self.frequencies_hz
+        if f is None:
+            return np.zeros(0)
         values = f.values() if isinstance(f, FrequencyGrid) else np.asarray(f, dtype=float)
         return np.unique(values)
 
     @model_validator(mode="after")
     def _resolvable(self) -> Analysis:
+        if self.method in FRF_METHODS and self.frequencies_hz is None:
+            raise ValueError(
+                f"@frequencies_hz: required field is missing for analysis.method "
+                f"{self.method.value!r}; allowed: a list of frequencies in Hz or a grid "
+                f"{{spacing: linear|log, start_hz, stop_hz, count}}")
+        if self.method not in TIME_DOMAIN_FRF_METHODS:
+            return self
         fmax = float(np.max(self.frequencies()))
         limit = 1.0 / (MIN_STEPS_PER_PERIOD * self.timestep_s)
-        if self.method in (Method.SINE_DWELL, Method.MULTISINE) and fmax > limit:
+        if fmax > limit:
             raise ValueError(
                 f"@frequencies_hz: frequency {fmax:g} Hz cannot be resolved with timestep_s = {self.timestep_s:g}: "
                 f"allowed frequencies are <= 1/({MIN_STEPS_PER_PERIOD} * timestep_s) = "
@@ -508,12 +543,50 @@ class Scenario(Strict):
     study: Study | None = None
 
     @model_validator(mode="after")
-    def _one_phase_per_wheel(self) -> Scenario:
-        phases = self.excitation.imbalance.phases_deg
-        n = wheel_count(self.model)
-        if phases is not None and len(phases) != n:
-            raise ValueError(
-                f"@excitation.imbalance.phases_deg: {len(phases)} angle(s) given for the "
-                f"{n} wheel(s) of model.kind {self.model.kind!r}; allowed: a list of {n} "
-                f"angle(s) in degrees, one per wheel in model order")
+    def _fits_the_method(self) -> Scenario:
+        problems = method_problems(self)
+        if problems:  # one "@path: message" per line (scenario.load splits them)
+            raise ValueError("\n".join(f"@{p}" for p in problems))
         return self
+
+
+def method_problems(sc: Scenario) -> list[str]:
+    """Why the scenario's sections do not fit its ``analysis.method``, one "path: message"
+    per problem (empty when they fit): the excitation, model kind, wheel phases, time step
+    and study that the method needs."""
+    a, model, exc = sc.analysis, sc.model, sc.excitation
+    problems = []
+    phases = exc.imbalance.phases_deg
+    n = wheel_count(model)
+    if phases is not None and len(phases) != n:
+        problems.append(
+            f"excitation.imbalance.phases_deg: {len(phases)} angle(s) given for the "
+            f"{n} wheel(s) of model.kind {model.kind!r}; allowed: a list of {n} "
+            f"angle(s) in degrees, one per wheel in model order")
+    if a.method is not Method.RUN_UP:
+        if exc.kind is not ExcitationKind.UNIT_FORCE:
+            problems.append(
+                f"excitation.kind: {exc.kind.value!r} drives run-ups only; analysis.method "
+                f"{a.method.value!r} drives unit forces; allowed: 'unit_force' (or "
+                f"analysis.method: 'run_up')")
+        return problems
+    if exc.kind is not ExcitationKind.IMBALANCE:
+        problems.append(f"excitation.kind: {exc.kind.value!r} cannot drive a run-up; "
+                        f"allowed: 'imbalance'")
+    if not isinstance(model, IsolatorModel | CubeModel):
+        problems.append(f"model.kind: run_up needs a flywheel model; allowed: 'isolator', "
+                        f"'cube'; got {model.kind!r}")
+    rpm = a.run_up.top_speed_rpm()
+    hmax = max([*a.run_up.orders, *exc.imbalance.orders(), 1.0])
+    top_hz = hmax * rpm / 60.0
+    limit = 1.0 / (MIN_STEPS_PER_PERIOD * a.timestep_s)
+    if top_hz > limit:
+        problems.append(
+            f"analysis.timestep_s: order {hmax:g} at {rpm:g} rpm is {top_hz:g} Hz, which "
+            f"timestep_s = {a.timestep_s:g} cannot resolve: allowed frequencies are "
+            f"<= 1/({MIN_STEPS_PER_PERIOD} * timestep_s) = {limit:g} Hz; lower the timestep, "
+            f"the speed or the orders")
+    if sc.study is not None:
+        problems.append("study: not supported with analysis.method 'run_up' (one run-up per "
+                        "run); allowed with 'sine_dwell', 'frequency_domain', 'multisine'")
+    return problems

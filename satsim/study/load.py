@@ -9,8 +9,8 @@ from pathlib import Path
 from typing import Any, Literal
 
 from satsim.errors import ScenarioError
-from satsim.modelgen import generate
 from satsim.pipeline import run_frequencies
+from satsim.preflight import check
 from satsim.scenario.load import (
     format_path,
     load_raw,
@@ -124,7 +124,7 @@ def _base_scenario(where: str, file: Path, settings: dict[str, Any], set_where: 
         return None, [(f"{where}: analysis.method: 'run_up' is not supported in studies; "
                       "allowed: 'frequency_domain', 'sine_dwell', 'multisine'")]
     try:
-        reports = generate(scenario).report_list()
+        reports = check(scenario).report_list()
     except ScenarioError as err:
         return None, [f"{where}: {p}" for p in err.problems]
     units = {r.name: r.unit for r in reports}
