@@ -58,7 +58,8 @@ def replay(run_dir: Path, *, env: Mapping[str, str] | None = None,
     """Open ``run_dir/recording.rrd`` in the Rerun viewer, without waiting for it.
 
     Args:
-      run_dir: a run folder written by ``satsim run``.
+      run_dir: a run folder written by ``satsim run``, or a recording file itself (``.rrd``,
+        e.g. from ``satsim modes FILE --rerun OUT.rrd``).
       env: environment to look for a display in (default ``os.environ``).
       launch: starts the viewer command (default: a detached subprocess).
     Returns:
@@ -67,11 +68,13 @@ def replay(run_dir: Path, *, env: Mapping[str, str] | None = None,
     """
     run_dir = Path(run_dir)
     path = run_dir / RRD_FILE
-    if not run_dir.is_dir():
+    if run_dir.is_file() and run_dir.suffix == ".rrd":
+        path = run_dir
+    elif not run_dir.is_dir():
         print(f"satsim replay: error: {run_dir} is not a folder; give a run folder written by "
               "`satsim run`", file=sys.stderr)
         return NO_RECORDING
-    if not path.is_file():
+    elif not path.is_file():
         print(f"satsim replay: error: {run_dir} has no {RRD_FILE}; write one with "
               f"`satsim run SCENARIO --out {run_dir}` (outputs.log.rerun: true, the default)",
               file=sys.stderr)
