@@ -52,7 +52,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, help="folder for compare.png/json (default "
                    "runs/compare_<A>_vs_<B>/)")
     p = sub.add_parser("replay", help="open a run's recording.rrd in the Rerun viewer")
-    p.add_argument("run_dir", type=Path, help="run folder written by `satsim run`")
+    p.add_argument("run_dir", type=Path, help="run folder written by `satsim run`, or an .rrd "
+                   "file (e.g. from `satsim modes FILE --rerun OUT.rrd`)")
     p = sub.add_parser("generate", help="write the generated MJCF only")
     _add_common(p)
     p.add_argument("--out", type=Path, required=True, help="MJCF file to write")
