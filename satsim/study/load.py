@@ -116,13 +116,15 @@ def _base_scenario(where: str, file: Path, settings: dict[str, Any], set_where: 
             raw = set_path(raw, key, value)
         except ScenarioError as err:
             return None, [f"{set_where}.{key}: " + p.split(": ", 1)[-1] for p in err.problems]
+    method = raw.get("analysis", {}).get("method") if isinstance(raw.get("analysis"), dict) \
+        else None
+    if method == Method.RUN_UP.value:  # said first: a run-up's own rules are beside the point
+        return None, [(f"{where}: analysis.method: 'run_up' is not supported in studies; "
+                      "allowed: 'frequency_domain', 'sine_dwell', 'multisine'")]
     try:
         scenario = validate(raw, source=str(file))
     except ScenarioError as err:
         return None, [f"{where}: {p}" for p in err.problems]
-    if scenario.analysis.method is Method.RUN_UP:
-        return None, [(f"{where}: analysis.method: 'run_up' is not supported in studies; "
-                      "allowed: 'frequency_domain', 'sine_dwell', 'multisine'")]
     try:
         reports = check(scenario).report_list()
     except ScenarioError as err:
