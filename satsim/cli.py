@@ -11,7 +11,7 @@ from pathlib import Path
 import yaml
 from tqdm import tqdm
 
-from satsim.errors import SatsimError, ScenarioError
+from satsim.errors import SatsimError, ScenarioError, Terminated
 from satsim.scenario import load_raw, study_cases, validate
 from satsim.scenario.schema import Method
 
@@ -362,3 +362,7 @@ def main(argv: list[str] | None = None) -> int:
     except SatsimError as err:
         print(f"satsim {args.command}: error: {err}", file=sys.stderr)
         return err.exit_code
+    except (KeyboardInterrupt, Terminated) as err:  # scratch folders are gone by now
+        what = "terminated (SIGTERM)" if isinstance(err, Terminated) else "interrupted"
+        print(f"satsim {args.command}: {what}", file=sys.stderr)
+        return err.code if isinstance(err, Terminated) else 130

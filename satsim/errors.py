@@ -34,3 +34,12 @@ class OutputError(SatsimError):
     """A result cannot be written faithfully in the requested file format."""
 
     exit_code = 1
+
+
+class Terminated(SystemExit):
+    """SIGTERM arrived (``satsim.outputs.run_folder`` raises it so cleanup runs, as Ctrl-C's
+    KeyboardInterrupt does); a SystemExit, so ``except Exception`` blocks let it pass."""
+
+    def __init__(self, signum: int):
+        self.signum = signum
+        super().__init__(128 + signum)

@@ -4,26 +4,53 @@ from __future__ import annotations
 
 import contextlib
 import shutil
+import signal
 import tempfile
+import threading
 from collections.abc import Iterator
 from pathlib import Path
+
+from satsim.errors import Terminated
+
+
+@contextlib.contextmanager
+def sigterm_raises() -> Iterator[None]:
+    """Within the block SIGTERM raises Terminated in the main thread, as Ctrl-C raises
+    KeyboardInterrupt, so ``finally`` and ``except BaseException`` cleanup runs; the previous
+    handler comes back after. Elsewhere than the main thread (where Python takes no signal
+    handlers) it does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, _frame):
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)  # a second one must not cut the cleanup
+        raise Terminated(signum)
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 @contextlib.contextmanager
 def atomic_directory(target: Path) -> Iterator[Path]:
-    """Yield a scratch folder; on success it replaces ``target``, on error it is removed."""
+    """Yield a scratch folder; on success it replaces ``target``, on error, Ctrl-C or SIGTERM
+    it is removed."""
     target = Path(target).absolute()
-    created = [p for p in [target.parent, *target.parent.parents] if not p.exists()]
-    target.parent.mkdir(parents=True, exist_ok=True)
-    scratch = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
-    try:
-        yield scratch
-    except BaseException:
-        shutil.rmtree(scratch, ignore_errors=True)
-        for p in created:  # innermost first: leave no empty folders we made
-            with contextlib.suppress(OSError):
-                p.rmdir()
-        raise
-    if target.exists():
-        shutil.rmtree(target)
-    scratch.rename(target)
+    with sigterm_raises():
+        created = [p for p in [target.parent, *target.parent.parents] if not p.exists()]
+        target.parent.mkdir(parents=True, exist_ok=True)
+        scratch = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+        try:
+            yield scratch
+        except BaseException:
+            shutil.rmtree(scratch, ignore_errors=True)
+            for p in created:  # innermost first: leave no empty folders we made
+                with contextlib.suppress(OSError):
+                    p.rmdir()
+            raise
+        if target.exists():
+            shutil.rmtree(target)
+        scratch.rename(target)
