@@ -334,7 +334,9 @@ def _compare_measured(args) -> int:
     """satsim compare RUN_DIR MEASURED: correlation with a measured FRF file."""
     from satsim.outputs.compare_measured import compare_measured
 
-    out = args.out or Path("runs") / f"compare_{args.run_a.name}_vs_{args.run_b.stem}"
+    # A run folder's own export (frf.uff, frf.csv) is named after its folder.
+    label = args.run_b.parent.name if args.run_b.stem == "frf" else args.run_b.stem
+    out = args.out or Path("runs") / f"compare_{args.run_a.name}_vs_{label}"
     result = compare_measured(args.run_a, args.run_b, out)
     for row in result["matched"]:
         shifts = ", ".join(f"{p['model_hz']:.4g} Hz {p['shift_percent']:+.2f} %"
