@@ -22,6 +22,7 @@ from rerun.chunk import RrdReader
 from satsim.analysis.nodes import (
     GROUND_NODE,
     PATTERN_BASE,
+    POINT_BASE,
     SITE_BASE,
     WORLD_VERTEX_BASE,
     Dof,
@@ -201,11 +202,12 @@ def test_driving_point_is_one_node(runs):
     assert (s["rsp_node"], s["rsp_dir"]) == (s["ref_node"], s["ref_dir"])
 
 
-def test_drive_pattern_has_a_documented_reference_node():
+def test_cube_pattern_reference_and_plate_centre_nodes():
     """all_wheels (1 N in x, y and z at every wheel): node 300000 at the force-weighted
     centroid of its actuators' sites, direction 0 (scalar: the total force is not along one
-    axis)."""
-    scenario = validate(load_raw(SCENARIOS / "cube_rigid.yaml", ["model.cube.cells=4"]),
+    axis). The accelerations are at the top and +x side plate centres: a site, or an
+    interpolated point (500000 + lowest site) where the centre falls inside a triangle."""
+    scenario = validate(load_raw(SCENARIOS / "cube_rigid.yaml", ["model.cube.cells=5"]),
                         source="cube_rigid.yaml")
     generated = generate(scenario)
     plant = compile_plant(generated)
@@ -219,9 +221,14 @@ def test_drive_pattern_has_a_documented_reference_node():
     node = ch.node(PATTERN_BASE)
     np.testing.assert_allclose(node.position, d.site_xpos[sites].mean(axis=0), atol=1e-12)
     assert node.description.startswith(f"drive pattern: {len(pattern)} site forces")
-    for out in generated.outputs:  # accelerations of the plate centres, along their axes
-        site = _site_of_sensor(m, out.terms[0].sensor)
-        assert ch.outputs[out.name] == Dof(SITE_BASE + site, AXIS_CODE[out.name[-1]])
+    L = scenario.model.cube.size
+    centre = {"top": [L / 2, L, L / 2], "side": [L, L / 2, L / 2]}
+    for out in generated.outputs:  # accel_<top|side>_<axis>
+        _, where, axis = out.name.split("_")
+        used = sorted({_site_of_sensor(m, t.sensor) for t in out.terms})
+        number = SITE_BASE + used[0] if len(used) == 1 else POINT_BASE + used[0]
+        assert ch.outputs[out.name] == Dof(number, AXIS_CODE[axis])
+        np.testing.assert_allclose(ch.node(number).position, centre[where], atol=1e-9)
 
 
 def test_nan_is_refused():

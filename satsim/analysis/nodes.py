@@ -10,7 +10,10 @@ Node numbers (docs/uff.md):
 - ``300000 + j``: drive pattern ``j`` (an input that drives several actuators at once), at the
   centroid of its actuators' sites;
 - ``400000``: the ground, where reaction forces (transmissibility) are taken, at the centroid
-  of the supports' anchor points.
+  of the supports' anchor points;
+- ``500000 + s``: an interpolated point, an output measured as a weighted sum (weights adding
+  to 1, e.g. barycentric in a mesh triangle) of the same sensor axis at several sites, ``s``
+  the lowest of those site ids, at the weighted mean of their positions.
 
 Direction codes are UFF's: ``+-1, +-2, +-3`` = world ``+-x, +-y, +-z`` (y is the plate normal,
 the paper's Y); ``0`` = scalar (a drive pattern whose total force is not along one axis).
@@ -33,6 +36,7 @@ WORLD_VERTEX_BASE = 100_000
 SITE_BASE = 200_000
 PATTERN_BASE = 300_000
 GROUND_NODE = 400_000
+POINT_BASE = 500_000
 #: A direction vector is "along an axis" when its other components are below this fraction
 #: of its length (site frames are built from exact rotations; 1e-9 leaves round-off room).
 AXIS_TOL = 1e-9
@@ -56,6 +60,7 @@ class NodeRole(str, enum.Enum):
     SITE = "site"
     PATTERN = "drive_pattern"
     GROUND = "ground"
+    POINT = "interpolated_point"
 
 
 @dataclass(frozen=True)
@@ -180,10 +185,17 @@ def model_nodes(m: mujoco.MjModel) -> tuple[Node, ...]:
 # ------------------------------------------------------------------------------ outputs
 
 
-def _sensor_direction(m, d, name: str, spec_name: str, terms: list[SensorTerm]):
-    """(site id, direction vector) of an output made of one point sensor's components."""
-    sites = set()
+def _sensor_point(m, d, spec_name: str, terms: list[SensorTerm]
+                  ) -> tuple[dict[int, float], np.ndarray]:
+    """({site id: weight}, direction vector) of an output made of point-sensor components.
+
+    One site: the vector is weight x the sensor axis. Several sites (an interpolated point):
+    every term must measure along the same world axis; the vector is that axis times the sum
+    of the weights.
+    """
+    sites: dict[int, float] = {}
     vec = np.zeros(3)
+    codes = set()
     for t in terms:
         s = m.sensor(t.sensor).id
         kind = int(m.sensor_type[s])
@@ -197,14 +209,30 @@ def _sensor_direction(m, d, name: str, spec_name: str, terms: list[SensorTerm]):
             raise ValueError(f"output {spec_name!r}: sensor {t.sensor!r} has a reference "
                              "frame; UFF directions are world axes")
         site = int(m.sensor_objid[s])
-        sites.add(site)
         frame = d.site_xmat[site].reshape(3, 3) if kind in _SITE_FRAME_SENSORS else np.eye(3)
         if not t.rate:
             vec += t.weight * frame[:, t.component]
-    if len(sites) != 1:
-        raise ValueError(f"output {spec_name!r} combines {len(sites)} points; a UFF response "
-                         "is one node")
-    return sites.pop(), vec
+            sites[site] = sites.get(site, 0.0) + t.weight
+            codes.add(direction_code(frame[:, t.component]))
+    if len(sites) > 1 and (len(codes) != 1 or None in codes):
+        raise ValueError(f"output {spec_name!r} combines {len(sites)} points along different "
+                         "directions; a UFF response is one node and one direction")
+    return sites, vec
+
+
+def _point_node(m, d, spec_name: str, weights: dict[int, float], site_node) -> Node:
+    """Interpolated point of several sites (weights adding to 1)."""
+    total = sum(weights.values())
+    if abs(total - 1.0) > DIRECTION_RESIDUAL_TOL:
+        raise ValueError(f"output {spec_name!r} combines {len(weights)} points with weights "
+                         f"adding to {total:.12g}, not 1; a UFF response is one point")
+    ids = sorted(weights)
+    pos = sum(w * d.site_xpos[s] for s, w in weights.items())
+    names = [_name(m, mujoco.mjtObj.mjOBJ_SITE, s, "site") for s in ids]
+    parts = ", ".join(f"{weights[s]:.6g} {n} (node {int(site_node(s))})"
+                      for s, n in zip(ids, names))
+    return Node(POINT_BASE + ids[0], NodeRole.POINT, f"{names[0]} (interpolated)", pos,
+                f"interpolated point: {parts}")
 
 
 def _force_rows(m, d, spec_name: str, terms) -> tuple[list, list, list]:
@@ -327,10 +355,13 @@ def channels(plant: Plant) -> Channels:
             raise ValueError(f"output {spec.name!r} mixes sensor and force terms; a UFF "
                              "response is one node")
         if sensor_terms:
-            site, vec = _sensor_direction(m, d, spec.name, spec.name, sensor_terms)
-            node = int(site_node(site))
-            outputs[spec.name] = Dof(node, _checked_code(vec, f"output {spec.name!r}"))
-            nodes[node] = all_nodes[node]
+            weights, vec = _sensor_point(m, d, spec.name, sensor_terms)
+            if len(weights) == 1:
+                node = all_nodes[int(site_node(next(iter(weights))))]
+            else:
+                node = _point_node(m, d, spec.name, weights, site_node)
+            outputs[spec.name] = Dof(node.number, _checked_code(vec, f"output {spec.name!r}"))
+            nodes[node.number] = node
             kinds[spec.name] = "motion"
         else:
             rows, weights, pts = _force_rows(m, d, spec.name, force_terms)

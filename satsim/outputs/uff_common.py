@@ -18,7 +18,7 @@ DATA_TYPE = {"unknown": 0, "general": 1, "displacement": 8, "reaction force": 9,
              "velocity": 11, "acceleration": 12, "excitation force": 13, "frequency": 18}
 #: Colours (UFF 15 / 82 colour numbers) by node role, for tools that colour nodes.
 ROLE_COLOUR = {NodeRole.BODY: 1, NodeRole.VERTEX: 2, NodeRole.SITE: 8, NodeRole.PATTERN: 11,
-               NodeRole.GROUND: 7}
+               NodeRole.GROUND: 7, NodeRole.POINT: 10}
 
 
 def text(value: str, width: int) -> str:
