@@ -80,6 +80,9 @@ def atomic_file(target: Path) -> Iterator[Path]:
     fd, name = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
     os.close(fd)
     scratch = Path(name)
+    umask = os.umask(0)
+    os.umask(umask)
+    scratch.chmod(0o666 & ~umask)  # mkstemp makes 0600; a written file gets the usual mode
     try:
         yield scratch
     except BaseException:
