@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from satsim.analysis import order_tracking as ot
 from satsim.errors import ScenarioError
@@ -40,6 +39,7 @@ from satsim.simulation import runup as sim
 from satsim.simulation.dwell import divergence_message
 from satsim.simulation.plant import compile_plant
 from satsim.simulation.stepping import state_at
+from satsim.simulation.threads import one_thread
 from satsim.theory import hexapod as hx
 from satsim.theory import spinning_hexapod as sh
 from satsim.theory.imbalance import WheelDisturbance, disturbance_model, order_phasors
@@ -61,9 +61,6 @@ CAMPBELL_MAX_NV = 400
 CAMPBELL_FMAX_FACTOR = 1.25
 CAMPBELL_MIN_HZ = 0.1
 CAMPBELL_FIRST_COUNT = 40
-#: BLAS threads while the predictions factorise one sparse matrix per window and the modes
-#: are found (sparse shift-invert), see run_runup.
-PREDICTION_BLAS_THREADS = 1
 #: Seed-sequence key of the default wheel phases (kept apart from the harmonic phases, which
 #: use the bare seed): wheel 0 at 0, the others uniform in [0, 2 pi).
 WHEEL_PHASE_STREAM = 1
@@ -735,7 +732,7 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     # One sparse LU per window and model. SuperLU's dense kernels call BLAS: multithreaded
     # OpenBLAS on a loaded 2-core machine made each factorisation 4-100x slower (measured
     # 0.2-4.8 s instead of 0.045 s on the 8-cell cube).
-    with threadpool_limits(limits=PREDICTION_BLAS_THREADS, user_api="blas"):
+    with one_thread():
         pred = _predict(track, dist, phases, slin, model, plant, spin=spin,
                         oracle=_oracle(scenario, model))
         say("modes")

@@ -7,20 +7,19 @@ in chunks of steps so memory stays bounded; frequencies that finish drop out of 
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from satsim.analysis.harmonic import fit_harmonic
 from satsim.scenario.schema import Analysis, InitialState
 from satsim.simulation import linear
 from satsim.simulation.plant import Plant
 from satsim.simulation.stepping import run_chunked, state_at
+from satsim.simulation.threads import one_thread, thread_count
 
 
 @dataclass(frozen=True)
@@ -247,8 +246,7 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
 
     # The least-squares fits release the GIL: spread them over the same threads as the steps,
     # each with a one-thread BLAS (nested BLAS threads oversubscribe the cores).
-    with (threadpool_limits(limits=1, user_api="blas"),
-          ThreadPoolExecutor(max_workers=analysis.threads or os.cpu_count() or 1) as pool):
+    with one_thread(), ThreadPoolExecutor(max_workers=thread_count(analysis.threads)) as pool:
         fitted = list(pool.map(fits, range(len(plans))))
     results = []
     nf = len(freq_plans)

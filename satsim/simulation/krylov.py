@@ -19,6 +19,8 @@ import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
 
+from satsim.simulation.threads import single_threaded
+
 #: Relative residual at which a frequency is converged (the outputs then agree with direct
 #: solves to about this, measured on the cube: see tests/test_fast_methods.py).
 RTOL = 1e-6
@@ -46,6 +48,7 @@ class Projection:
     basis_size: int
 
 
+@single_threaded
 def factorise(K, M, C, w: float):
     """Sparse LU of K - w^2 M + i w C. K, M, C are structurally symmetric: a minimum-degree
     ordering on A^T + A fills far less than SuperLU's default COLAMD on closed plate
@@ -99,6 +102,7 @@ def residuals(KV, MV, CV, B: np.ndarray, q: np.ndarray, w: np.ndarray) -> np.nda
     return np.linalg.norm(R, axis=(1, 2)) / np.linalg.norm(B)
 
 
+@single_threaded
 def project(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, *, rtol: float = RTOL,
             n_moments: int = MOMENTS, max_shifts: int = MAX_SHIFTS) -> Projection | None:
     """X(w) at every frequency within ``rtol`` relative residual, or None if ``max_shifts``

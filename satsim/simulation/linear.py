@@ -19,6 +19,7 @@ import scipy.sparse.linalg
 
 from satsim.simulation import krylov, sparsity
 from satsim.simulation.plant import Plant
+from satsim.simulation.threads import single_threaded
 
 #: Finite-difference step for mjd_inverseFD (m or rad). Joint springs are linear; tendon
 #: legs are geometrically nonlinear, so a one-sided difference errs by O(eps / leg length)
@@ -233,6 +234,7 @@ def _subtree_rows(m: mujoco.MjModel, d: mujoco.MjData, qpos0: np.ndarray, Sq: np
             (Sq if kind == int(mujoco.mjtSensor.mjSENS_SUBTREECOM) else Sv)[rows] = jac
 
 
+@single_threaded
 def rigid_translations(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
     """(3 x nv): for each world axis, the q-increment that shifts every moving body by 1 m.
 
@@ -265,6 +267,7 @@ def rigid_translations(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
 DENSE_SOLVE_MAX_NV = 300
 
 
+@single_threaded
 def solve_dynamic(lin: LinearModel, freq_hz: float, rhs: np.ndarray) -> np.ndarray:
     """X solving (K - w^2 M + i w C) X = rhs; rhs (nv,) or (nv x n)."""
     w = 2 * np.pi * freq_hz
@@ -293,6 +296,7 @@ def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndar
 PROJECTION_MIN_FREQS = 16
 
 
+@single_threaded
 def frequency_states(lin: LinearModel, freqs_hz: np.ndarray, progress=None) -> np.ndarray:
     """X (n_freqs x nv x n_inputs): displacement amplitudes per unit of every input.
 
@@ -367,6 +371,7 @@ SHIFT_RAD_S = 2 * np.pi * 0.1
 DEFAULT_SPARSE_MODES = 30
 
 
+@single_threaded
 def modes(lin: LinearModel, count: int | None = None) -> Modes:
     """Undamped modes, damping ratios and effective masses of the linearised model.
 
@@ -440,6 +445,7 @@ def participation(model: mujoco.MjModel, lin: LinearModel, shapes: np.ndarray,
     return out
 
 
+@single_threaded
 def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:
     """Complex poles s (rad/s) with Im s >= 0 of the damped linearised model.
 
@@ -458,6 +464,7 @@ def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:
     return -z * w + 1j * w * np.sqrt(np.clip(1 - z**2, 0, None))
 
 
+@single_threaded
 def max_angular_frequency(lin: LinearModel) -> float:
     """Largest undamped natural angular frequency (rad/s): sets the explicit step limit 2/w."""
     lam = scipy.linalg.eigh(_symmetric(lin.K), _symmetric(lin.M), eigvals_only=True,

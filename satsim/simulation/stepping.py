@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable
 
 import mujoco
@@ -10,6 +9,7 @@ import numpy as np
 from mujoco import rollout
 
 from satsim.errors import SimulationDiverged
+from satsim.simulation.threads import thread_count
 
 #: Bytes of rollout output buffers per chunk (state + sensordata over the active batch).
 CHUNK_BUDGET_BYTES = 64 * 2**20
@@ -50,7 +50,7 @@ def run_chunked(model: mujoco.MjModel, initial_states: np.ndarray, total_steps: 
     states = np.array(initial_states, dtype=float, copy=True)
     totals = np.asarray(total_steps, dtype=int)
     n = len(states)
-    nthread = nthread or os.cpu_count() or 1
+    nthread = thread_count(nthread)
     datas = [mujoco.MjData(model) for _ in range(max(1, min(nthread, n)))]
     done = np.zeros(n, dtype=int)
     bytes_per_step = (states.shape[1] + model.nsensordata) * 8

@@ -9,12 +9,12 @@ from __future__ import annotations
 import contextlib
 import math
 import multiprocessing
-import os
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
 
 from satsim.errors import SatsimError
+from satsim.simulation.threads import available_cores, set_core_budget
 from satsim.study.evaluate import Evaluator, Outcome, evaluate_chunk
 from satsim.study.spec import Backend, Execution
 
@@ -56,11 +56,12 @@ def _collect(done: Iterator, progress: Progress) -> list[Outcome]:
 
 
 class LocalBackend:
-    """A process pool on this machine (``workers`` processes, default all cores); with one
-    worker the cases run in this process."""
+    """A process pool on this machine (``workers`` processes, default one per available core,
+    each given its share of the cores: ``set_core_budget``); with one worker the cases run in
+    this process."""
 
     def __init__(self, workers: int | None = None, chunk_size: int | None = None):
-        self.workers = workers or os.cpu_count() or 1
+        self.workers = workers or available_cores()
         self.chunk_size = chunk_size
         self._pool: ProcessPoolExecutor | None = None
 
@@ -79,8 +80,10 @@ class LocalBackend:
         size = auto_chunk_size(len(items), self.workers, self.chunk_size)
         if self._pool is None:
             # spawn: workers start clean (no copied threads or MuJoCo state from this process)
+            share = max(1, available_cores() // self.workers)
             self._pool = ProcessPoolExecutor(max_workers=self.workers,
-                                             mp_context=multiprocessing.get_context("spawn"))
+                                             mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=set_core_budget, initargs=(share,))
         futures = [self._pool.submit(evaluate_chunk, ev, c) for c in chunks(items, size)]
         return _collect(as_completed(futures), progress)
 
@@ -102,7 +105,7 @@ class DaskBackend:
         self.chunk_size = chunk_size
         self._cluster = None
         if address is None:
-            self._cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1,
+            self._cluster = LocalCluster(n_workers=workers or available_cores(),
                                          threads_per_worker=1, processes=True,
                                          host="127.0.0.1", dashboard_address=None)
             self.client = Client(self._cluster)

@@ -13,6 +13,7 @@ from satsim.errors import SatsimError
 from satsim.pipeline import CaseResult, run_case
 from satsim.scenario.load import set_path, validate
 from satsim.scenario.schema import LumpedModel, Scenario
+from satsim.simulation.threads import one_thread
 from satsim.study.spec import OutputDef, OutputKind
 
 #: Modes below this (rigid-body modes, a free wheel's spin) are not counted by ``mode``.
@@ -145,11 +146,13 @@ def evaluate(ev: Evaluator, values: dict[str, Any]
 
 
 def evaluate_chunk(ev: Evaluator, chunk: list[tuple[int, dict[str, Any]]]) -> list[Outcome]:
-    """Run a chunk of cases (the unit of work a backend sends to a worker)."""
+    """Run a chunk of cases (the unit of work a backend sends to a worker), BLAS/OpenMP at
+    one thread (the backend runs one case per core already)."""
     out = []
     for index, values in chunk:
         try:
-            outputs, frf = evaluate(ev, values)
+            with one_thread():
+                outputs, frf = evaluate(ev, values)
             out.append(Outcome(index, values, outputs, frf=frf or None))
         except SatsimError as err:
             nan = {o.name: float("nan") for o in ev.outputs}
