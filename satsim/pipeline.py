@@ -14,7 +14,7 @@ import numpy as np
 from satsim.analysis.frf import OutputFrf, SweepFrf, to_db
 from satsim.modelgen import GeneratedModel, generate
 from satsim.scenario.schema import Boundary, IsolatorModel, LumpedModel, Method, Scenario
-from satsim.simulation import dwell, linear, multisine
+from satsim.simulation import dwell, linear, multisine, stability
 from satsim.simulation.plant import Plant, compile_plant
 from satsim.theory import paper
 from satsim.theory.chain import chain_response
@@ -102,6 +102,8 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     """
     generated, plant, lin = build(scenario)
     method = scenario.analysis.method
+    if method in (Method.SINE_DWELL, Method.MULTISINE):
+        stability.check_timestep(lin, scenario.analysis)
     freqs = run_frequencies(scenario)
     reports = generated.report_list()
     exact = exact_outputs(scenario, freqs)

@@ -10,7 +10,6 @@ model:
   plate:
     size: [1.0, 1.0]
     mass: 50.0
-    mesh: [19, 22]
     boundary: elastic
     damping: {ratio: 0.005, reference_hz: 50.0}
 analysis:

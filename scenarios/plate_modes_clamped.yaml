@@ -1,7 +1,8 @@
 name: plate_modes_clamped
 description: >
-  The paper's honeycomb plate (1 m x 1 m x 30 mm, 50 kg) clamped on its four edges (two pinned
-  vertex rows straddling each edge), MuJoCo flex shell on the default mesh (20 cells across).
+  The paper's honeycomb plate (1 m x 1 m x 30 mm, 50 kg) clamped on its four edges (edge
+  vertices pinned, edge slopes held at zero by the bending model), on the default mesh (20
+  cells across).
   Kirchhoff theory (Leissa 35.99): 108.1 Hz fundamental, 24.4 kg effective mass; core shear
   lowers it to ~97 Hz. A unit normal force at the centre; acceleration at the centre.
 model:
@@ -9,7 +10,6 @@ model:
   plate:
     size: [1.0, 1.0]
     mass: 50.0
-    mesh: [20, 23]
     boundary: clamped
     damping: {ratio: 0.005, reference_hz: 50.0}
 analysis:

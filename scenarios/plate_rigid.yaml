@@ -13,7 +13,7 @@ model:
   plate:
     size: [1.0, 1.0]
     mass: 50.0
-    mesh: [12, 14]
+    cells: 12
     boundary: simply_supported
     damping: {ratio: 0.005, reference_hz: 50.0}
 analysis:

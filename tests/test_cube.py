@@ -26,14 +26,14 @@ from satsim.simulation.plant import compile_plant
 #: SS elsewhere: 23.65 (Leissa, C-S-S-S square). A hinge would give 2 pi^2 twice.
 SS_SQUARE = 2 * np.pi**2
 CSSS_SQUARE = 23.65
-#: Mesh error of the Delaunay face mesh and the one-sided edge rotation of the strut joint,
-#: measured at 8 / 12 / 16 cells: antisymmetric +5.4 / +5.8 / +2.4 %, symmetric +12.6 /
-#: +11.2 / +5.1 % (falls with refinement; the test runs 8 and 12 cells to stay fast).
-SS_TOL = 0.07
-CSSS_TOL = 0.13
+#: Measured at 8 / 12 / 16 / 20 cells: antisymmetric +0.51 / +0.38 / +0.26 / +0.17 %,
+#: symmetric -0.55 / -0.45 / -0.45 / -0.51 % (the joint line's in-plane support is finite).
+SS_TOL = 0.02
+CSSS_TOL = 0.02
 
 
-def l_joint_modes(n: int, *, size: float = 0.8, mass: float = 20.0, strut_factor: float = 1.0):
+def l_joint_modes(n: int, *, size: float = 0.8, mass: float = 20.0):
+    """Lowest frequency parameters omega a^2 sqrt(rho_h / D) of the rigidly joined L."""
     shell = lam.equivalent_shell(Laminate())
     rho_h = mass / size**2
     mesh = box_mesh(size, n, rho_h, faces_used=("bottom", "side_x0"))
@@ -42,8 +42,7 @@ def l_joint_modes(n: int, *, size: float = 0.8, mass: float = 20.0, strut_factor
     joint = {i for i in edge if abs(P[i, 0]) < 1e-9 and abs(P[i, 1]) < 1e-9}
     ends = {i for i in joint if abs(P[i, 2]) < 1e-9 or abs(P[i, 2] - size) < 1e-9}
     parts = new_parts("L", Analysis(frequencies_hz=[1.0], integrator="Euler", timestep_s=1e-5))
-    add_box_faces(parts, mesh, size, shell=shell, beta=0.0,
-                  k_strut=strut_factor * shell.membrane, radius=0.01,
+    add_box_faces(parts, mesh, size, shell=shell, beta=0.0, radius=0.01,
                   pinned=frozenset((edge - joint) | ends))
     plant = compile_plant(GeneratedModel(name="L", xml=to_text(parts.root), inputs=(),
                                          outputs=()))
@@ -51,17 +50,13 @@ def l_joint_modes(n: int, *, size: float = 0.8, mass: float = 20.0, strut_factor
     return f * 2 * np.pi * size**2 * np.sqrt(rho_h / shell.bending)
 
 
-def test_rigid_joint_matches_two_span_plate():
-    coarse, fine = l_joint_modes(8), l_joint_modes(12)
-    assert fine[0] == pytest.approx(SS_SQUARE, rel=SS_TOL)
-    assert fine[1] == pytest.approx(CSSS_SQUARE, rel=CSSS_TOL)
+@pytest.mark.parametrize("cells", [8, 12])
+def test_rigid_joint_matches_two_span_plate(cells):
+    f = l_joint_modes(cells)
+    assert f[0] == pytest.approx(SS_SQUARE, rel=SS_TOL)
+    assert f[1] == pytest.approx(CSSS_SQUARE, rel=CSSS_TOL)
     # The joint carries moment: the symmetric mode is far above the hinge value (2 pi^2).
-    assert fine[1] / fine[0] > 1.15
-    # Error falls with refinement.
-    assert abs(fine[1] / CSSS_SQUARE - 1) < abs(coarse[1] / CSSS_SQUARE - 1)
-    # Rigid enough: ten times stiffer struts move the symmetric mode by < 2 %.
-    stiffer = l_joint_modes(12, strut_factor=10.0)
-    assert stiffer[1] == pytest.approx(fine[1], rel=0.02)
+    assert f[1] / f[0] > 1.15
 
 
 def small_cube(joint: str, **analysis):
@@ -129,5 +124,4 @@ def test_local_plate_modes_lie_between_simply_supported_and_clamped():
         local = np.flatnonzero((dominant == face) & (md.frequencies_hz > 1.0))
         assert local.size, face
         f = md.frequencies_hz[local[0]]
-        # 10 % above clamped allowed: the strut joint and the 8-cell mesh are a few % stiff.
-        assert 0.95 * f_ss < f < 1.1 * f_clamped, (face, f, f_ss, f_clamped)
+        assert f_ss < f < f_clamped, (face, f, f_ss, f_clamped)

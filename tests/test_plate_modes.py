@@ -1,4 +1,4 @@
-"""MuJoCo flex plate (satsim.modelgen.plate) against Kirchhoff plate theory and rigid-body oracles.
+"""MuJoCo plate (flex membrane + satsim bending) against Kirchhoff plate theory and rigid-body oracles.
 
 Plates here differ in size and mass from the shipped scenarios on purpose. Each model is
 built, compiled (MuJoCo warnings are errors), linearised with satsim.simulation.linear and
@@ -33,15 +33,20 @@ from satsim.scenario.schema import (
     PlateModel,
     Settle,
 )
-from satsim.simulation import linear
+from satsim.simulation import linear, stability
 from satsim.simulation.plant import compile_plant
 from satsim.theory import plate as theory
 
-#: First six bending modes at the default mesh vs Kirchhoff theory (the issue's requirement):
-#: the measured worst case is ~1.5 % (SS, sixth mode), dispersion of the lumped-mass mesh.
-SIX_MODES_RTOL = 0.03
-#: Fundamental at the default mesh: measured within 0.8 % (clamped, +) and 0.4 % (SS, -).
-FUNDAMENTAL_RTOL = 0.015
+#: First six bending modes at the default mesh vs Kirchhoff theory on plates of other sizes
+#: and masses than the shipped ones (issue 18: held-out sizes within 1.5 %). Measured worst
+#: cases: SS +0.39 %, clamped +0.89 %, free -1.2 % (the sixth mode, the remainder of the
+#: element's O(h^2) error after the dispersion correction).
+SIX_MODES_RTOL = 0.015
+#: Fundamental at the default mesh: measured within 0.4 % (SS), 0.9 % (clamped), 0.1 % (free).
+FUNDAMENTAL_RTOL = 0.01
+#: NAFEMS FV12 (free square plate) within 2 % of the benchmark's values (issue 18). NAFEMS's
+#: modes 4-6 sit ~1 % above the Kirchhoff values of Leissa that the model converges to.
+NAFEMS_RTOL = 0.02
 #: SS (1,1) effective mass vs 64/pi^4 M: the area-lumped quadrature of int w dA is O(h^2).
 EFFECTIVE_MASS_RTOL = 0.03
 #: Rigid-body modes of a free plate: zero up to the finite-difference linearisation.
@@ -49,8 +54,9 @@ RIGID_MODE_HZ = 0.1
 #: Rigid plate on edge springs vs the analytic mass-spring values; the plate is ~100x stiffer
 #: than the springs, which lowers the coupled frequencies by ~0.1 %.
 RIGID_ON_SPRINGS_RTOL = 0.01
-#: Flex stiffness damping maps exactly onto zeta = pi beta f for a plate whose stiffness is
-#: all flex; the modal projection of the sparse path is exact for proportional damping.
+#: Bending damping C = beta K_bending maps exactly onto zeta = pi beta f for a plate whose
+#: stiffness is all bending; the modal projection of the sparse path is exact for proportional
+#: damping.
 DAMPING_RTOL = 0.01
 
 PAPER = Laminate()
@@ -182,33 +188,29 @@ def test_ss_fundamental_effective_mass(size, mass):
     assert m_eff[0] == pytest.approx(theory.ss11_effective_mass(mass), rel=EFFECTIVE_MASS_RTOL)
 
 
-#: Near-equilateral meshes (aspect within 1.3 %) of a 1.2 x 0.8 m plate, 2x refinement.
-REFINEMENT = {"simply_supported": [(13, 10), (21, 16), (26, 20)],
-              "clamped": [(9, 7), (17, 13), (25, 19)]}
+#: Near-equilateral meshes of a 1.2 x 0.8 m plate (cells 10, 20, 40 across sqrt(a b)).
+REFINEMENT_CELLS = (8, 16, 28)
 
 
-@pytest.mark.parametrize("boundary,min_order", [("simply_supported", 1.5), ("clamped", 1.5)])
+@pytest.mark.parametrize("boundary,min_order", [("simply_supported", 0.8), ("clamped", 1.5),
+                                                ("free", 1.0)])
 def test_error_falls_with_mesh_density(boundary, min_order):
-    # RMS error of the first six modes on a 1.2 x 0.8 m, 30 kg plate at three densities; the
-    # fitted order is ~2 for both (measured 2.1 SS, 2.4 clamped: lumped-mass dispersion of the
-    # higher modes, which dominate the RMS).
+    # RMS error of the first six modes on a 1.2 x 0.8 m, 30 kg plate at 8, 16, 28 cells.
+    # Measured orders: clamped and free ~2 (the element's boundary rows); SS ~1 from an
+    # already small error (0.5 % at 10 cells: the dispersion correction leaves the row-end
+    # half triangles' O(h) term, 0.1-0.4 %).
     size, mass = (1.2, 0.8), 30.0
-    h, err, first = [], [], []
-    for mesh in REFINEMENT[boundary]:
-        model = plate_model(size, mass, boundary, mesh=mesh)
-        e = bending_modes(model)[0][:6] / kirchhoff(model) - 1
-        h.append(size[0] / mesh[0])
+    h, err = [], []
+    skip = 3 if boundary == "free" else 0
+    for cells in REFINEMENT_CELLS:
+        model = plate_model(size, mass, boundary, cells=cells)
+        e = bending_modes(model)[0][skip:skip + 6] / kirchhoff(model) - 1
+        h.append(size[0] / model.plate.mesh[0])
         err.append(np.sqrt(np.mean(e**2)))
-        first.append(e[0])
     assert err[0] > err[1] > err[2]
     order = np.polyfit(np.log(h), np.log(err), 1)[0]
+    print(f"{boundary}: RMS errors {np.round(np.array(err) * 100, 3)} %, order {order:.2f}")
     assert order > min_order, f"observed order {order:.2f}, errors {err}"
-    if boundary == "clamped":
-        # the clamp line sits O(h) inside the edge: the fundamental is stiff and converges as
-        # ~h^1 (measured 0.9), while dispersion (h^2) dominates the higher modes
-        assert first[0] > first[1] > first[2] > 0
-        order1 = np.polyfit(np.log(h), np.log(first), 1)[0]
-        assert 0.5 < order1 < 1.5, f"fundamental order {order1:.2f}, errors {first}"
 
 
 def test_free_plate_has_six_rigid_body_modes():
@@ -219,17 +221,43 @@ def test_free_plate_has_six_rigid_body_modes():
     assert f[6] > 100 * RIGID_MODE_HZ
 
 
-def test_free_plate_modes_follow_the_flex_effective_poisson():
-    # MuJoCo's 2D bending stores D/2 (curvature)^2 for a cylinder but 4D/3 for a unit twist on
-    # equilateral meshes: a Kirchhoff plate with nu = -1/3 in its twisting term, whatever the
-    # flex's poisson (FLEX_BENDING_NU, derived on a 1 m patch). Free-edge modes follow it.
-    model = plate_model((0.9, 0.6), 20.0, "free")
+@pytest.mark.parametrize("size,mass", [((0.9, 0.6), 20.0), ((1.3, 1.1), 45.0)])
+def test_free_plate_modes_match_kirchhoff(size, mass):
+    # Free edges: the twisting term with the laminate's own nu (MuJoCo's flex bending acted as
+    # nu = -1/3 there, up to +33 % on the twisting mode; docs/flex_bending.md).
+    model = plate_model(size, mass, "free")
     f = bending_modes(model)[0]
     assert np.all(f[:3] < RIGID_MODE_HZ)  # y translation and two rotations
-    np.testing.assert_allclose(f[3:9], kirchhoff(model, nu=gen.FLEX_BENDING_NU),
-                               rtol=SIX_MODES_RTOL)
-    # ... and not the laminate's nu: the known model error, largest on the twisting mode
-    assert np.max(f[3:9] / kirchhoff(model)) > 1.2
+    ref = kirchhoff(model)
+    np.testing.assert_allclose(f[3:9], ref, rtol=SIX_MODES_RTOL)
+    assert f[3] == pytest.approx(ref[0], rel=FUNDAMENTAL_RTOL)
+
+
+#: NAFEMS FV12 (NAFEMS R0015): free square plate 10 x 10 x 0.05 m, E = 200 GPa, nu = 0.3,
+#: rho = 8000 kg/m^3; the benchmark's first six elastic frequencies (Hz).
+FV12_HZ = np.array([1.622, 2.360, 2.922, 4.233, 4.233, 7.416])
+#: The same plate by Kirchhoff theory (Leissa, lambda = omega a^2 sqrt(rho h / D) for nu = 0.3).
+FV12_LEISSA_LAMBDA = np.array([13.468, 19.596, 24.270, 34.801, 34.801, 61.093])
+
+
+def fv12_model(cells=DEFAULT_CELLS) -> PlateModel:
+    from satsim.scenario.schema import Ply
+
+    steel = Ply(e1=200e9, e2=200e9, g12=200e9 / 2.6, g13=200e9 / 2.6, g23=200e9 / 2.6,
+                nu12=0.3, density=8000.0, thickness=0.025)
+    laminate = Laminate(ply=steel, face_layup_deg=[0.0], core=Core(thickness=1e-9, density=1e-6))
+    return plate_model((10.0, 10.0), 8000.0 * 0.05 * 100.0, "free", cells=cells,
+                       laminate=laminate)
+
+
+def test_nafems_fv12_free_square_plate():
+    model = fv12_model()
+    shell = lam.equivalent_shell(model.plate.laminate)
+    assert shell.bending == pytest.approx(200e9 * 0.05**3 / (12 * (1 - 0.3**2)), rel=1e-4)
+    f = bending_modes(model)[0][3:9]
+    np.testing.assert_allclose(f, FV12_HZ, rtol=NAFEMS_RTOL)
+    leissa = FV12_LEISSA_LAMBDA / (2 * np.pi * 10.0**2) * np.sqrt(shell.bending / 400.0)
+    np.testing.assert_allclose(f, leissa, rtol=SIX_MODES_RTOL)
 
 
 def test_rigid_plate_on_edge_springs():
@@ -255,15 +283,15 @@ def test_rigid_plate_on_edge_springs():
 
 
 def test_elastic_plate_modes_match_ritz_with_point_springs():
-    # Paper plate on the paper's edge springs: bending modes vs Ritz (free edges + the same
-    # point springs), with the flex's effective nu (see test above).
+    # Paper plate on the paper's edge springs (issue 18: re-checked with the right twisting
+    # term): bending modes vs Ritz (free edges + the same point springs, the laminate's nu).
     model = plate_model((1.0, 1.0), 50.0, "elastic")
     f = bending_modes(model)[0][:9]
     d = gen.design(model, analysis())
     springs = [(*d.mesh.vertices[v], k) for (v, axis), (k, _) in d.springs.items() if axis == "y"]
     shell = lam.equivalent_shell(PAPER)
     r = theory.ritz_modes(1.0, 1.0, shell.bending, 50.0, edges=("free",) * 4,
-                          nu=gen.FLEX_BENDING_NU, springs=np.array(springs), count=9)
+                          nu=shell.poisson, springs=np.array(springs), count=9)
     np.testing.assert_allclose(f, r.frequencies_hz, rtol=SIX_MODES_RTOL)
 
 
@@ -290,45 +318,55 @@ def test_passive_stiffness_helper_matches_linearize():
     assert np.max(np.abs(K - Kl)) < 1e-6 * np.max(np.abs(Kl))
 
 
-def test_flex_damping_gives_stiffness_proportional_modal_damping():
+def test_bending_damping_gives_stiffness_proportional_modal_damping():
     _, _, modes = linearised(SMALL_DAMPED)
     f, zeta = modes.frequencies_hz[:6], modes.damping_ratios[:6]
     np.testing.assert_allclose(zeta, 0.01 * f / 80.0, rtol=DAMPING_RTOL)
 
 
-@pytest.mark.parametrize("size,mass,boundary,cells", [((0.6, 0.9), 12.0, "simply_supported", 20),
-                                                      ((0.9, 0.6), 20.0, "free", 20),
-                                                      ((1.4, 1.4), 80.0, "clamped", 20),
-                                                      ((0.8, 0.6), 20.0, "elastic", 10)])
-def test_omega_max_estimate_bounds_the_model(size, mass, boundary, cells):
-    model = plate_model(size, mass, boundary, cells=cells)
-    m = compile_quietly(gen.plate_mjcf(model, analysis(), name="test")).model
-    K = passive_stiffness(m, np.arange(m.nv))
-    s = 1.0 / np.sqrt(m.body_mass[m.dof_bodyid])  # point masses on world-aligned slides
-    A = scipy.sparse.csr_matrix(K * s[:, None] * s[None, :])
-    true = np.sqrt(scipy.sparse.linalg.eigsh(A, k=1, which="LA", return_eigenvectors=False)[0])
-    est = gen.design(model, analysis()).omega_max
-    assert true <= est <= 1.2 * true
+@pytest.mark.parametrize("boundary", ["simply_supported", "free", "elastic"])
+def test_bending_tendons_keep_the_explicit_step_of_the_flex_bending(boundary):
+    # Issue 18: the new bending must not shrink the explicit step limit by more than 20 %
+    # against MuJoCo's own flex bending on the same mesh and damping (measured: equal or larger;
+    # the flex applies its bending to the in-plane DOFs too).
+    model = plate_model((0.9, 0.7), 25.0, boundary, cells=12)
+    limits = []
+    for flex_bending in (False, True):
+        plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="t",
+                                               flex_bending=flex_bending))
+        lin = linear.linearize(plant)
+        limits.append(stability.step_limit(lin, Integrator.EULER).limit_s)
+    assert limits[0] >= 0.8 * limits[1], limits
 
 
 def test_explicit_step_limit_is_where_mujoco_goes_unstable():
+    # On a flat plate the in-plane (membrane, undamped) and plate-normal (bending, C = beta K)
+    # DOFs decouple, so every mode is classically damped and the true Euler limit is the
+    # smallest per-mode limit. MuJoCo must go unstable just above it and not just below; the
+    # model-level bound of satsim.simulation.stability must not exceed it.
     model = plate_model((0.7, 0.5), 10.0, "simply_supported", cells=8)
     plant, lin, _ = linearised(model, with_modes=False)
     K, C = 0.5 * (lin.K + lin.K.T), 0.5 * (lin.C + lin.C.T)
-    lam_, vec = np.linalg.eigh(K / np.sqrt(np.outer(np.diag(lin.M), np.diag(lin.M))))
-    w = np.sqrt(lam_[-1])
-    phi = vec[:, -1] / np.sqrt(np.diag(lin.M))
-    zeta = phi @ C @ phi / (2 * w)
-    assert zeta > 0.2  # the default damping makes the top mesh mode strongly damped
-    limit = gen.explicit_step_limit(w, zeta, Integrator.EULER)
-    assert limit < 0.9 * 2 / w
+    s = 1 / np.sqrt(np.diag(lin.M))
+    lam_, vec = np.linalg.eigh(K * np.outer(s, s))
+    w = np.sqrt(np.clip(lam_, 0, None))
+    phi = vec * s[:, None]
+    zeta = np.einsum("ni,nm,mi->i", phi, C, phi) / (2 * np.maximum(w, 1e-9))
+    per_mode = np.array([stability.explicit_step_limit(wi, zi, Integrator.EULER) if wi > 1 else
+                         np.inf for wi, zi in zip(w, zeta)])
+    i = int(np.argmin(per_mode))
+    limit = per_mode[i]
+    assert zeta[i] > 0.2  # the default damping makes the binding bending mode strongly damped
+    assert limit < 0.9 * 2 / w[-1]
+    bound = stability.step_limit(lin, Integrator.EULER).limit_s
+    assert 0.6 * limit < bound <= limit * (1 + 1e-6)
 
     def grows(h):
         m = copy.copy(plant.model)
         m.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
         m.opt.timestep = h
         d = mujoco.MjData(m)
-        d.qvel[:] = 1e-6 * phi / np.max(np.abs(phi))
+        d.qvel[:] = 1e-6 * phi[:, i] / np.max(np.abs(phi[:, i]))
         for _ in range(2000):
             mujoco.mj_step(m, d)
             if np.linalg.norm(d.qvel) > 1e-3:
@@ -340,20 +378,21 @@ def test_explicit_step_limit_is_where_mujoco_goes_unstable():
 
 
 def test_rk4_limit_undamped_and_overdamped():
-    assert gen.explicit_step_limit(1.0, 0.0, Integrator.RK4) == pytest.approx(2 * np.sqrt(2), rel=1e-9)
+    limit = stability.explicit_step_limit
+    assert limit(1.0, 0.0, Integrator.RK4) == pytest.approx(2 * np.sqrt(2), rel=1e-9)
     # overdamped: both poles real, the faster one at the real-axis limit 2.7853
     z = 3.0
     fast = z + np.sqrt(z * z - 1)
-    assert gen.explicit_step_limit(1.0, z, Integrator.RK4) * fast == pytest.approx(2.7853, rel=1e-4)
-    assert gen.explicit_step_limit(1.0, 0.0, Integrator.EULER) == 2.0
-    assert gen.explicit_step_limit(1.0, 0.0, Integrator.DISCRETE) is None
+    assert limit(1.0, z, Integrator.RK4) * fast == pytest.approx(2.7853, rel=1e-4)
+    assert limit(1.0, 0.0, Integrator.EULER) == 2.0
+    assert limit(1.0, 0.0, Integrator.DISCRETE) is None
 
 
 @pytest.mark.parametrize("boundary", ["free", "simply_supported", "clamped", "elastic"])
 def test_models_compile_and_step_without_warnings(boundary):
     model = plate_model((0.5, 0.4), 6.0, boundary, cells=8, drive_point=[0.3, 0.15])
-    d0 = gen.design(model, analysis())
-    dt = gen.stable_timestep(d0.omega_max, d0.beta, Integrator.EULER)
+    _, lin, _ = linearised(model, with_modes=False)
+    dt = stability.step_limit(lin, Integrator.EULER).allowed_s
     generated = gen.plate_mjcf(model, analysis("Euler", timestep=dt), name="step")
     plant = compile_quietly(generated)
     m = plant.model
@@ -377,9 +416,9 @@ def test_scenario_errors():
                                             r"evaluate flex elasticity in MuJoCo 4\.0\.1; allowed "
                                             r"for plates: Euler, RK4, discrete$"):
         gen.design(ok, analysis("implicitfast"))
-    with pytest.raises(ScenarioError, match=r"^model\.plate\.mesh: ny = 22 puts no vertex row at "
-                                            r"the plate centre for a clamped plate: ny must be odd"):
-        gen.design(plate_model((1.0, 1.0), 50.0, "clamped", mesh=(19, 22)), analysis())
+    with pytest.raises(ScenarioError, match=r"^model\.plate\.mesh: ny = 23 puts no vertex row at "
+                                            r"the plate centre for a clamped plate: ny must be even"):
+        gen.design(plate_model((1.0, 1.0), 50.0, "clamped", mesh=(20, 23)), analysis())
     with pytest.raises(ScenarioError, match=r"^model\.plate\.mesh: \[20, 20\] gives row spacing / "
                                             r"equilateral row height = 1\.155; allowed 1 \+- 0\.03"):
         gen.design(plate_model((1.0, 1.0), 50.0, "simply_supported", mesh=(20, 20)), analysis())
@@ -393,10 +432,9 @@ def test_scenario_errors():
     with pytest.raises(ScenarioError, match=r"^model\.drive_point: \[1\.5, 0\.5\] is outside"):
         gen.design(plate_model((1.0, 1.0), 50.0, "free", mesh=(19, 22),
                                drive_point=[1.5, 0.5]), analysis())
-    with pytest.raises(ScenarioError, match=r"^analysis\.timestep_s: 0\.0001 s exceeds the Euler "
-                                            r"stability limit of this plate, 8\.55e-06 s"):
-        gen.design(ok, analysis("Euler", timestep=1e-4, method="sine_dwell"))
-    gen.design(ok, analysis("Euler", timestep=1e-4))  # frequency domain: timestep unused
+    # the time step is not the generator's business (modes and the frequency domain never
+    # step): a time-domain run checks it against the compiled model (tests/test_stability.py)
+    gen.design(ok, analysis("Euler", timestep=1e-4, method="sine_dwell"))
 
 
 @pytest.mark.slow
@@ -404,24 +442,23 @@ def test_time_domain_matches_linear_frf_with_rk4_not_euler():
     # A point force on one light vertex excites the mesh's stiff, overdamped local modes; the
     # driving-point acceleration balances F/m_vertex against them, so it is the output most
     # sensitive to integration error. Measured against the linearised FRF at 120 Hz:
-    # RK4 +0.28 dB at 0.9 x its limit, +0.07 at half that (second order); MuJoCo's Euler
-    # (explicit in the flex damping) -1.9 and -0.9 dB (first order). Edge-spring forces are
-    # smooth: within 0.015 dB with both. Spreading the newton over the driven vertex's ring
-    # (drive_patch) leaves -0.018 dB with RK4 at 0.9 x its limit.
+    # RK4 +0.25 dB at 0.9 x its limit, +0.07 at half that (second order); MuJoCo's Euler
+    # (explicit in the tendon damping) -2.8 and -1.3 dB (first order). Edge-spring forces are
+    # smooth: within 0.023 dB with both. Spreading the newton over the driven vertex's ring
+    # (drive_patch) leaves -0.014 dB with RK4 at 0.9 x its limit.
     from satsim.simulation import dwell
 
     model = plate_model((0.6, 0.45), 8.0, "elastic", cells=8)
     _, lin, _ = linearised(model, with_modes=False)
-    d0 = gen.design(model, analysis())
     f = np.array([120.0])
     H = linear.frf(lin, f)[0]
     err = {}
     runs = (("RK4", 0.9, False), ("RK4", 0.45, False), ("Euler", 0.9, False),
             ("Euler", 0.45, False), ("RK4", 0.9, True))
     for integrator, fraction, patch in runs:
-        # fraction of the estimated limit; the generator allows up to 0.9 of it
-        limit = gen.stable_timestep(d0.omega_max, d0.beta, Integrator(integrator))
-        dt = limit * min(fraction / gen.STABILITY_MARGIN, 1 - 1e-9)
+        # fraction of the model's limit; a run may use up to STABILITY_MARGIN of it
+        limit = stability.step_limit(lin, Integrator(integrator)).limit_s
+        dt = limit * fraction
         an = Analysis(method="sine_dwell", frequencies_hz=[120.0], timestep_s=dt,
                       integrator=integrator, settle=Settle(cycles=1.0, min_time_s=0.0),
                       dwell=Dwell(cycles=2.0, min_time_s=0.0))
@@ -433,7 +470,7 @@ def test_time_domain_matches_linear_frf_with_rk4_not_euler():
     names = plant.output_names
     acc, tr = names.index("accel_center"), names.index("transmissibility")
     for key, e in err.items():
-        assert abs(e[tr]) < 0.02, (key, e)
+        assert abs(e[tr]) < 0.03, (key, e)
     assert abs(err["RK4", 0.9, False][acc]) < 0.35
     assert 3.0 < err["RK4", 0.9, False][acc] / err["RK4", 0.45, False][acc] < 5.0  # 2nd order
     assert err["Euler", 0.9, False][acc] < -0.3
@@ -455,12 +492,15 @@ def test_drive_patch_is_one_newton_over_the_centre_ring():
     assert np.abs(np.delete(d.qfrc_actuator, y)).max() == 0.0
 
 
-def navier_point_deflection(a, b, D, x0, z0, terms=400):
-    """Deflection at (x0, z0) of an SS plate under a unit point force there (Navier series)."""
+def navier_point_deflection(a, b, D, x0, z0, terms=400, load=None):
+    """Deflection at (x0, z0) of an SS plate under a unit point force there (Navier series),
+    or under forces ``load`` = [(x, z, F), ...]."""
     m = np.arange(1, terms + 1)[:, None]
     n = np.arange(1, terms + 1)[None, :]
-    s = np.sin(m * np.pi * x0 / a) * np.sin(n * np.pi * z0 / b)
-    return 4 / (np.pi**4 * D * a * b) * np.sum(s**2 / ((m / a) ** 2 + (n / b) ** 2) ** 2)
+    s0 = np.sin(m * np.pi * x0 / a) * np.sin(n * np.pi * z0 / b)
+    load = [(x0, z0, 1.0)] if load is None else load
+    s1 = sum(F * np.sin(m * np.pi * x / a) * np.sin(n * np.pi * z / b) for x, z, F in load)
+    return 4 / (np.pi**4 * D * a * b) * np.sum(s0 * s1 / ((m / a) ** 2 + (n / b) ** 2) ** 2)
 
 
 #: Static driving-point deflection vs the Navier series: the discrete point load's local
@@ -483,10 +523,14 @@ def test_static_driving_point_deflection_matches_navier(drive_patch):
     d.ctrl[:] = plant.G[0]
     mujoco.mj_forward(m, d)
     w = np.linalg.solve(K, d.qfrc_actuator[dofs])
-    drive = gen.design(model, analysis()).drive
-    x0, z0 = gen.design(model, analysis()).mesh.vertices[drive]
+    design = gen.design(model, analysis())
+    drive = design.drive
+    x0, z0 = design.mesh.vertices[drive]
     w_drive = w[list(dofs).index(m.jnt_dofadr[m.joint(gen.vertex_joint(drive, "y")).id])]
     D = lam.equivalent_shell(PAPER).bending
-    ref = navier_point_deflection(*size, D, x0, z0)
+    # the same load as the model's: the newton at the drive vertex, or shared over its ring
+    shares = gen.drive_patch_weights(design.mesh, drive) if drive_patch else {drive: 1.0}
+    load = [(*design.mesh.vertices[v], f) for v, f in shares.items()]
+    ref = navier_point_deflection(*size, D, x0, z0, load=load)
     assert w_drive == pytest.approx(ref, rel=POINT_LOAD_RTOL)
     assert navier_point_deflection(1.0, 1.0, 1.0, 0.5, 0.5) == pytest.approx(0.01160, rel=1e-3)

@@ -10,23 +10,22 @@ import numpy as np
 import pytest
 
 from satsim.modelgen import generate
-from satsim.modelgen import plate as gen
-from satsim.modelgen.plate_mesh import DEFAULT_CELLS, recommended_mesh
+from satsim.modelgen.plate_mesh import DEFAULT_CELLS
 from satsim.scenario.load import load_scenario
 from satsim.scenario.schema import Boundary
+from satsim.simulation import linear, stability
 from satsim.simulation.plant import compile_plant
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PLATE_SCENARIOS = ["plate_modes_ss.yaml", "plate_modes_clamped.yaml", "plate_restrained.yaml",
-                   "plate_elastic_modes.yaml"]
+                   "plate_elastic_modes.yaml", "nafems_fv12.yaml"]
 
 
 @pytest.mark.parametrize("name", PLATE_SCENARIOS)
 def test_plate_scenario_builds_and_steps(name):
     scenario = load_scenario(SCENARIOS / name)
     plate = scenario.model.plate
-    assert tuple(plate.mesh) == recommended_mesh(*plate.size, plate.boundary.value,
-                                                 cells=DEFAULT_CELLS)
+    assert plate.mesh is None and plate.cells == DEFAULT_CELLS  # the density form, default
     generated = generate(scenario)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -41,7 +40,6 @@ def test_plate_scenario_builds_and_steps(name):
     outputs = [o.name for o in generated.outputs]
     assert "accel_center" in outputs
     assert ("transmissibility" in outputs) == (plate.boundary is Boundary.ELASTIC)
-    # the timestep leaves the stability margin (design() would have raised otherwise)
-    dsg = gen.design(scenario.model, scenario.analysis)
-    assert scenario.analysis.timestep_s <= gen.stable_timestep(dsg.omega_max, dsg.beta,
-                                                               scenario.analysis.integrator)
+    # a time-domain run would accept the scenario's timestep (within the stability margin)
+    lim = stability.check_timestep(linear.linearize(plant), scenario.analysis)
+    assert lim.allowed_s is None or scenario.analysis.timestep_s <= lim.allowed_s

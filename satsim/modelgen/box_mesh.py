@@ -1,11 +1,17 @@
-"""Meshes of the six faces of a box whose edges carry shared, uniformly spaced vertices.
+"""Meshes of the six faces of a box: staggered near-equilateral lattices sharing their edges.
 
-Pure numpy/scipy, no MuJoCo. A near-equilateral staggered mesh cannot have matching
-vertices on all twelve edges of a box (the row spacing h sqrt(3)/2 and the column spacing h
-cannot agree around a corner), so each face is the staggered lattice inside, plus the
-edges' own uniformly spaced vertices, Delaunay-triangulated: the interior stays
-near-equilateral, the strip along each edge is irregular. Vertices are identified by position,
-so faces that meet on an edge share its vertices (unless an edge is kept apart).
+Pure numpy, no MuJoCo. Each face is the staggered lattice of ``satsim.modelgen.plate_mesh``
+(rows of triangles, every other row shifted by half a cell, half triangles at the row ends),
+laid along one of the face's two axes. Every edge of such a face carries vertices at a
+uniform spacing L / N_a, whether the edge is a row (an unshifted first or last row: the row
+count across the face is even) or a column of row ends (every row ends on it). So with one
+count N_x, N_y, N_z per world axis all faces that meet on an edge have the same vertices there,
+and vertices are identified by position (faces share them, unless an edge is kept apart).
+
+A box cannot have equilateral rows on all faces (the row spacing h sqrt(3)/2 would have to
+equal h on some face): :func:`lattice_counts` picks (N_x, N_y, N_z) that keep every face's
+row spacing within a few % of equilateral (the bending model tolerates that: on a 1 m plate
+at 20 cells, aspect 0.945 or 1.04 moves the first six modes by < 0.35 %, docs/cube.md).
 """
 
 from __future__ import annotations
@@ -13,16 +19,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import Delaunay
 
-from satsim.modelgen.plate_mesh import lumped_masses
+from satsim.modelgen.plate_mesh import lumped_masses, staggered_rows
 
-#: Lattice points closer than this (in cells) to a face edge are dropped (the edge has its own).
-EDGE_CLEARANCE = 0.55
-#: Triangles with an area below this fraction of an equilateral cell triangle are dropped.
-SLIVER_FRACTION = 1e-3
+_SQRT3_2 = np.sqrt(3.0) / 2.0
 
-# Face name -> (fixed axis, its value as a fraction of L, u axis, v axis); 3D point of (u, v).
+# Face name -> (fixed axis, its value as a fraction of L, row axis, column axis).
+# Rows run along the row axis; the column axis counts rows (an even number).
 FACES = {
     "bottom": (1, 0.0, 0, 2),
     "top": (1, 1.0, 0, 2),
@@ -33,59 +36,49 @@ FACES = {
 }
 
 
+def face_aspects(counts: tuple[int, int, int]) -> dict[str, float]:
+    """Row spacing over the equilateral row height, (L/N_col) / ((L/N_row) sqrt(3)/2), per
+    face, for counts (N_x, N_y, N_z)."""
+    return {face: counts[row] / (_SQRT3_2 * counts[col])
+            for face, (_, _, row, col) in FACES.items()}
+
+
+def lattice_counts(cells: int) -> tuple[int, int, int]:
+    """(N_x, N_y, N_z): N_x within one of ``cells``, N_y and N_z even (the rows across every
+    face are even in number, so its first and last rows are unshifted), the largest deviation
+    of any face's aspect from 1 as small as possible (ties: N_x nearest ``cells``)."""
+    best = None
+    for nx in range(max(2, cells - 1), cells + 2):
+        for ny in range(2, 4 * cells + 4, 2):
+            for nz in range(2, 4 * cells + 4, 2):
+                dev = max(abs(a - 1) for a in face_aspects((nx, ny, nz)).values())
+                key = (round(dev, 9), abs(nx - cells), nx, ny, nz)
+                if best is None or key < best:
+                    best = key
+    return best[2], best[3], best[4]
+
+
 def face_point(face: str, u: np.ndarray, v: np.ndarray, L: float) -> np.ndarray:
-    """(n x 3) world points of face coordinates (u, v) in [0, L]^2."""
-    fixed, value, ua, va = FACES[face]
+    """(n x 3) world points of face coordinates (u along the row axis, v along the column
+    axis), both in [0, L]."""
+    fixed, value, ra, ca = FACES[face]
     p = np.zeros((len(u), 3))
     p[:, fixed] = value * L
-    p[:, ua] = u
-    p[:, va] = v
+    p[:, ra] = u
+    p[:, ca] = v
     return p
 
 
-def face_points_2d(L: float, n: int, *, center: bool) -> tuple[np.ndarray, np.ndarray]:
-    """(points (m x 2), boundary mask (m,)) of one face: n uniform segments on each edge, the
-    staggered lattice (base h = L/n, rows h sqrt(3)/2) inside, optionally a vertex at the
-    centre (sensor point)."""
-    h = L / n
-    s = np.linspace(0.0, L, n + 1)
-    edge = np.vstack([np.column_stack([s, np.zeros_like(s)]), np.column_stack([s, np.full_like(s, L)]),
-                      np.column_stack([np.zeros_like(s[1:-1]), s[1:-1]]),
-                      np.column_stack([np.full_like(s[1:-1], L), s[1:-1]])])
-    dz = h * np.sqrt(3.0) / 2.0
-    rows = int(np.floor(L / dz))
-    z0 = 0.5 * (L - rows * dz)  # centre the rows
-    pts = []
-    for j in range(rows + 1):
-        z = z0 + j * dz
-        shift = 0.5 * h if j % 2 else 0.0
-        for x in np.arange(shift, L + 1e-12, h):
-            pts.append((x, z))
-    inner = np.array(pts)
-    clear = EDGE_CLEARANCE * h
-    keep = ((inner[:, 0] > clear) & (inner[:, 0] < L - clear)
-            & (inner[:, 1] > clear) & (inner[:, 1] < L - clear))
-    inner = inner[keep]
-    if center:
-        c = np.array([[L / 2, L / 2]])
-        inner = inner[np.linalg.norm(inner - c, axis=1) > 0.5 * h]
-        inner = np.vstack([inner, c])
-    points = np.vstack([edge, inner])
-    boundary = np.zeros(len(points), dtype=bool)
-    boundary[:len(edge)] = True
-    return points, boundary
-
-
-def triangulate(points: np.ndarray, h: float) -> np.ndarray:
-    """(t x 3) counter-clockwise triangles (in (u, v)) of the Delaunay triangulation."""
-    T = Delaunay(points).simplices
-    p = points[T]
-    cross = ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
-             - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
-    T = T[np.abs(cross) > 2 * SLIVER_FRACTION * (np.sqrt(3) / 4) * h**2]
-    cross = cross[np.abs(cross) > 2 * SLIVER_FRACTION * (np.sqrt(3) / 4) * h**2]
-    T[cross < 0] = T[cross < 0][:, [0, 2, 1]]
-    return T
+def face_lattice(L: float, n_row: int, n_col: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(points (m x 2) in (u, v), triangles (t x 3), edge mask (m,)) of one face: n_row bases
+    along u, n_col (even) row spacings along v, first row unshifted, half triangles at ends."""
+    if n_col % 2:
+        raise ValueError(f"rows across a face must be even in number, got {n_col}")
+    V, T, _ = staggered_rows(0.0, L, n_row, L * np.arange(n_col + 1) / n_col,
+                             first_shifted=False, ends="half")
+    tol = 1e-9 * L
+    edge = ((V[:, 0] < tol) | (V[:, 0] > L - tol) | (V[:, 1] < tol) | (V[:, 1] > L - tol))
+    return V, T, edge
 
 
 @dataclass(frozen=True)
@@ -95,11 +88,11 @@ class BoxMesh:
     Attributes:
       points: (n x 3) world positions (m).
       mass: (n,) area-lumped vertex masses (kg), summed over the faces that share a vertex.
-      faces: {face: (t x 3) triangles as global vertex indices, counter-clockwise in (u, v)}.
+      faces: {face: (t x 3) triangles as global vertex indices}.
       face_vertices: {face: (k,) global indices of the face's vertices}.
-      edge: {(face, i): True} for vertices on that face's edges (per face, global index i).
-      centers: {face: global index of its centre vertex} for faces meshed with one.
-      cell: h = L / n (m).
+      face_edge: {face: global indices of the vertices on that face's edges}.
+      counts: (N_x, N_y, N_z) segments along each world axis.
+      cell: the mean triangle base (m).
     """
 
     points: np.ndarray
@@ -107,89 +100,67 @@ class BoxMesh:
     faces: dict[str, np.ndarray]
     face_vertices: dict[str, np.ndarray]
     face_edge: dict[str, np.ndarray]
-    centers: dict[str, int]
+    counts: tuple[int, int, int]
     cell: float
 
 
-def box_mesh(L: float, n: int, rho_h: float, *, separate: tuple[str, ...] = (),
-             centers: tuple[str, ...] = (), faces_used: tuple[str, ...] = tuple(FACES)) -> BoxMesh:
-    """Mesh the faces of an L-cube, n segments per edge.
+def box_mesh(L: float, cells: int, rho_h: float, *, separate: tuple[str, ...] = (),
+             faces_used: tuple[str, ...] = tuple(FACES)) -> BoxMesh:
+    """Mesh the faces of an L-cube with about ``cells`` triangle bases per edge.
 
     Args:
-      L: edge length (m); n: segments per edge; rho_h: mass per area of every face (kg/m^2).
+      L: edge length (m); cells: target bases per edge (:func:`lattice_counts`);
+      rho_h: mass per area of every face (kg/m^2).
       separate: faces whose edge vertices are their own (not shared with neighbours).
-      centers: faces that get a vertex at their centre.
       faces_used: which of the six faces to mesh (all by default).
     """
-    h = L / n
+    counts = lattice_counts(cells)
     index: dict[tuple, int] = {}
     points: list[np.ndarray] = []
-    faces, face_vertices, face_edge, center_ids = {}, {}, {}, {}
+    faces, face_vertices, face_edge = {}, {}, {}
     masses: dict[int, float] = {}
+    scale = 1e6 * max(counts) / L  # positions rounded to 1e-6 of the finest spacing
     for face in faces_used:
-        pts2, on_edge = face_points_2d(L, n, center=face in centers)
-        T = triangulate(pts2, h)
+        _, _, ra, ca = FACES[face]
+        pts2, tri, on_edge = face_lattice(L, counts[ra], counts[ca])
         p3 = face_point(face, pts2[:, 0], pts2[:, 1], L)
         ids = np.empty(len(pts2), dtype=int)
         for k, p in enumerate(p3):
-            own = face in separate or not on_edge[k]
-            key = (face,) + tuple(np.round(p / h * 1e6).astype(int)) if own else \
-                tuple(np.round(p / h * 1e6).astype(int))
+            key = tuple(np.round(p * scale).astype(int))
+            if face in separate or not on_edge[k]:
+                key = (face,) + key
             if key not in index:
                 index[key] = len(points)
                 points.append(p)
             ids[k] = index[key]
-        m = lumped_masses(pts2, T, rho_h)
+        m = lumped_masses(pts2, tri, rho_h)
         for k, i in enumerate(ids):
             masses[i] = masses.get(i, 0.0) + float(m[k])
-        faces[face] = ids[T]
+        faces[face] = ids[tri]
         face_vertices[face] = ids
         face_edge[face] = ids[on_edge]
-        if face in centers:
-            center_ids[face] = int(ids[-1])
     P = np.array(points)
     return BoxMesh(points=P, mass=np.array([masses[i] for i in range(len(P))]), faces=faces,
-                   face_vertices=face_vertices, face_edge=face_edge, centers=center_ids, cell=h)
+                   face_vertices=face_vertices, face_edge=face_edge, counts=counts,
+                   cell=L / float(np.mean(counts)))
 
 
-def edge_struts(mesh: BoxMesh, L: float, *, skip: tuple[str, ...] = ()) -> list[tuple[int, int]]:
-    """Vertex pairs (a, b) that tie the rotation of two faces meeting on an edge.
-
-    For every vertex E shared by two faces (corners left out), the vertex of each face
-    nearest E + d n (n the face's inward direction normal to the edge, d = h sqrt(3)/2);
-    a stiff strut between the two closes the triangle E-a-b, so the angle between the faces
-    at E cannot change: the joint carries bending moment. Faces in ``skip`` get no struts.
-    """
-    h = mesh.cell
-    d = h * np.sqrt(3.0) / 2.0
-    center = np.full(3, L / 2)
-    struts = []
-    owners: dict[int, list[str]] = {}
-    for face, ids in mesh.face_edge.items():
-        for i in ids:
-            owners.setdefault(int(i), []).append(face)
-    for e, fs in owners.items():
-        if len(fs) != 2 or any(f in skip for f in fs):
-            continue
-        p = mesh.points[e]
-        if np.sum((np.abs(p) < 1e-9 * L) | (np.abs(p - L) < 1e-9 * L)) >= 3:
-            continue  # a corner of the box
-        pair = []
-        for face in fs:
-            fixed = FACES[face][0]
-            # Inward direction in the face plane, normal to the edge: towards the face centre,
-            # along the face axis in which E sits on the boundary.
-            fc = center.copy()
-            fc[fixed] = mesh.points[mesh.face_vertices[face][0], fixed]
-            to_c = fc - p
-            to_c[fixed] = 0.0
-            axes = [a for a in range(3) if a != fixed]
-            on = [a for a in axes if abs(p[a]) < 1e-9 * L or abs(p[a] - L) < 1e-9 * L]
-            direction = np.zeros(3)
-            direction[on[0]] = np.sign(to_c[on[0]])
-            target = p + d * direction
-            cand = np.setdiff1d(mesh.face_vertices[face], mesh.face_edge[face])
-            j = cand[np.argmin(np.linalg.norm(mesh.points[cand] - target, axis=1))]
-            pair.append(int(j))
-        struts.append((pair[0], pair[1]))
-    return struts
+def point_weights(mesh: BoxMesh, face: str, point: np.ndarray) -> dict[int, float]:
+    """{vertex: barycentric weight} of the face triangle containing ``point`` (3,): the
+    vertex itself (weight 1) when the point is a vertex."""
+    P = mesh.points
+    d = np.linalg.norm(P[mesh.face_vertices[face]] - point, axis=1)
+    k = int(np.argmin(d))
+    if d[k] <= 1e-9 * mesh.cell:
+        return {int(mesh.face_vertices[face][k]): 1.0}
+    fixed = FACES[face][0]
+    axes = [a for a in range(3) if a != fixed]
+    for tri in mesh.faces[face]:
+        q = P[tri][:, axes]
+        x = np.asarray(point)[axes]
+        T = np.column_stack([q[1] - q[0], q[2] - q[0]])
+        l12 = np.linalg.solve(T, x - q[0])
+        lam = np.array([1 - l12.sum(), l12[0], l12[1]])
+        if np.all(lam >= -1e-12):
+            return {int(v): float(w) for v, w in zip(tri, lam) if w > 1e-12}
+    raise ValueError(f"point {point} is not on face {face}")

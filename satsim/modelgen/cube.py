@@ -1,11 +1,13 @@
-"""MJCF for the cube satellite: six flex plates joined at their edges, flywheel units inside.
+"""MJCF for the cube satellite: six flat shells joined at their edges, flywheel units inside.
 
-Frame: y up (the bottom plate's normal, the paper's Y); the box spans [0, L]^3. Each plate is
-its own flat flex (a folded flex is not at rest in MuJoCo 4.0.1). A rigid edge shares its
-vertices between the two plates (translations shared) and adds a strut per edge vertex
-between the two plates' first-row vertices, which closes a stiff triangle across the fold
-(the edge rotation shared: the joint carries moment). An elastic bottom keeps its own edge
-vertices; only the paper's spring-dashpots (fixed tendons along world axes between the
+Frame: y up (the bottom plate's normal, the paper's Y); the box spans [0, L]^3. Each plate's
+membrane is its own flat flex (a folded flex is not at rest in MuJoCo 4.0.1); the bending
+energy of the whole box is satsim's rotation-free Kirchhoff triangle (satsim.modelgen.bending)
+as fixed tendons on the vertex slide joints. A rigid edge shares its vertices between the two
+plates (translations shared), and the bending model carries the edge rotation across the fold
+(the slope of the triangle beyond the fold, mapped through the common rotation about the
+edge): the joint carries moment. An elastic bottom keeps its own edge vertices (free edges on
+both sides); only the paper's spring-dashpots (fixed tendons along world axes between the
 bottom's edge vertex and the coincident side-plate vertex) connect it.
 """
 
@@ -17,10 +19,12 @@ import numpy as np
 
 from satsim.errors import ScenarioError
 from satsim.modelgen import laminate as lam
-from satsim.modelgen.box_mesh import FACES, BoxMesh, box_mesh, edge_struts
+from satsim.modelgen.bending import bending_terms
+from satsim.modelgen.box_mesh import FACES, BoxMesh, box_mesh, face_point, point_weights
 from satsim.modelgen.isolator import AXES, add_isolator, isolator_geometry, new_parts
 from satsim.modelgen.mjcf import fmt, to_text
 from satsim.modelgen.plate import damping_coefficient
+from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
 from satsim.modelgen.types import GeneratedModel, OutputSpec, Report, SensorTerm
 from satsim.scenario.schema import Analysis, CubeModel
 
@@ -53,11 +57,30 @@ def spread(ids: np.ndarray, s: np.ndarray, count: int, perimeter: float) -> np.n
     return ids[np.argmin(gap, axis=1)]
 
 
+def face_normal(face: str) -> np.ndarray:
+    """(3,) outward unit normal of a box face."""
+    fixed, value, _, _ = FACES[face]
+    n = np.zeros(3)
+    n[fixed] = 1.0 if value > 0.5 else -1.0
+    return n
+
+
+def box_bending(mesh: BoxMesh, shell: lam.EquivalentShell, *,
+                pinned: frozenset[int] = frozenset()):
+    """Rank-one bending terms of all faces of the box (folds included)."""
+    faces = list(mesh.faces)
+    triangles = np.vstack([mesh.faces[f] for f in faces])
+    normals = np.vstack([np.tile(face_normal(f), (len(mesh.faces[f]), 1)) for f in faces])
+    pin = np.zeros(len(mesh.points), bool)
+    pin[list(pinned)] = True
+    return bending_terms(mesh.points, triangles, bending=shell.bending, poisson=shell.poisson,
+                         normals=normals, pinned=pin)
+
+
 def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell, beta: float,
-                  k_strut: float, radius: float, pinned: frozenset[int] = frozenset()
-                  ) -> dict[int, ET.Element]:
-    """Vertex bodies (point masses on x/y/z slides), one flex per face, struts on every
-    shared edge. Vertices in ``pinned`` are held by the world. Returns {vertex: body}."""
+                  radius: float, pinned: frozenset[int] = frozenset()) -> dict[int, ET.Element]:
+    """Vertex bodies (point masses on x/y/z slides), one membrane flex per face, the box's
+    bending tendons. Vertices in ``pinned`` are held by the world. Returns {vertex: body}."""
     bodies: dict[int, ET.Element] = {}
     h = mesh.cell
     for i, p in enumerate(mesh.points):
@@ -76,27 +99,11 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
         local = {int(g): k for k, g in enumerate(ids)}
         names = ["world" if int(i) in pinned else vertex_body(int(i)) for i in ids]
         coords = [fmt(mesh.points[int(i)]) if int(i) in pinned else "0 0 0" for i in ids]
-        flex = ET.SubElement(deformable, "flex", name=face, dim="2", radius=fmt(radius),
-                             body=" ".join(names), vertex=" ".join(coords),
-                             element=" ".join(str(local[int(v)]) for v in tri.ravel()),
-                             rgba="0.75 0.72 0.6 1" if face != "bottom" else "0.6 0.7 0.8 1")
-        ET.SubElement(flex, "contact", contype="0", conaffinity="0", selfcollide="none")
-        ET.SubElement(flex, "elasticity", young=fmt(shell.young), poisson=fmt(shell.poisson),
-                      thickness=fmt(shell.thickness), damping=fmt(beta), elastic2d="both")
-
-    def site_on(i: int) -> str:
-        sname = f"v{i}_site"
-        if bodies[i].find(f"site[@name='{sname}']") is None:
-            ET.SubElement(bodies[i], "site", name=sname, size=fmt(0.004))
-        return sname
-
-    for j, (a, b) in enumerate(edge_struts(mesh, L)):
-        if a in pinned or b in pinned:
-            continue
-        t = ET.SubElement(parts.tendon, "spatial", name=f"strut{j}", stiffness=fmt(k_strut),
-                          width="0.002", rgba="0.4 0.4 0.4 1")
-        ET.SubElement(t, "site", site=site_on(a))
-        ET.SubElement(t, "site", site=site_on(b))
+        add_membrane_flex(deformable, face, bodies=names, vertex=coords,
+                          triangles=np.vectorize(local.get)(tri), shell=shell, radius=radius,
+                          rgba="0.75 0.72 0.6 1" if face != "bottom" else "0.6 0.7 0.8 1")
+    add_bending_tendons(parts.tendon, box_bending(mesh, shell, pinned=pinned),
+                        joint=lambda v, axis: f"v{v}_{axis}", beta=beta)
     return bodies
 
 
@@ -112,12 +119,10 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedMo
         raise ScenarioError(f"model.cube: {err}") from None
     elastic = cube.bottom_joint == "elastic"
     rho_h = cube.plate_mass / L**2
-    mesh = box_mesh(L, n, rho_h, separate=("bottom",) if elastic else (),
-                    centers=tuple(SENSOR_FACES.values()))
+    mesh = box_mesh(L, n, rho_h, separate=("bottom",) if elastic else ())
     parts = new_parts(name, analysis)
     beta = damping_coefficient(cube.damping.ratio, cube.damping.reference_hz)
-    k_strut = cube.joint_strut_factor * shell.membrane
-    bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta, k_strut=k_strut,
+    bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta,
                            radius=0.5 * lam.thickness(cube.laminate))
     h = mesh.cell
     if elastic:
@@ -161,13 +166,20 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedMo
 
     outputs, reports = [], []
     for sensor, face in SENSOR_FACES.items():
-        v = mesh.centers[face]
-        ET.SubElement(bodies[v], "site", name=f"{sensor}_center", size=fmt(0.01))
-        ET.SubElement(parts.sensor, "accelerometer", name=f"{sensor}_acc", site=f"{sensor}_center")
+        # The plate centre: its vertex, or the vertices of the triangle holding it with their
+        # barycentric weights (the plates are linear between vertices).
+        weights = point_weights(mesh, face, face_point(face, np.array([L / 2]),
+                                                       np.array([L / 2]), L)[0])
+        accels = []
+        for k, (v, w) in enumerate(sorted(weights.items())):
+            sname = f"{sensor}_center" if k == 0 else f"{sensor}_center{k}"
+            ET.SubElement(bodies[v], "site", name=sname, size=fmt(0.01))
+            ET.SubElement(parts.sensor, "accelerometer", name=f"{sname}_acc", site=sname)
+            accels.append((f"{sname}_acc", w))
         comps = []
         for c, axis in enumerate(AXES):
             outputs.append(OutputSpec(f"accel_{sensor}_{axis}", "m/s^2/N",
-                                      (SensorTerm(f"{sensor}_acc", c),),
+                                      tuple(SensorTerm(acc, c, w) for acc, w in accels),
                                       f"acceleration at the {face} plate centre, {axis}"))
             comps.append(f"accel_{sensor}_{axis}")
         reports.append(Report(f"accel_{sensor}", "all_wheels", tuple(comps), "m/s^2/N",
@@ -180,8 +192,9 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedMo
     groups["wheel units"] = tuple(f"w{u}_{b}" for u in range(len(model.wheels))
                                   for b in ("platform", "wheel"))
     notes = {"mesh": f"{len(mesh.points)} vertices, nv = {3 * len(mesh.points)} + wheel units, "
-                     f"cell {h:.4g} m",
-             "joints": f"bottom edges {cube.bottom_joint}; strut stiffness {k_strut:.4g} N/m"}
+                     f"segments (x, y, z) {mesh.counts}, mean cell {h:.4g} m",
+             "joints": f"bottom edges {cube.bottom_joint}; folds carry moment through the "
+                       f"bending model"}
     return GeneratedModel(name=name, xml=to_text(parts.root), inputs=("all_wheels",),
                           outputs=tuple(outputs), reports=tuple(reports),
                           input_patterns={"all_wheels": inputs}, groups=groups, notes=notes)

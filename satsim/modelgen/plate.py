@@ -1,11 +1,13 @@
-"""MJCF for a honeycomb plate: an explicit MuJoCo 2D flex shell over area-lumped vertex bodies.
+"""MJCF for a honeycomb plate: a MuJoCo 2D flex membrane plus satsim's Kirchhoff bending.
 
 Each moving mesh vertex is a body with its area-lumped mass (plate plus non-structural mass)
 on three world-aligned slide joints; pinned vertices are given to the world body. One
-``<flex dim="2">`` with ``elastic2d="both"`` spans all vertices: an isotropic shell matched to
-the laminate's membrane stiffness A and bending stiffness D (``satsim.modelgen.laminate``).
-Elastic edges are spring-dashpot fixed tendons over the edge vertices' slide joints. See
-docs/plate.md for the constructions and their accuracy.
+``<flex dim="2">`` with ``elastic2d="stretch"`` spans all vertices: the membrane of an isotropic
+shell matched to the laminate's A and D (``satsim.modelgen.laminate``). The bending energy is
+satsim's rotation-free Kirchhoff triangle (``satsim.modelgen.bending``) as fixed tendons on the
+plate-normal slide joints, because MuJoCo 4.0.1's flex bending gets free edges wrong
+(docs/flex_bending.md). Elastic edges are spring-dashpot fixed tendons over the edge vertices'
+slide joints. See docs/plate.md for the constructions and their accuracy.
 """
 
 from __future__ import annotations
@@ -17,46 +19,17 @@ import numpy as np
 
 from satsim.errors import ScenarioError
 from satsim.modelgen import laminate as lam
+from satsim.modelgen.bending import BendingTerm, bending_terms
 from satsim.modelgen.mjcf import fmt, new_mujoco, option, to_text
-from satsim.modelgen.plate_mesh import PlateMesh, perimeter_points, plate_mesh
+from satsim.modelgen.plate_mesh import PlateMesh, perimeter_points, plate_mesh, recommended_mesh
+from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm, SpringForceTerm
-from satsim.scenario.schema import Analysis, Boundary, Integrator, Method, PlateModel
+from satsim.scenario.schema import Analysis, Boundary, Integrator, PlateModel
 from satsim.theory import plate as theory
 
 #: Integrators under which MuJoCo 4.0.1 evaluates flex elasticity (implicit and implicitfast
 #: raise a runtime error for it).
 FLEX_INTEGRATORS = (Integrator.EULER, Integrator.RK4, Integrator.DISCRETE)
-
-#: Explicit stability of a mode (omega, zeta) under MuJoCo's semi-implicit Euler (flex damping
-#: is explicit): h omega < 2 (sqrt(1 + zeta^2) - zeta); undamped 2 / omega. RK4: h lambda inside
-#: the RK4 stability region for both poles (undamped 2.785 / omega). Flex stiffness damping
-#: makes the top mesh modes heavily damped (zeta = pi beta f), which lowers the limit.
-#: A margin covers the error of the omega_max estimate.
-STABILITY_MARGIN = 0.9
-_RK4_IMAG_LIMIT = 2.8284271247461903  # |R(i y)| <= 1 for |y| <= 2 sqrt(2)
-
-#: Highest natural angular frequency of the flex shell with area-lumped masses (h = a / nx):
-#: omega_max^2 = (C_b sqrt(D / rho_h) / h^2)^2 + (C_m sqrt(A / rho_h) / h)^2.
-#: MuJoCo 4.0.1's 2D bending is a quadratic form applied to all three coordinates, so the
-#: in-plane DOFs carry the bending operator on top of the membrane (their omega^2 add, an
-#: upper bound by Weyl's inequality); the top mode is in-plane below ~40 cells across.
-#: (C_b, C_m): the largest values measured on 1 x 1 m (7 to 33 cells), 0.6 x 0.9, 0.5 x 1.2
-#: and 2 x 1 m plates (6 to 14 cells), rounded up, per kind of mesh: pinned edges (SS,
-#: clamped: C_b 6.3-7.2, C_m 2.05-2.28), free edges (free, elastic: 7.3-7.6, 2.6-2.8), free
-#: edges with light corners (PlateMesh.light_corners: 12.0-12.1, 4.3). C_m is the membrane
-#: part, sqrt(omega_inplane^2 - omega_bending^2) h / sqrt(A / rho_h). The tests check on
-#: further plates that the estimate bounds the true omega_max from above, within 20 %
-#: (1.02-1.11 x on 78 plates and meshes tried).
-OMEGA_MAX_COEFFICIENTS = {"pinned": (7.3, 2.35), "free": (7.7, 2.8),
-                          "free, light corners": (12.3, 4.4)}
-
-#: Effective Poisson ratio of MuJoCo 4.0.1's 2D flex bending in its twisting (Gaussian
-#: curvature) term, on equilateral meshes: bending a flat sheet to a cylinder stores D/2 per unit
-#: curvature^2 but a unit twist w = xz stores 4D/3 = D (1 - nu) with nu = -1/3, whatever the
-#: flex's ``poisson`` (measured on a 1 m patch at 32 and 64 cells, extrapolated; see
-#: docs/plate.md). SS and clamped frequencies do not depend on it (the term integrates to zero
-#: when w = 0 on the edges); free and elastic edges do.
-FLEX_BENDING_NU = -1.0 / 3.0
 
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 _PREFIX = "plate"
@@ -71,10 +44,10 @@ class PlateDesign:
       rho_h: total mass per area (kg/m^2), structure plus non-structural mass.
       mesh: the plate mesh with supports and lumped masses.
       drive: index of the driven vertex.
-      beta: flex stiffness-proportional damping (s): zeta(f) = pi beta f.
+      beta: stiffness-proportional damping of the bending energy (s): zeta(f) = pi beta f.
       springs: {(vertex, axis): (stiffness N/m, damping N s/m)} for elastic edges.
       normal_springs: vertices carrying the plate-normal springs (one entry per vertex).
-      omega_max: estimated highest natural angular frequency (rad/s).
+      bending: rank-one terms of the bending energy (vertex indices of ``mesh``).
     """
 
     shell: lam.EquivalentShell
@@ -84,64 +57,14 @@ class PlateDesign:
     beta: float
     springs: dict[tuple[int, str], tuple[float, float]]
     normal_springs: tuple[int, ...]
-    omega_max: float
+    bending: tuple[BendingTerm, ...]
 
 
 def damping_coefficient(ratio: float, reference_hz: float) -> float:
-    """Flex Rayleigh stiffness coefficient beta (s) giving modal damping ``ratio`` at
-    ``reference_hz``: beta = 2 zeta_ref / (2 pi f_ref), so zeta(f) = zeta_ref f / f_ref."""
+    """Rayleigh stiffness coefficient beta (s) of the bending energy giving modal damping
+    ``ratio`` at ``reference_hz``: beta = 2 zeta_ref / (2 pi f_ref), so zeta(f) = zeta_ref f /
+    f_ref for bending modes."""
     return 2.0 * ratio / (2.0 * np.pi * reference_hz)
-
-
-def omega_max_estimate(mesh: PlateMesh, shell: lam.EquivalentShell, rho_h: float) -> float:
-    """Estimated highest natural angular frequency (rad/s) of the flex plate."""
-    h = mesh.cell[0]
-    if mesh.pinned.any():
-        kind = "pinned"
-    else:
-        kind = "free, light corners" if mesh.light_corners else "free"
-    c_b, c_m = OMEGA_MAX_COEFFICIENTS[kind]
-    bending = c_b * np.sqrt(shell.bending / rho_h) / h**2
-    membrane = c_m * np.sqrt(shell.membrane / rho_h) / h
-    return float(np.hypot(bending, membrane))
-
-
-def _rk4_gain(z: complex) -> float:
-    return abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24)
-
-
-def explicit_step_limit(omega: float, zeta: float, integrator: Integrator) -> float | None:
-    """Largest stable timestep (s) for a mode of angular frequency ``omega`` (rad/s) and
-    damping ratio ``zeta``; None for integrators that are implicit in the flex forces.
-
-    Euler (symplectic, damping explicit): 2 (sqrt(1 + zeta^2) - zeta) / omega, exact.
-    RK4: the largest h with |R(h s)| <= 1 for both poles s of the mode, by bisection
-    (2.785 / omega undamped).
-    """
-    if integrator is Integrator.EULER:
-        return 2.0 * (np.sqrt(1.0 + zeta**2) - zeta) / omega
-    if integrator is not Integrator.RK4:
-        return None
-    if zeta < 1:
-        poles = [omega * complex(-zeta, np.sqrt(1 - zeta**2))]
-    else:
-        r = np.sqrt(zeta**2 - 1)
-        poles = [complex(-omega * (zeta - r)), complex(-omega * (zeta + r))]
-    lo, hi = 0.0, 2 * _RK4_IMAG_LIMIT / omega
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        if all(_rk4_gain(mid * p) <= 1 + 1e-12 for p in poles):
-            lo = mid
-        else:
-            hi = mid
-    return lo
-
-
-def stable_timestep(omega_max: float, beta: float, integrator: Integrator) -> float | None:
-    """Largest explicit timestep (s) for the plate, with ``STABILITY_MARGIN``; None for the
-    implicit ``discrete`` integrator. The top mode has zeta = beta omega_max / 2."""
-    limit = explicit_step_limit(omega_max, 0.5 * beta * omega_max, integrator)
-    return None if limit is None else STABILITY_MARGIN * limit
 
 
 def _edge_springs(model: PlateModel, mesh: PlateMesh
@@ -177,12 +100,11 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
     Raises:
       ScenarioError: with the key path, for an integrator without flex elasticity, a mesh
         without a centre vertex or too far from equilateral, a mass below the laminate's own,
-        a drive point off the plate or on a support, or (time-domain methods) an explicit
-        timestep above the stability limit.
+        or a drive point off the plate or on a support. (The time step is checked against the
+        compiled model's own stability limit before stepping: satsim.simulation.stability.)
     """
     plate = model.plate
     a, b = plate.size
-    nx, ny = plate.mesh
     if analysis.integrator not in FLEX_INTEGRATORS:
         allowed = ", ".join(i.value for i in FLEX_INTEGRATORS)
         raise ScenarioError(
@@ -194,6 +116,13 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
     except ValueError as err:
         raise ScenarioError(f"model.plate: {err}") from None
     rho_h = plate.mass / (a * b)
+    if plate.mesh is None:
+        try:
+            nx, ny = recommended_mesh(a, b, plate.boundary.value, cells=plate.cells)
+        except ValueError as err:
+            raise ScenarioError(f"model.plate.cells: {err}") from None
+    else:
+        nx, ny = plate.mesh
     try:
         mesh = plate_mesh(a, b, nx, ny, plate.boundary.value, rho_h)
     except ValueError as err:
@@ -210,17 +139,13 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
                             f"{plate.boundary.value} plate; choose a point inside the plate")
     springs, normal = _edge_springs(model, mesh) if plate.boundary is Boundary.ELASTIC else ({}, ())
     beta = damping_coefficient(plate.damping.ratio, plate.damping.reference_hz)
-    w_max = omega_max_estimate(mesh, shell, rho_h)
-    dt_max = stable_timestep(w_max, beta, analysis.integrator)
-    time_domain = analysis.method is not Method.FREQUENCY_DOMAIN
-    if time_domain and dt_max is not None and analysis.timestep_s > dt_max:
-        raise ScenarioError(
-            f"analysis.timestep_s: {analysis.timestep_s:g} s exceeds the "
-            f"{analysis.integrator.value} stability limit of this plate, {dt_max:.3g} s "
-            f"(omega_max ~ {w_max:.3g} rad/s, zeta there {0.5 * beta * w_max:.3g}, margin "
-            f"{STABILITY_MARGIN:g}); lower the timestep, coarsen the mesh or use 'discrete'")
+    points = np.column_stack([mesh.vertices[:, 0], np.zeros(len(mesh.vertices)),
+                              mesh.vertices[:, 1]])
+    terms = bending_terms(points, mesh.triangles, bending=shell.bending, poisson=shell.poisson,
+                          normals=np.tile([0.0, 1.0, 0.0], (len(mesh.triangles), 1)),
+                          pinned=mesh.pinned, clamped=mesh.clamped_edges)
     return PlateDesign(shell=shell, rho_h=rho_h, mesh=mesh, drive=drive, beta=beta,
-                       springs=springs, normal_springs=normal, omega_max=w_max)
+                       springs=springs, normal_springs=normal, bending=tuple(terms))
 
 
 def shear_corner_hz(model: PlateModel) -> float:
@@ -273,7 +198,7 @@ def drive_patch_weights(mesh: PlateMesh, drive: int) -> dict[int, float]:
 
 
 def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
-               drive_patch: bool = False) -> GeneratedModel:
+               drive_patch: bool = False, flex_bending: bool = False) -> GeneratedModel:
     """Build the plate MJCF with a unit +y drive force and its outputs.
 
     Inputs: ``drive``, 1 N along +y at the vertex nearest ``drive_point`` (default centre),
@@ -282,6 +207,8 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
     ``drive`` and ``drive_v<i>``, one input pattern): the same load as h -> 0, but it hardly
     excites the mesh's stiff local modes, which cuts the time-integration error of the
     driving-point acceleration ~15x (docs/plate.md §8).
+    ``flex_bending`` (comparisons only: tests, bench, docs/flex_bending.md) uses MuJoCo 4.0.1's
+    own flex bending (``elastic2d="both"``, flex damping beta) instead of satsim's tendons.
     Outputs: ``accel_center`` (y acceleration of the centre vertex, m/s^2 per N), and for the
     elastic boundary ``transmissibility`` (sum of the plate-normal edge spring-dashpot forces
     into the ground per newton of drive).
@@ -321,19 +248,17 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
             bodies.append(vertex_body(i))
             local.append("0 0 0")
     deformable = ET.SubElement(root, "deformable")
-    flex = ET.SubElement(deformable, "flex", name=_PREFIX, dim="2",
-                         radius=fmt(0.5 * lam.thickness(model.plate.laminate)),
-                         body=" ".join(bodies), vertex=" ".join(local),
-                         element=" ".join(str(int(v)) for v in mesh.triangles.ravel()),
-                         rgba="0.75 0.72 0.6 1")
-    ET.SubElement(flex, "contact", contype="0", conaffinity="0", selfcollide="none")
-    ET.SubElement(flex, "elasticity", young=fmt(shell.young), poisson=fmt(shell.poisson),
-                  thickness=fmt(shell.thickness), damping=fmt(d.beta), elastic2d="both")
-
+    add_membrane_flex(deformable, _PREFIX, bodies=bodies, vertex=local,
+                      triangles=mesh.triangles, shell=shell,
+                      radius=0.5 * lam.thickness(model.plate.laminate), rgba="0.75 0.72 0.6 1",
+                      flex_bending_beta=d.beta if flex_bending else None)
+    tendons = ET.SubElement(root, "tendon")
+    if not flex_bending:
+        add_bending_tendons(tendons, list(d.bending), joint=vertex_joint, beta=d.beta,
+                            prefix=f"{_PREFIX}_bend")
     if d.springs:
         # MuJoCo 4.0.1 rejects joint damping on flex vertex bodies: each edge spring-dashpot is
         # a fixed tendon over one vertex slide joint (length = joint displacement).
-        tendons = ET.SubElement(root, "tendon")
         for (v, axis), (k, c) in sorted(d.springs.items()):
             fixed = ET.SubElement(tendons, "fixed", name=spring_tendon(v, axis), stiffness=fmt(k),
                                   damping=fmt(c), springlength="0")
@@ -369,7 +294,6 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
             description="plate-normal force into the ground through the edge springs per "
                         "newton of drive"))
 
-    dt_max = stable_timestep(d.omega_max, d.beta, analysis.integrator)
     notes = {
         "shell": (f"E_eq = {shell.young:.6g} Pa, nu = {shell.poisson:.4f}, t_eq = "
                   f"{shell.thickness:.6g} m, D = {shell.bending:.6g} N m, A = "
@@ -378,14 +302,12 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
                 f"(laminate {shell.mass_per_area:.6g} kg/m^2 + non-structural)",
         "mesh": (f"{len(mesh.vertices)} vertices ({len(mesh.free)} moving, nv = "
                  f"{3 * len(mesh.free)}), {len(mesh.triangles)} triangles, ends = {mesh.ends}"),
-        "damping": f"flex beta = {d.beta:.6g} s: zeta(f) = {model.plate.damping.ratio:g} * f / "
-                   f"{model.plate.damping.reference_hz:g} Hz",
-        "stability": (f"omega_max ~ {d.omega_max:.4g} rad/s; explicit timestep limit "
-                      + ("n/a (discrete)" if dt_max is None else f"{dt_max:.3g} s")),
+        "bending": f"{len(d.bending)} fixed tendons (rotation-free Kirchhoff triangles and "
+                   f"dispersion correction); flex bending off",
+        "damping": f"bending beta = {d.beta:.6g} s: zeta(f) = {model.plate.damping.ratio:g} * f / "
+                   f"{model.plate.damping.reference_hz:g} Hz; membrane undamped",
         "known_errors": (f"Kirchhoff shell: core shear lowers a mode at f to ~f (1 + f / "
-                         f"{shear_corner_hz(model):.4g} Hz)^-1/2; free/elastic edges: flex "
-                         f"twisting stiffness is D (1 - nu) with nu = -1/3, not "
-                         f"{shell.poisson:.3f}"),
+                         f"{shear_corner_hz(model):.4g} Hz)^-1/2"),
     }
     return GeneratedModel(name=name, xml=to_text(root), inputs=("drive",),
                           outputs=tuple(outputs), notes=notes,

@@ -2,31 +2,23 @@
 
 Pure numpy, no MuJoCo. Plate coordinates (x, z) in metres, x in [0, a], z in [0, b]; the
 plate normal is +y. Rows of vertices run along x; every other row is shifted by half a cell,
-so the interior triangles are (near-)equilateral. MuJoCo's flex bending model converges only
-on such meshes (right-triangle grids stay ~15 % stiff under refinement) and is sensitive to
-the row height: ``mesh_aspect`` must stay close to 1 (see ``ASPECT_TOLERANCE``).
+so the interior triangles are (near-)equilateral (``mesh_aspect`` within ``ASPECT_TOLERANCE``
+of 1): the bending model's dispersion correction is derived on that lattice
+(``satsim.modelgen.bending``). Every row has a vertex on the edges x = 0 and x = a: shifted
+rows end in half triangles, so all four edges are straight lines of vertices.
 
-Row ends keep the plate edges x = 0, a straight in one of two ways (``staggered_rows``):
-
-* ``"tall"`` (used for every boundary): only unshifted rows have a vertex on the edge; a
-  shifted row ends in a triangle spanning two rows (sides h, h, sqrt(3) h, the area of a
-  lattice triangle). For a pinned edge this is the mesh whose energy equals half that of the
-  lattice continued antisymmetrically across the edge (the discrete image of a simply
-  supported edge): SS frequencies then converge at second order from below. Its vertex
-  masses are nearly uniform, which keeps the explicit step limit at that of the interior.
-* ``"half"``: every row has a vertex on the edge and shifted rows end in half triangles.
-  Measured against ``"tall"``: SS edges ~1-2 % too stiff at 16-32 cells, converging only as
-  O(h); free edges ~0.5 % closer to theory; the edge vertices weigh 1/6 of an interior one,
-  which raises omega_max ~1.8x (half the stable explicit step). Kept for comparisons.
+Why "half" row ends (``staggered_rows`` also builds "tall" ones, kept for comparisons): with
+satsim's bending model, measured on the 1 m plate at 20 cells, half ends give simply supported
+modes within 0.35 %, clamped within 0.8 % and free (NAFEMS FV12) within 1.2 % of Kirchhoff
+theory; tall ends (a triangle spanning two rows at each shifted row's end) leave free-edge
+modes up to 2 % high that do not converge (docs/plate.md §2).
 
 Boundary constructions (``pinned`` vertices are welded to the ground):
 
-* simply supported: rows on [0, a] x [0, b], every vertex on the four edges pinned.
-* clamped: the same mesh laid on [-h/2, a + h/2] x [-dz/2, b + dz/2] (nx + 1 cells, ny + 1
-  rows), every vertex within half a cell of an edge pinned: two pinned rows straddle each true
-  edge, which makes the pinned strip's mid-line (the true edge) the clamp line. Cost: the
-  pinned strip replaces the edge row, so it uses no DOF beyond the SS mesh of the same cells.
-* free and elastic: rows on [0, a] x [0, b], nothing pinned.
+* simply supported: every vertex on the four edges pinned; edge rotations free.
+* clamped: the same mesh and pins, and every boundary edge listed in ``clamped_edges`` (its
+  normal slope held at zero by the bending model).
+* free and elastic: nothing pinned.
 """
 
 from __future__ import annotations
@@ -36,16 +28,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Default density: triangle bases across sqrt(a b). On the paper plate it gives [19, 22]
-#: (SS, free, elastic) and [20, 23] (clamped): first six modes within 1.5 % (SS) and 1.0 %
-#: (clamped) of Kirchhoff theory (bench/plate_mesh_convergence.py).
-DEFAULT_CELLS = 20
+from satsim.scenario.schema import Plate
+
+#: Default density (``model.plate.cells``): triangle bases across sqrt(a b). On the paper
+#: plate it gives [19, 22]: first six modes within 0.35 % (SS), 0.8 % (clamped), 1.2 % (free)
+#: of Kirchhoff theory (bench/plate_mesh_convergence.py).
+DEFAULT_CELLS = Plate.model_fields["cells"].default
 
 #: Row height over the equilateral row height, |dz / (h sqrt(3)/2) - 1|, above which a mesh is
-#: rejected. MuJoCo's bending energy is anisotropic on non-equilateral triangles: on the 1 m SS
-#: plate at 20 cells, aspect 1.05 moved the fundamental by +2.0 %, 0.962 by -1.1 % and square
-#: cells (1.155) by +5.8 % against the equilateral [19, 22]; the offset stays under refinement
-#: (the same aspect at 16 and 20 cells gave the same errors). See docs/plate.md §2.
+#: rejected: the bending model's dispersion correction is derived on the equilateral lattice
+#: (on other lattices it leaves part of the O(h^2) error).
 ASPECT_TOLERANCE = 0.03
 
 _SQRT3_2 = np.sqrt(3.0) / 2.0
@@ -59,8 +51,7 @@ class PlateMesh:
     """Triangle mesh of a plate with its supports and lumped masses.
 
     Attributes:
-      vertices: (n x 2) plate coordinates (x, z), m. May extend outside [0, a] x [0, b]
-        (clamped construction).
+      vertices: (n x 2) plate coordinates (x, z), m, in [0, a] x [0, b].
       triangles: (t x 3) vertex indices, ordered so that each triangle's normal is +y.
       pinned: (n,) True for vertices welded to the ground.
       mass: (n,) kg, area-lumped (a third of each adjacent triangle's area times rho_h);
@@ -75,6 +66,7 @@ class PlateMesh:
       light_corners: True when a moving plate corner ends a shifted row: that corner vertex
         carries 1/12 of an interior vertex's mass, which raises omega_max (free and elastic
         plates whose first row is shifted; see :func:`recommended_mesh`).
+      clamped_edges: boundary edges (i, j), i < j, whose normal slope is held at zero.
     """
 
     vertices: np.ndarray
@@ -88,6 +80,7 @@ class PlateMesh:
     cell: tuple[float, float]
     ends: str
     light_corners: bool = False
+    clamped_edges: frozenset[tuple[int, int]] = frozenset()
 
     @property
     def free(self) -> np.ndarray:
@@ -108,8 +101,9 @@ def mesh_aspect(a: float, b: float, nx: int, ny: int) -> float:
 
 
 def center_row_parity(boundary: str) -> int:
-    """Parity ny must have for a vertex row at z = b/2: 0 (even), or 1 (odd, clamped)."""
-    return 1 if boundary == "clamped" else 0
+    """Parity ny must have for a vertex row at z = b/2: 0 (even) for every boundary."""
+    del boundary  # every boundary lays its rows on [0, b]
+    return 0
 
 
 def recommended_mesh(a: float, b: float, boundary: str, *, cells: int) -> tuple[int, int]:
@@ -146,10 +140,8 @@ def recommended_mesh(a: float, b: float, boundary: str, *, cells: int) -> tuple[
 
 def _first_row_shifted(nx: int, ny: int, boundary: str) -> bool:
     """Row 0 is shifted when that is what puts a vertex at the centre (see :func:`plate_mesh`)."""
-    if boundary == "clamped":
-        center_row, center_unshifted = (ny + 1) // 2, nx % 2 == 1
-    else:
-        center_row, center_unshifted = ny // 2, nx % 2 == 0
+    del boundary  # every boundary lays its rows on [0, b]
+    center_row, center_unshifted = ny // 2, nx % 2 == 0
     return (center_row % 2 == 1) == center_unshifted
 
 
@@ -301,28 +293,22 @@ def plate_mesh(a: float, b: float, nx: int, ny: int, boundary: str, rho_h: float
     problems = mesh_problems(a, b, nx, ny, boundary)
     if problems:
         raise ValueError("; ".join(problems))
-    h, dz = a / nx, b / ny
-    tol = _GEOM_EPS * min(h, dz)
-    # Row j is shifted iff (j odd) != first_shifted, chosen so the centre row holds x = a/2:
-    # unshifted rows hold x0 + i h (a/2 needs nx even on [0, a], odd on [-h/2, a + h/2]).
-    if boundary == "clamped":
-        z_rows = -dz / 2 + dz * np.arange(ny + 2)
-        x0, x1, n, ends = -h / 2, a + h / 2, nx + 1, "tall"
-    else:
-        z_rows = dz * np.arange(ny + 1)
-        x0, x1, n, ends = 0.0, a, nx, "tall"
-    first_shifted = _first_row_shifted(nx, ny, boundary)
-    V, T, _ = staggered_rows(x0, x1, n, z_rows, first_shifted=first_shifted, ends=ends)
-    x, z = V[:, 0], V[:, 1]
-    if boundary == "simply_supported":
-        pinned = (np.abs(x) < tol) | (np.abs(x - a) < tol) | (np.abs(z) < tol) | (np.abs(z - b) < tol)
-    elif boundary == "clamped":
-        pinned = (x < h / 2 + tol) | (x > a - h / 2 - tol) | (z < dz / 2 + tol) | (z > b - dz / 2 - tol)
-    elif boundary in ("free", "elastic"):
-        pinned = np.zeros(len(V), dtype=bool)
-    else:
+    if boundary not in ("free", "simply_supported", "clamped", "elastic"):
         raise ValueError(f"boundary {boundary!r}: allowed are free, simply_supported, clamped, "
                          "elastic")
+    h, dz = a / nx, b / ny
+    tol = _GEOM_EPS * min(h, dz)
+    # Row j is shifted iff (j odd) != first_shifted, chosen so the centre row holds x = a/2
+    # (unshifted rows hold i h: a/2 needs nx even).
+    first_shifted = _first_row_shifted(nx, ny, boundary)
+    V, T, _ = staggered_rows(0.0, a, nx, dz * np.arange(ny + 1), first_shifted=first_shifted,
+                             ends="half")
+    x, z = V[:, 0], V[:, 1]
+    on_edge = (np.abs(x) < tol) | (np.abs(x - a) < tol) | (np.abs(z) < tol) | (np.abs(z - b) < tol)
+    pinned = on_edge if boundary in ("simply_supported", "clamped") else np.zeros(len(V), bool)
+    clamped = frozenset()
+    if boundary == "clamped":
+        clamped = frozenset(e for e, count in _edge_counts(T).items() if count == 1)
     center = int(np.argmin(np.linalg.norm(V - [a / 2, b / 2], axis=1)))
     if np.linalg.norm(V[center] - [a / 2, b / 2]) > tol:
         raise AssertionError("mesh has no vertex at the plate centre")  # parity rules prevent it
@@ -330,7 +316,18 @@ def plate_mesh(a: float, b: float, nx: int, ny: int, boundary: str, rho_h: float
     light = light_corners(nx, ny, boundary)
     return PlateMesh(vertices=V, triangles=T, pinned=pinned, mass=lumped_masses(V, T, rho_h),
                      perimeter=perim, perimeter_s=s, center=center, size=(a, b), cell=(h, dz),
-                     ends=ends, light_corners=light)
+                     ends="half", light_corners=light, clamped_edges=clamped)
+
+
+def _edge_counts(T: np.ndarray) -> dict[tuple[int, int], int]:
+    """{(i, j), i < j: number of triangles on that edge} (1 on the boundary)."""
+    counts: dict[tuple[int, int], int] = {}
+    for tri in T:
+        for a in range(3):
+            i, j = int(tri[a]), int(tri[(a + 1) % 3])
+            key = (min(i, j), max(i, j))
+            counts[key] = counts.get(key, 0) + 1
+    return counts
 
 
 def perimeter_points(mesh: PlateMesh, count: int) -> np.ndarray:

@@ -170,8 +170,11 @@ class Plate(Strict):
 
     size: Annotated[list[PositiveFloat], Field(min_length=2, max_length=2)]  # [a (x), b (z)] m
     mass: PositiveFloat  # kg, total (structure + uniform non-structural mass)
+    # Mesh density: triangle bases across sqrt(a b); satsim picks the near-equilateral [nx, ny]
+    # with the parities the boundary needs. An explicit ``mesh: [nx, ny]`` overrides it.
+    cells: Annotated[int, Field(strict=True, ge=4, le=120)] = 20
     mesh: Annotated[list[Annotated[int, Field(strict=True, ge=2, le=200)]],
-                    Field(min_length=2, max_length=2)]  # [nx, ny] cells along a and b
+                    Field(min_length=2, max_length=2)] | None = None  # [nx, ny] along a, b
     boundary: Boundary
     elastic: ElasticEdges = ElasticEdges()
     laminate: Laminate = Laminate()
@@ -263,8 +266,9 @@ def _default_wheels() -> list[WheelUnit]:
 class Cube(Strict):
     """Six honeycomb plates of edge ``size`` forming a closed box, y up (bottom plate normal).
 
-    Edges are joined rigidly (shared edge vertices plus struts that share the edge rotation),
-    except the bottom plate's four edges when ``bottom_joint`` is elastic: then its edge
+    Edges are joined rigidly (shared edge vertices; the bending model carries the edge rotation
+    across the fold), except the bottom plate's four edges when ``bottom_joint`` is elastic:
+    then its edge
     points are tied to the side plates by the ``elastic`` spring-dashpots only.
     """
 
@@ -275,7 +279,6 @@ class Cube(Strict):
     elastic: ElasticEdges = ElasticEdges()
     laminate: Laminate = Laminate()
     damping: PlateDamping = PlateDamping()
-    joint_strut_factor: PositiveFloat = 1.0  # strut stiffness / membrane stiffness A (N/m)
 
 
 class CubeModel(Strict):
@@ -284,7 +287,7 @@ class CubeModel(Strict):
     kind: Literal["cube"]
     cube: Cube = Cube()
     isolator: Hexapod = Hexapod()
-    wheels: Annotated[list[WheelUnit], Field(min_length=1, max_length=12)] = Field(
+    wheels: Annotated[list[WheelUnit], Field(min_length=0, max_length=12)] = Field(
         default_factory=_default_wheels)
 
 
