@@ -12,6 +12,7 @@ import yaml
 from tqdm import tqdm
 
 from satsim.errors import SatsimError, ScenarioError, Terminated
+from satsim.outputs.progress import StageBars
 from satsim.scenario import load_raw, study_cases, validate
 from satsim.scenario.schema import Method
 
@@ -167,32 +168,27 @@ def cmd_generate(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from satsim.modelgen import generate
     from satsim.outputs.plots import plot_frf
     from satsim.outputs.run_folder import atomic_directory
     from satsim.outputs.summary import build_summary, write_summary
     from satsim.outputs.tables import write_frf_csv
     from satsim.outputs.uff_frf import write_frf_uff
-    from satsim.pipeline import run_case, run_frequencies
+    from satsim.pipeline import run_case
 
     raw, scenario, cases = _load(args)
     _checked(cases)
     out = args.out or Path("runs") / scenario.name
     if scenario.analysis.method is Method.RUN_UP:
         return _run_runup(args, raw, scenario, cases, out)
-    # Progress in frequency lines: the linearised FRF of every line, then each input's
-    # time-domain sweep (none for frequency_domain).
-    n_inputs = len({r.input for r in generate(scenario).report_list()})
-    sweeps = n_inputs if scenario.analysis.method is not Method.FREQUENCY_DOMAIN else 0
-    total = (1 + sweeps) * sum(len(run_frequencies(c)) for _, c in cases)
     t0 = time.perf_counter()
-    with atomic_directory(out) as tmp, tqdm(total=total, unit="freq", disable=args.quiet,
-                                             desc=scenario.name, file=sys.stderr) as bar:
-        def progress(n: float) -> None:  # fractional updates (multisine) may round past total
-            bar.update(min(n, bar.total - bar.n))
-
-        results = [run_case(case, study_value=value, progress=progress) for value, case in cases]
-        bar.close()
+    with atomic_directory(out) as tmp, StageBars(disable=args.quiet) as bars:
+        results = []
+        for k, (value, case) in enumerate(cases):  # a bar per stage, named after the case
+            bars.prefix = scenario.name + (f" case {k + 1}/{len(cases)} "
+                                           f"({scenario.study.parameter} = {value})"
+                                           if scenario.study else "")
+            results.append(run_case(case, study_value=value, progress=bars))
+        bars.close()
         (tmp / "model.xml").write_text(results[0].generated.xml)
         (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
         sweeps = [(r.study_value, r.frf) for r in results]
@@ -221,17 +217,9 @@ def _run_runup(args, raw, scenario, cases, out: Path) -> int:
     from satsim.runup import run_runup
 
     t0 = time.perf_counter()
-    duration = scenario.analysis.run_up.profile.duration_s
-    with atomic_directory(out) as tmp, tqdm(total=duration, unit="s", disable=args.quiet,
-                                             desc=scenario.name, file=sys.stderr) as bar:
-        def progress(t: float) -> None:
-            bar.update(t - bar.n)
-
-        def stage(text: str) -> None:  # what runs besides the time stepping (simulated s)
-            bar.set_postfix_str(text)
-
-        result = run_runup(scenario, progress=progress, stage=stage)
-        bar.close()
+    with atomic_directory(out) as tmp, StageBars(scenario.name, disable=args.quiet) as bars:
+        result = run_runup(scenario, progress=bars)
+        bars.close()
         (tmp / "model.xml").write_text(result.generated.xml)
         (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
         if scenario.outputs.log.mcap or scenario.outputs.log.rerun:

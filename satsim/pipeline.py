@@ -5,7 +5,6 @@ No files are written here; ``satsim.outputs`` writes what this returns.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -13,6 +12,7 @@ import numpy as np
 
 from satsim.analysis.frf import OutputFrf, SweepFrf, to_db
 from satsim.modelgen import GeneratedModel, generate
+from satsim.progress import SILENT, Progress
 from satsim.scenario.schema import Boundary, IsolatorModel, LumpedModel, Method, Scenario
 from satsim.simulation import dwell, linear, multisine, stability
 from satsim.simulation.plant import Plant, compile_plant
@@ -95,11 +95,14 @@ def run_frequencies(scenario: Scenario) -> np.ndarray:
 
 
 def run_case(scenario: Scenario, *, study_value: Any = None,
-             progress: Callable[[int], None] | None = None) -> CaseResult:
+             progress: Progress = SILENT) -> CaseResult:
     """Run one scenario case: linear FRF always, sine dwell unless method is frequency_domain.
 
     Each drive input that a report uses is swept on its own (one sweep per input).
+    ``progress`` hears the stages: linearising, the linearised FRF (lines), the sine dwells
+    or each input's multisine (simulated seconds).
     """
+    progress.stage("linearising")
     generated, plant, lin = build(scenario)
     method = scenario.analysis.method
     if method in (Method.SINE_DWELL, Method.MULTISINE):
@@ -115,20 +118,29 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     log = scenario.outputs.log
     record = (dwell.Recording(log.frames_per_period, log.periods)
               if dwell_on and (log.mcap or log.rerun) else None)
-    lin_all, unit_states = linear.frf_all(lin, freqs, keep_states=True, progress=progress)
+    progress.stage("linearised FRF", len(freqs), "lines")
+    lin_all, unit_states = linear.frf_all(lin, freqs, keep_states=True,
+                                          progress=progress.advance)
     names = list(dict.fromkeys(r.input for r in reports))
     dwells = {}
     if method is Method.SINE_DWELL:  # every input's dwells in one batch over the threads
+        progress.stage("sine dwells, " + (f"{len(names)} inputs x " if len(names) > 1 else "")
+                       + f"{len(freqs)} lines",
+                       len(names) * dwell.simulated_time(freqs, scenario.analysis),
+                       "s simulated", resolution=0.1)
         results = dwell.sine_dwells(plant, lin, freqs, scenario.analysis,
                                     input_indices=[plant.input_index(n) for n in names],
-                                    progress=progress, record=record)
+                                    progress=progress.advance, record=record)
         dwells = dict(zip(names, results))
     for name in names:
         j = plant.input_index(name)
         lin_h = lin_all[:, :, j]
         if method is Method.MULTISINE:
+            progress.stage(f"multisine {name}, {len(freqs)} lines",
+                           multisine.simulated_time(freqs, scenario.analysis), "s simulated",
+                           resolution=0.1)
             res = multisine.run_multisine(plant, lin, freqs, scenario.analysis, input_index=j,
-                                          progress=progress, record=record,
+                                          progress=progress.advance, record=record,
                                           unit_states=unit_states[:, :, j])
             traces.extend(res.traces)
             per_input[name] = (lin_h, res.response, (res.previous, res.response))

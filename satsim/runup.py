@@ -25,6 +25,7 @@ from satsim.analysis import order_tracking as ot
 from satsim.errors import ScenarioError
 from satsim.modelgen import GeneratedModel, generate, rotor
 from satsim.modelgen.isolator import isolator_geometry, spin_axis
+from satsim.progress import SILENT, Progress
 from satsim.scenario.schema import (
     CubeModel,
     ImbalanceMethod,
@@ -589,7 +590,8 @@ class _Predictions:
 
 def _predict(track: ot.OrderTrack, dist: WheelDisturbance, phases: np.ndarray,
              slin: sim.SpinningLinearization | None, model: rotor.RotorModel, plant, *,
-             spin: bool, oracle: sh.SpinningPlatform | None) -> _Predictions:
+             spin: bool, oracle: sh.SpinningPlatform | None,
+             progress: Callable[[int], None] | None = None) -> _Predictions:
     """Steady-state predictions at every tracked speed and order (the loads' dOmega/dt terms,
     <= 0.3 % of the U Omega^2 terms on the shipped sweeps, are left out): the model
     linearised while spinning (at rest when not ``spin``), at rest, and the analytic oracle."""
@@ -617,6 +619,8 @@ def _predict(track: ot.OrderTrack, dist: WheelDisturbance, phases: np.ndarray,
                 point = oracle.platform_com + model.site_offset
                 _, g = sh.forced_response(oracle, spin_w, f, point, F, T)
                 exact[k, j, leg_cols] = g
+        if progress:
+            progress(1)
     return _Predictions(lin_pred, rest_pred, exact)
 
 
@@ -646,8 +650,7 @@ def _campbell_note(camp: Campbell | None, nv: int, wheels: int) -> str:
 
 
 def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True,
-              progress: Callable[[float], None] | None = None,
-              stage: Callable[[str], None] | None = None) -> RunUpResult:
+              progress: Progress = SILENT) -> RunUpResult:
     """Run a ``run_up`` scenario (see the module docstring).
 
     Args:
@@ -657,9 +660,8 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
       spin: False keeps the wheels at rest while the applied loads follow the profile (no
         gyroscopic coupling: what a unit-force FRF times U_s Omega^2 describes); predictions
         then use the model at rest. Needs excitation.imbalance.method: applied.
-      progress: called with the simulated time (s) after each chunk of steps.
-      stage: called with a short description as each stage begins (linearising, time
-        stepping, linear predictions, modes, waterfalls).
+      progress: hears the stages (building the model, linearising, time stepping in
+        simulated seconds, linear predictions in windows, modes, waterfalls).
     Raises:
       ScenarioError: the scenario cannot be run as a run-up (message names the key path).
       SimulationDiverged: the time stepping blew up (message names the DOF and the step).
@@ -668,13 +670,15 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     timings: dict[str, float] = {}
     clock = [t_wall, "building the model"]
 
-    def say(text: str) -> None:  # time each stage; tell the caller what runs now
+    def say(text: str, total: float | None = None, unit: str = "", resolution: float = 1.0
+            ) -> None:  # time each stage; tell the caller what runs now
         now = time.perf_counter()
         timings[clock[1]] = timings.get(clock[1], 0.0) + now - clock[0]
         clock[:] = [now, text]
-        if stage:
-            stage(text)
+        if text != "done":
+            progress.stage(text, total, unit, resolution=resolution)
 
+    progress.stage(clock[1])
     mount = mount_of(scenario) if mount is None else mount
     check_runup(scenario, mount=mount)
     rigid = mount == "rigid"
@@ -717,9 +721,9 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
                                top_order=max([*orders, *load_orders, 1.0]),
                                frames_per_period=log.frames_per_period, periods=log.periods)
 
-    say("time stepping")
+    say("time stepping", schedule.duration, "s simulated", 0.1)
     record = sim.simulate(plant, drive, schedule, initial_state=x0, decimation=decimation,
-                          keep_frames=frames, progress=progress,
+                          keep_frames=frames, progress=progress.advance,
                           diverged=diverged if slin is not None else None)
 
     # Order tracking, after the settling time.
@@ -728,13 +732,13 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     track = ot.track_orders(record.time_s, record.angle, record.speed, record.outputs, orders,
                             windows, taper=taper,
                             rates=record.rates if np.any(plant.W1) else None)
-    say("linear predictions")
+    say("linear predictions", len(track.time_s), "windows")
     # One sparse LU per window and model. SuperLU's dense kernels call BLAS: multithreaded
     # OpenBLAS on a loaded 2-core machine made each factorisation 4-100x slower (measured
     # 0.2-4.8 s instead of 0.045 s on the 8-cell cube).
     with one_thread():
         pred = _predict(track, dist, phases, slin, model, plant, spin=spin,
-                        oracle=_oracle(scenario, model))
+                        oracle=_oracle(scenario, model), progress=progress.advance)
         say("modes")
         camp = (_campbell(bplant, slin, top, CAMPBELL_FMAX_FACTOR * fmax)
                 if slin is not None and not rigid else None)

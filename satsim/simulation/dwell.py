@@ -46,6 +46,12 @@ def plan_dwell(freq_hz: float, analysis: Analysis) -> DwellPlan:
     return DwellPlan(freq_hz, int(round(settle_t / h)), max(int(round(window_t / h)), 4))
 
 
+def simulated_time(freqs_hz: np.ndarray, analysis: Analysis) -> float:
+    """Simulated seconds of one input's dwells at ``freqs_hz``, summed (what ``sine_dwells``
+    reports progress in)."""
+    return sum(plan_dwell(float(f), analysis).total for f in freqs_hz) * analysis.timestep_s
+
+
 @dataclass(frozen=True)
 class Recording:
     """What to keep of each dwell for logs: the last ``periods`` periods of the window,
@@ -179,7 +185,8 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
       freqs_hz: (n_freqs,) drive frequencies.
       analysis: timestep, settling, dwell and thread settings.
       input_indices: the drive inputs, each excited on its own.
-      progress: called with the number of dwells finished since the last call.
+      progress: called with the simulated seconds stepped since the last call, summed over
+        the dwells (``simulated_time`` per input in all).
       record: keep decimated traces of the end of each dwell (for logs).
     Returns:
       one DwellResult per input, in the order of ``input_indices``.
@@ -230,7 +237,8 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
 
     x0 = np.vstack([initial_states(plant, lin, freq_plans, analysis, j) for j in input_indices])
     run_chunked(m, x0, np.array([p.total for p in plans]), control, on_chunk, timestep=h,
-                nthread=analysis.threads, diverged=diverged, progress=progress)
+                nthread=analysis.threads, diverged=diverged,
+                step_progress=(lambda k: progress(k * h)) if progress else None)
 
     model_poles = lin.free_decay_poles
 

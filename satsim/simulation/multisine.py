@@ -72,6 +72,14 @@ def design(freqs_hz: np.ndarray, analysis: Analysis) -> MultisineDesign:
     return MultisineDesign(harmonics=k, resolution_hz=df, steps_per_period=n, phases=phases)
 
 
+def simulated_time(freqs_hz: np.ndarray, analysis: Analysis) -> float:
+    """Simulated seconds of one input's multisine (settling and measured periods): what
+    ``run_multisine`` reports progress in."""
+    ms = analysis.multisine
+    return ((ms.settle_periods + ms.periods) * design(freqs_hz, analysis).steps_per_period
+            * analysis.timestep_s)
+
+
 @dataclass(frozen=True)
 class MultisineResult:
     """FRF per line. ``response`` from the last period; ``previous`` from the period before
@@ -86,13 +94,14 @@ class MultisineResult:
 
 def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
                   analysis: Analysis, *, input_index: int = 0,
-                  progress: Callable[[int], None] | None = None,
+                  progress: Callable[[float], None] | None = None,
                   record: Recording | None = None,
                   unit_states: np.ndarray | None = None) -> MultisineResult:
     """Simulate settle + measured periods of the multisine and return the FRF per line.
 
     ``unit_states`` (n_lines x nv), the linearised X per unit input at each line, saves
-    re-solving them for the initial state when the caller has them already.
+    re-solving them for the initial state when the caller has them already. ``progress`` is
+    called with the simulated seconds stepped since the last call (``simulated_time`` in all).
     """
     ms = analysis.multisine
     h = analysis.timestep_s
@@ -137,11 +146,10 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
         x0 = state_at(plant.model, *_periodic_state(lin, des, amp, input_index, unit_states))
     else:
         x0 = state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv))
-    lines = len(des.freqs_hz)
     run_chunked(plant.model, x0[None, :], np.array([total]), control, on_chunk, timestep=h,
                 nthread=1,
                 diverged=lambda i, k, s: divergence_message(plant, lin, analysis, "multisine", k, s),
-                step_progress=(lambda k: progress(lines * k / total)) if progress else None)
+                step_progress=(lambda k: progress(k * h)) if progress else None)
 
     def per_period(block: np.ndarray, t0: float) -> np.ndarray:
         F = np.fft.rfft(block, axis=0)[des.harmonics]  # (K x 2 n_out)

@@ -326,7 +326,8 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
       decimation: keep every ``decimation``-th step's outputs.
       keep_frames: sorted steps whose full frames (sensors, controls, loads, state) are kept
         as ``RunUpRecord.trace`` for the logs (see ``log_steps``), or None.
-      progress: called with the simulated time (s) after each chunk.
+      progress: called after each chunk with the simulated seconds it stepped (schedule.duration
+        in all).
       diverged: (step, last finite state) -> message for SimulationDiverged (default: the
         step and the timestep).
     """
@@ -395,7 +396,7 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
             state = out_state[-1]
             done += n
             if progress:
-                progress(done * h)
+                progress(n * h)
     cat = np.concatenate
     trace = _trace(m, drive, schedule, frames) if keep_frames is not None else None
     return RunUpRecord(time_s=cat(keep_t), angle=cat(keep_a), speed=cat(keep_w),
