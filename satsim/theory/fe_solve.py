@@ -1,12 +1,19 @@
-"""Sparse solvers of linear structural models: modes, static response, direct and reduced FRFs."""
+"""Sparse solvers of linear structural models: modes, static response, direct and reduced FRFs.
+
+SuperLU calls run with one BLAS thread: on a shared 2-core machine a multi-threaded BLAS makes
+a complex factorisation 10-50 times slower (measured: 0.1 s vs up to 13 s at 1488 DOF).
+"""
 
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse import csgraph
+from threadpoolctl import threadpool_limits
 
 #: Largest relative residual |A x - b| / |b| accepted from a factorisation without pivoting
 #: (symmetric mode); above it the matrix is refactored with partial pivoting.
@@ -55,6 +62,15 @@ def nested_dissection(matrix: sp.spmatrix, leaf: int = DISSECTION_LEAF) -> np.nd
     return np.concatenate(order + pending[::-1])
 
 
+def one_blas_thread(fn):
+    """Run ``fn`` with BLAS limited to one thread (see the module note)."""
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with threadpool_limits(limits=1):
+            return fn(*args, **kwargs)
+    return wrapper
+
+
 def factor(matrix: sp.spmatrix, symmetric: bool = True):
     """Sparse LU of a square, symmetric (real or complex) matrix in nested-dissection order,
     without pivoting (symmetric mode); refactored with partial pivoting if a test solve's
@@ -92,9 +108,44 @@ def restrict(matrix: sp.spmatrix, keep: np.ndarray) -> sp.csr_matrix:
     return m[keep][:, keep].tocsr()
 
 
+def mass_root(mass: sp.spmatrix) -> tuple[np.ndarray, sp.csr_matrix]:
+    """Massive DOFs and a factor L with M_tt = L L^T (M_tt: M on the DOFs with mass).
+
+    M must be block diagonal in small blocks (lumped nodes, rigid bodies); each connected block
+    is Cholesky-factored densely.
+
+    Returns:
+      (idx (t,) massive DOF indices, L (t, t) sparse lower-triangular factor).
+    """
+    m = sp.csr_matrix(mass)
+    idx = np.flatnonzero(m.diagonal() > 0)
+    mtt = m[idx][:, idx].tocsr()
+    ncomp, labels = csgraph.connected_components(mtt, directed=False)
+    rows, cols, vals = [], [], []
+    for members in np.split(np.argsort(labels, kind="stable"),
+                            np.cumsum(np.bincount(labels, minlength=ncomp))[:-1]):
+        block = mtt[members][:, members].toarray()
+        low = np.linalg.cholesky(block)
+        r, c = np.nonzero(low)
+        rows.append(members[r])
+        cols.append(members[c])
+        vals.append(low[r, c])
+    n = len(idx)
+    low = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                        shape=(n, n))
+    return idx, low
+
+
+@one_blas_thread
 def modes(stiffness: sp.spmatrix, mass: sp.spmatrix, count: int, shift_hz: float = -1.0
           ) -> tuple[np.ndarray, np.ndarray]:
-    """Lowest ``count`` undamped modes by shift-invert Lanczos (M may be singular: massless DOFs).
+    """Lowest ``count`` undamped modes by shift-invert Lanczos; M may be singular (massless DOFs).
+
+    Massless DOFs carry no eigen-information: Lanczos runs on the standard symmetric operator
+    T = L^T [(K - sigma M)^-1]_tt L on the massive DOFs only (M_tt = L L^T), whose eigenvalues
+    are 1 / (lambda - sigma); a mode's massless components follow from
+    phi = (K - sigma M)^-1 M phi / nu. (ARPACK's generalised mode with a singular M returns
+    unconverged vectors beyond ~100 modes here; this form has no null space.)
 
     Args:
       stiffness: (n, n) K (N/m), symmetric positive semi-definite.
@@ -107,25 +158,48 @@ def modes(stiffness: sp.spmatrix, mass: sp.spmatrix, count: int, shift_hz: float
       (frequencies (count,) Hz ascending, negative eigenvalues reported as -sqrt|lambda|;
        shapes (n, count), M-normalised).
     """
-    sigma = np.sign(shift_hz) * (2 * np.pi * shift_hz) ** 2
-    k = sp.csc_matrix(stiffness)
-    m = sp.csc_matrix(mass)
-    lu = factor(k - sigma * m)
-    op = spla.LinearOperator(k.shape, matvec=lu.solve, dtype=float)
-    lam, vec = spla.eigsh(k, k=count, M=m, sigma=sigma, which="LM", OPinv=op,
-                          ncv=min(k.shape[0], max(2 * count + 1, count + 32)))
-    order = np.argsort(lam)
-    lam, vec = lam[order], vec[:, order]
+    sigma = _sigma(shift_hz)
+    k, m = sp.csc_matrix(stiffness), sp.csc_matrix(mass)
+    return _shift_invert_modes(k, m, count, sigma, factor(k - sigma * m))
+
+
+def _sigma(shift_hz: float) -> float:
+    return float(np.sign(shift_hz) * (2 * np.pi * shift_hz) ** 2)
+
+
+def _shift_invert_modes(k, m, count, sigma, lu):
+    """Core of :func:`modes` given the factorisation ``lu`` of K - sigma M."""
+    n = k.shape[0]
+    idx, low = mass_root(m)
+    low_t = low.T.tocsr()
+
+    def embed(y):
+        full = np.zeros(n)
+        full[idx] = y
+        return full
+
+    def apply(z):
+        return low_t @ lu.solve(embed(low @ np.ravel(z)))[idx]
+
+    t = len(idx)
+    op = spla.LinearOperator((t, t), matvec=apply, dtype=float)
+    nu, z = spla.eigsh(op, k=count, which="LA", ncv=min(t, max(2 * count + 1, count + 32)))
+    order = np.argsort(-nu)
+    nu, z = nu[order], z[:, order]
+    lam = sigma + 1.0 / nu
+    vec = np.column_stack([lu.solve(embed(low @ z[:, j])) / nu[j] for j in range(count)])
     vec = vec / np.sqrt(np.einsum("ij,ij->j", vec, m @ vec))
     freq = np.sign(lam) * np.sqrt(np.abs(lam)) / (2 * np.pi)
     return freq, vec
 
 
+@one_blas_thread
 def static(stiffness: sp.spmatrix, load: np.ndarray) -> np.ndarray:
     """Static displacement K^-1 f (m, rad) of a supported structure; load (n,) or (n, m) in N."""
     return factor(stiffness).solve(np.asarray(load, float))
 
 
+@one_blas_thread
 def frf_direct(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
                load: np.ndarray, outputs: sp.spmatrix, frequencies_hz: np.ndarray
                ) -> np.ndarray:
@@ -151,28 +225,53 @@ def frf_direct(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
     return result
 
 
-def ritz_basis(stiffness: sp.spmatrix, mass: sp.spmatrix, load: np.ndarray, count: int,
-               shift_hz: float = -1.0) -> np.ndarray:
-    """(n, count + 1) basis: ``count`` lowest modes plus the static residual of the load.
+@one_blas_thread
+def ritz_basis(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
+               load: np.ndarray, cutoff_hz: float, first_count: int = 60,
+               shift_hz: float = -1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal Ritz basis for FRFs below ~cutoff_hz / 2.5 of a non-proportionally damped model.
 
-    The residual (K - sigma M)^-1 f, M-orthogonalised against the modes, carries the quasi-static
-    response of the modes left out (mode-acceleration / static correction).
+    Columns: every mode up to ``cutoff_hz`` (Phi), the load's static residual
+    r = (K - sigma M)^-1 f (quasi-static response of the modes left out), and the damping
+    residuals (K - sigma M)^-1 C [Phi, r]: the first-order response to the damping forces,
+    which non-proportional damping (dashpots, bending-only plate damping) spreads onto the
+    modes left out and onto the massless rotations. Measured on the cube (6 cells, 1-200 Hz):
+    modes to 336 Hz alone leave 4e-4 of the peak; with the damping residuals 1.7e-5; to 560 Hz
+    3.6e-6.
+
+    Args:
+      stiffness, mass, damping: (n, n) K, M, C. load: (n,) f. cutoff_hz: highest mode kept
+        (Hz). first_count: modes tried first (grown by 1.5x until the cutoff is passed).
+
+    Returns:
+      (basis (n, r) orthonormal, mode frequencies kept (Hz)).
     """
-    _, phi = modes(stiffness, mass, count, shift_hz)
-    sigma = np.sign(shift_hz) * (2 * np.pi * shift_hz) ** 2
-    k, m = sp.csc_matrix(stiffness), sp.csc_matrix(mass)
-    r = factor(k - sigma * m).solve(np.asarray(load, float))
-    r = r - phi @ (phi.T @ (m @ r))
-    q, _ = np.linalg.qr(np.column_stack([phi, r / np.linalg.norm(r)]))
-    return q
+    sigma = _sigma(shift_hz)
+    k, m, c = sp.csc_matrix(stiffness), sp.csc_matrix(mass), sp.csr_matrix(damping)
+    lu = factor(k - sigma * m)
+    count = min(first_count, k.shape[0] - 1)
+    while True:
+        freq, phi = _shift_invert_modes(k, m, count, sigma, lu)
+        if freq[-1] >= cutoff_hz or count >= len(mass_root(m)[0]) - 2:
+            break
+        count = min(int(1.5 * count) + 1, len(mass_root(m)[0]) - 2)
+    keep = freq <= cutoff_hz
+    phi, freq = phi[:, keep], freq[keep]
+    r = lu.solve(np.asarray(load, float))[:, None]
+    primary = np.column_stack([phi, r])
+    cv = c @ primary
+    damped = np.column_stack([lu.solve(cv[:, j]) for j in range(cv.shape[1])])
+    q, _ = np.linalg.qr(np.column_stack([primary, damped]))
+    return q, freq
 
 
+@one_blas_thread
 def frf_reduced(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
                 load: np.ndarray, outputs: sp.spmatrix, frequencies_hz: np.ndarray,
                 basis: np.ndarray) -> np.ndarray:
     """Acceleration FRF of the Galerkin projection on ``basis`` (damping coupling kept in full).
 
-    Same arguments and return as :func:`frf_direct`, plus basis (n, r).
+    Same arguments and return as :func:`frf_direct`, plus basis (n, r) from :func:`ritz_basis`.
     """
     v = basis
     kr, mr, cr = (v.T @ (a @ v) for a in (stiffness, mass, damping))

@@ -1,0 +1,402 @@
+"""Finite-element reference of the cube satellite: six shell faces, joints, wheel units, FRFs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from satsim.theory import fe_solve
+from satsim.theory import shell_fe as fe
+from satsim.theory.wheel_unit_fe import (
+    Flywheel,
+    Hexapod,
+    base_points,
+    body_mass_matrix,
+    leg_directions,
+    platform_points,
+    wheel_centre,
+)
+
+#: Faces of the box [0, L]^3 as (name, origin, edge1, edge2) in units of L; edge1 x edge2 is
+#: the outward normal.
+FACES = (
+    ("bottom", (0, 0, 0), (1, 0, 0), (0, 0, 1)),
+    ("top", (0, 1, 0), (0, 0, 1), (1, 0, 0)),
+    ("side_x0", (0, 0, 0), (0, 0, 1), (0, 1, 0)),
+    ("side_x1", (1, 0, 0), (0, 1, 0), (0, 0, 1)),
+    ("side_z0", (0, 0, 0), (0, 1, 0), (1, 0, 0)),
+    ("side_z1", (0, 0, 1), (1, 0, 0), (0, 1, 0)),
+)
+#: Side face under each quarter of the bottom perimeter, in arc order from corner (0, 0):
+#: z = 0 (x up), x = L (z up), z = L (x down), x = 0 (z down).
+PERIMETER_SIDES = ("side_z0", "side_x1", "side_z1", "side_x0")
+#: Frequency band of ``mean_accel_1_100hz`` (Hz, 1 Hz grid).
+MEAN_BAND_HZ = (1.0, 100.0)
+#: The FRF grid of the reference (Hz).
+FRF_GRID_HZ = np.arange(1.0, 201.0)
+
+
+@dataclass(frozen=True)
+class ElasticJoint:
+    """Spring-dashpots between the bottom plate's edge and the side plates (totals, SI)."""
+
+    normal_stiffness: float = 340_000.0
+    normal_damping: float = 2000.0
+    inplane_stiffness: float = 600_000.0  # per in-plane direction
+    inplane_damping: float = 2000.0
+    normal_points: int = 60
+    inplane_points: int = 64
+
+
+@dataclass(frozen=True)
+class WheelUnit:
+    """A flywheel on its hexapod; ``position`` = (x / L, z / L) of the base centre."""
+
+    position: tuple[float, float]
+    flywheel: Flywheel = field(default_factory=Flywheel)
+
+
+@dataclass(frozen=True)
+class CubeSpec:
+    """Everything that defines the FE cube (SI units).
+
+    Attributes:
+      size: edge L (m). plate_mass: kg per face. shell: material (its mass_per_area is
+        ignored: rho_h = plate_mass / L^2). cells: quads per edge. bottom_joint: 'rigid' or
+        'elastic'. damping_ratio, reference_hz: plate damping beta = 2 zeta / (2 pi f_ref) on
+        the bending stiffness. isolator, wheels: the wheel units (empty: bare box).
+    """
+
+    size: float
+    plate_mass: float
+    shell: fe.Shell
+    cells: int
+    bottom_joint: str = "rigid"
+    elastic: ElasticJoint = field(default_factory=ElasticJoint)
+    damping_ratio: float = 0.005
+    reference_hz: float = 50.0
+    isolator: Hexapod = field(default_factory=Hexapod)
+    wheels: tuple[WheelUnit, ...] = field(default_factory=tuple)
+
+    @property
+    def rho_h(self) -> float:
+        return self.plate_mass / self.size**2
+
+
+def spec_from_model(model, shell: fe.Shell, cells: int, wheels: bool = True) -> CubeSpec:
+    """CubeSpec from a ``satsim.scenario.schema.CubeModel`` (read by attribute).
+
+    Args:
+      model: the scenario's model (kind 'cube'). shell: the equivalent shell (the caller
+        builds it from the laminate). cells: quads per edge. wheels: False for the bare box.
+    """
+    c, iso, el = model.cube, model.isolator, model.cube.elastic
+    units = tuple(WheelUnit(position=tuple(w.position), flywheel=Flywheel(
+        mass=w.flywheel.mass, radius=w.flywheel.radius, thickness=w.flywheel.thickness,
+        mount_angle_deg=w.flywheel.mount_angle_deg,
+        mount_axis=getattr(w.flywheel.mount_axis, "value", w.flywheel.mount_axis),
+        clearance=w.flywheel.clearance)) for w in model.wheels) if wheels else ()
+    return CubeSpec(
+        size=c.size, plate_mass=c.plate_mass, shell=shell, cells=cells,
+        bottom_joint=c.bottom_joint,
+        elastic=ElasticJoint(el.normal_stiffness, el.normal_damping, el.inplane_stiffness,
+                             el.inplane_damping, el.normal_points, el.inplane_points),
+        damping_ratio=c.damping.ratio, reference_hz=c.damping.reference_hz,
+        isolator=Hexapod(iso.leg_stiffness, iso.leg_damping, iso.base_radius,
+                         iso.platform_radius, iso.height, iso.base_pair_angle_deg,
+                         iso.platform_pair_angle_deg, iso.platform_mass,
+                         iso.platform_thickness),
+        wheels=units)
+
+
+# -------------------------------------------------------------------------------- geometry
+
+
+def box_mesh(size: float, cells: int, separate_bottom: bool) -> fe.ShellMesh:
+    """The six faces, ``cells`` x ``cells`` squares each, parts in FACES order.
+
+    Coincident nodes are shared (rigid joints: all 6 DOF), except that a separate bottom keeps
+    its own nodes (elastic joint).
+    """
+    faces = [fe.grid_mesh(size * np.array(o), size * np.array(e1), size * np.array(e2),
+                          cells, cells, name) for name, o, e1, e2 in FACES]
+    groups = [1 if (separate_bottom and f.part_names[0] == "bottom") else 0 for f in faces]
+    return fe.merge(faces, groups)
+
+
+def perimeter_point(size: float, arc: float) -> tuple[np.ndarray, str]:
+    """World point (3,) at arc length ``arc`` round the bottom perimeter and its side face."""
+    side = int(np.clip(arc // size, 0, 3))
+    s = arc - side * size
+    x, z = ((s, 0.0), (size, s), (size - s, size), (0.0, size - s))[side]
+    return np.array([x, 0.0, z]), PERIMETER_SIDES[side]
+
+
+def elastic_points(size: float, count: int) -> list[tuple[np.ndarray, str]]:
+    """Points k = 0..count-1 at arc (k + 1/2) 4 L / count, with their side face names."""
+    return [perimeter_point(size, (k + 0.5) * 4 * size / count) for k in range(count)]
+
+
+def _point_row(mesh: fe.ShellMesh, part: str, point: np.ndarray, axis: np.ndarray,
+               ndof: int) -> sp.csr_matrix:
+    """(1, ndof) displacement along ``axis`` at ``point`` of face ``part`` (shape functions)."""
+    element = fe.locate(mesh, mesh.part_names.index(part), point)
+    dofs, n = fe.point_translation(mesh, element, point)
+    return sp.csr_matrix((axis @ n, (np.zeros(24, int), dofs)), shape=(1, ndof))
+
+
+def _spring_matrix(rows: list[sp.csr_matrix], coefficients: list[float]) -> sp.csr_matrix:
+    """sum_i c_i g_i^T g_i for 1 x n rows g_i."""
+    if not rows:
+        return None
+    g = sp.vstack(rows).tocsr()
+    return (g.T @ sp.diags(np.asarray(coefficients, float)) @ g).tocsr()
+
+
+# ---------------------------------------------------------------------------------- system
+
+
+@dataclass(frozen=True)
+class CubeSystem:
+    """Assembled linear model (DOFs: 6 per shell node, then 6 per wheel unit; SI).
+
+    Attributes:
+      stiffness, mass, damping: (n, n) K, M, C.
+      bending: (n, n) the plates' bending stiffness (C_plate = beta * bending).
+      load: (n,) the 'all_wheels' drive: (1, 1, 1) N at every wheel centre.
+      outputs: (6, n) displacement at the top centre (x, y, z) then the +x side centre.
+      part_names: face names, then 'wheel_0', ...
+      part_mass: list of (n, n) mass matrices of each part (sums to ``mass``).
+      mesh: the shell mesh.
+    """
+
+    stiffness: sp.csr_matrix
+    mass: sp.csr_matrix
+    damping: sp.csr_matrix
+    bending: sp.csr_matrix
+    load: np.ndarray
+    outputs: sp.csr_matrix
+    part_names: tuple[str, ...]
+    part_mass: tuple[sp.csr_matrix, ...]
+    mesh: fe.ShellMesh
+
+
+def stiffness_damping_beta(spec: CubeSpec) -> float:
+    """beta = 2 zeta_ref / (2 pi f_ref) (s)."""
+    return 2 * spec.damping_ratio / (2 * np.pi * spec.reference_hz)
+
+
+def _elastic_joint(spec: CubeSpec, mesh: fe.ShellMesh, ndof: int):
+    """(K, C) of the bottom-to-side spring-dashpots."""
+    el, L = spec.elastic, spec.size
+    rows, ks, cs = [], [], []
+    axes = np.eye(3)
+    plan = [(p, side, axes[1], el.normal_stiffness / el.normal_points,
+             el.normal_damping / el.normal_points)
+            for p, side in elastic_points(L, el.normal_points)]
+    half = el.inplane_points / 2
+    plan += [(p, side, axes[0] if k % 2 == 0 else axes[2], el.inplane_stiffness / half,
+              el.inplane_damping / half)
+             for k, (p, side) in enumerate(elastic_points(L, el.inplane_points))]
+    for p, side, axis, k, c in plan:
+        rows.append(_point_row(mesh, "bottom", p, axis, ndof) - _point_row(mesh, side, p, axis,
+                                                                           ndof))
+        ks.append(k)
+        cs.append(c)
+    return _spring_matrix(rows, ks), _spring_matrix(rows, cs)
+
+
+def _legs(spec: CubeSpec, mesh: fe.ShellMesh, ndof: int, first_body_dof: int):
+    """(K, C) of all wheel units' legs (plate base point to body)."""
+    iso, L = spec.isolator, spec.size
+    n = leg_directions(iso)
+    rows = []
+    for u, unit in enumerate(spec.wheels):
+        origin = np.array([unit.position[0] * L, 0.0, unit.position[1] * L])
+        arms = platform_points(iso) - wheel_centre(iso, unit.flywheel)
+        body = first_body_dof + 6 * u
+        for b, ni, ai in zip(base_points(iso) + origin, n, arms):
+            body_row = sp.csr_matrix((np.concatenate([ni, np.cross(ai, ni)]),
+                                      (np.zeros(6, int), body + np.arange(6))), shape=(1, ndof))
+            rows.append(body_row - _point_row(mesh, "bottom", b, ni, ndof))
+    count = len(rows)
+    return (_spring_matrix(rows, [iso.leg_stiffness] * count),
+            _spring_matrix(rows, [iso.leg_damping] * count))
+
+
+def build_system(spec: CubeSpec) -> CubeSystem:
+    """Assemble K, M, C, the 'all_wheels' load and the sensor outputs of the cube."""
+    elastic = spec.bottom_joint == "elastic"
+    if spec.bottom_joint not in ("rigid", "elastic"):
+        raise ValueError(f"bottom_joint must be 'rigid' or 'elastic', not {spec.bottom_joint!r}")
+    L = spec.size
+    mesh = box_mesh(L, spec.cells, separate_bottom=elastic)
+    shell = fe.Shell(spec.shell.bending, spec.shell.poisson, spec.shell.membrane, spec.rho_h,
+                     spec.shell.drill_factor)
+    mats = fe.assemble(mesh, shell)
+    nshell = mesh.dof_count
+    nunits = len(spec.wheels)
+    ndof = nshell + 6 * nunits
+
+    def pad(a):
+        a = sp.csr_matrix(a)
+        return sp.block_diag([a, sp.csr_matrix((6 * nunits, 6 * nunits))]).tocsr() \
+            if nunits else a
+
+    bending = pad(mats.bending)
+    stiffness = pad(mats.stiffness)
+    damping = stiffness_damping_beta(spec) * bending
+    if elastic:
+        k, c = _elastic_joint(spec, mesh, ndof)
+        stiffness, damping = stiffness + k, damping + c
+    if nunits:
+        k, c = _legs(spec, mesh, ndof, nshell)
+        stiffness, damping = stiffness + k, damping + c
+    part_mass = [pad(sp.diags(pm)) for pm in mats.part_mass]
+    load = np.zeros(ndof)
+    for u, unit in enumerate(spec.wheels):
+        body = nshell + 6 * u
+        block = sp.coo_matrix(body_mass_matrix(spec.isolator, unit.flywheel))
+        part_mass.append(sp.coo_matrix((block.data, (block.row + body, block.col + body)),
+                                       shape=(ndof, ndof)).tocsr())
+        load[body:body + 3] = 1.0
+    mass = sum(part_mass[1:], part_mass[0]).tocsr()
+    axes = np.eye(3)
+    sensors = [("top", np.array([L / 2, L, L / 2])), ("side_x1", np.array([L, L / 2, L / 2]))]
+    outputs = sp.vstack([_point_row(mesh, face, p, axes[i], ndof)
+                         for face, p in sensors for i in range(3)]).tocsr()
+    names = mesh.part_names + tuple(f"wheel_{u}" for u in range(nunits))
+    return CubeSystem(stiffness.tocsr(), mass, damping.tocsr(), bending, load, outputs, names,
+                      tuple(p.tocsr() for p in part_mass), mesh)
+
+
+# ----------------------------------------------------------------------------------- modes
+
+#: Relative frequency spacing below which modes of the symmetric box count as one degenerate
+#: group (the structured mesh keeps the box's symmetry to round-off, ~1e-10).
+DEGENERACY_RTOL = 1e-6
+#: Rigid-body modes of the free box lie below this (Hz); the first elastic mode is > 5 Hz.
+RIGID_BODY_HZ = 1e-2
+
+
+@dataclass(frozen=True)
+class CubeModes:
+    """Free-free modes of the cube.
+
+    Attributes:
+      frequencies_hz: (n,) ascending, rigid-body modes included.
+      energy: (n, parts) kinetic-energy fraction of each part per mode (rows sum to 1); for a
+        degenerate group, the group's mean (independent of the basis chosen in the group).
+      part_names: the parts (faces, then wheel units).
+      groups: index tuples of degenerate groups, in order.
+    """
+
+    frequencies_hz: np.ndarray
+    energy: np.ndarray
+    part_names: tuple[str, ...]
+    groups: tuple[tuple[int, ...], ...]
+
+    def leading(self, mode: int, share: float = 0.5) -> str:
+        """Parts holding at least ``share`` of the largest part's kinetic energy, '+'-joined."""
+        return leading_label(self.energy[mode], self.part_names, share)
+
+
+def leading_label(energy: np.ndarray, names: tuple[str, ...], share: float = 0.5) -> str:
+    """Name the leading part(s) of one mode's kinetic-energy fractions (n_parts,)."""
+    wheel_idx = [i for i, n in enumerate(names) if n.startswith("wheel_")]
+    names = list(names)
+    e = np.asarray(energy, float)
+    if wheel_idx:  # all wheel units count as one part
+        keep = [i for i in range(len(names)) if i not in wheel_idx]
+        e = np.append(e[keep], e[wheel_idx].sum())
+        names = [names[i] for i in keep] + ["wheels"]
+    lead = [n for n, v in zip(names, e) if v >= share * e.max()]
+    sides = {"side_x0", "side_x1", "side_z0", "side_z1"}
+    if set(lead) >= sides | {"top", "bottom"}:
+        return "all faces"
+    if set(lead) >= sides:
+        rest = [n for n in lead if n not in sides]
+        return "+".join(["4 sides"] + rest)
+    return "+".join(lead)
+
+
+def degenerate_groups(freqs: np.ndarray, rtol: float = DEGENERACY_RTOL) -> list[list[int]]:
+    """Consecutive modes within ``rtol`` (relative; absolute below RIGID_BODY_HZ) of the
+    group's first, as index lists."""
+    groups: list[list[int]] = []
+    for i, f in enumerate(freqs):
+        if groups:
+            f0 = freqs[groups[-1][0]]
+            if abs(f - f0) <= max(rtol * abs(f0), RIGID_BODY_HZ if abs(f0) < RIGID_BODY_HZ
+                                  else 0.0):
+                groups[-1].append(i)
+                continue
+        groups.append([i])
+    return groups
+
+
+def cube_modes(spec: CubeSpec, count: int, system: CubeSystem | None = None) -> CubeModes:
+    """The lowest ``count`` free-free modes (rigid-body modes included) and their leading parts."""
+    system = build_system(spec) if system is None else system
+    freqs, shapes = fe_solve.modes(system.stiffness, system.mass, count)
+    energy = np.column_stack([np.einsum("ij,ij->j", shapes, pm @ shapes)
+                              for pm in system.part_mass])
+    energy /= energy.sum(axis=1, keepdims=True)
+    groups = degenerate_groups(freqs)
+    for g in groups:
+        energy[g] = energy[g].mean(axis=0)
+    return CubeModes(freqs, energy, system.part_names, tuple(tuple(g) for g in groups))
+
+
+# ------------------------------------------------------------------------------------ FRFs
+
+
+#: Modes kept by the reduced FRF: up to this multiple of the highest FRF frequency.
+CUTOFF_FACTOR = 3.0
+
+
+def accel_frf(spec: CubeSpec, frequencies_hz: np.ndarray = FRF_GRID_HZ, method: str = "direct",
+              cutoff_factor: float = CUTOFF_FACTOR, system: CubeSystem | None = None
+              ) -> np.ndarray:
+    """Complex acceleration FRFs (m/s^2 per N of the 'all_wheels' drive), (f, 6):
+    top centre x, y, z, then +x side centre x, y, z.
+
+    Args:
+      method: 'direct' (one sparse LU of K - w^2 M + i w C per frequency) or 'reduced'
+        (Galerkin projection, full non-proportional damping, on the modes up to
+        cutoff_factor * max(frequencies) plus static and damping residuals:
+        fe_solve.ritz_basis).
+    """
+    system = build_system(spec) if system is None else system
+    args = (system.stiffness, system.mass, system.damping, system.load, system.outputs,
+            np.asarray(frequencies_hz, float))
+    if method == "direct":
+        return fe_solve.frf_direct(*args)
+    if method == "reduced":
+        basis, _ = fe_solve.ritz_basis(system.stiffness, system.mass, system.damping,
+                                       system.load, cutoff_factor * float(np.max(args[-1])))
+        return fe_solve.frf_reduced(*args, basis)
+    raise ValueError(f"method must be 'direct' or 'reduced', not {method!r}")
+
+
+def resultants(frf: np.ndarray) -> np.ndarray:
+    """(f, 2) resultant magnitudes sqrt(|h_x|^2 + |h_y|^2 + |h_z|^2) of top and side."""
+    return np.column_stack([np.linalg.norm(frf[:, 0:3], axis=1),
+                            np.linalg.norm(frf[:, 3:6], axis=1)])
+
+
+def band_mean(values: np.ndarray, frequencies_hz: np.ndarray) -> float:
+    """Trapezoid mean over the grid: trapezoid(v, f) / (f[-1] - f[0])."""
+    f = np.asarray(frequencies_hz, float)
+    return float(np.trapezoid(values, f) / (f[-1] - f[0]))
+
+
+def mean_accel_1_100hz(spec: CubeSpec, method: str = "direct",
+                       cutoff_factor: float = CUTOFF_FACTOR, system: CubeSystem | None = None
+                       ) -> dict[str, float]:
+    """{'top', 'side'}: mean resultant acceleration over the 1 Hz grid 1..100 Hz (m/s^2 per N)."""
+    f = np.arange(MEAN_BAND_HZ[0], MEAN_BAND_HZ[1] + 0.5)
+    r = resultants(accel_frf(spec, f, method, cutoff_factor, system))
+    return {"top": band_mean(r[:, 0], f), "side": band_mean(r[:, 1], f)}
