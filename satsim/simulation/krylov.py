@@ -48,12 +48,27 @@ class Projection:
     basis_size: int
 
 
+#: Largest relative residual of a test solve accepted from a factorisation with diagonal
+#: pivots (SuperLU's symmetric mode); above it the matrix is refactored with partial pivoting.
+PIVOT_FREE_RESIDUAL = 1e-9
+
+
 @single_threaded
 def factorise(K, M, C, w: float):
-    """Sparse LU of K - w^2 M + i w C. K, M, C are structurally symmetric: a minimum-degree
-    ordering on A^T + A fills far less than SuperLU's default COLAMD on closed plate
-    assemblies (measured 3-30x faster)."""
+    """Sparse LU of K - w^2 M + i w C.
+
+    K, M, C are structurally symmetric: a minimum-degree ordering on A^T + A fills far less
+    than SuperLU's default COLAMD on closed plate assemblies (measured 3-30x faster), and
+    SuperLU's symmetric mode (diagonal pivots, kept only if a test solve is accurate) another
+    3-10x on the cube (0.14-0.47 s instead of 1.3-1.8 s at nv 4032; fill 9.8 instead of 11.7).
+    """
     Z = (K - w**2 * M + 1j * w * C).tocsc()
+    lu = scipy.sparse.linalg.splu(Z, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                                  options={"SymmetricMode": True})
+    b = np.cos(np.arange(Z.shape[0], dtype=float))  # a deterministic test right-hand side
+    x = lu.solve(b.astype(complex))
+    if np.linalg.norm(Z @ x - b) <= PIVOT_FREE_RESIDUAL * np.linalg.norm(b):
+        return lu
     return scipy.sparse.linalg.splu(Z, permc_spec="MMD_AT_PLUS_A")
 
 
@@ -95,10 +110,19 @@ def reduced_solve(Kr, Mr, Cr, Br, w: np.ndarray) -> np.ndarray:
     return np.linalg.solve(Z, np.broadcast_to(Br.astype(complex), (len(w),) + Br.shape))
 
 
+def apply_basis(AV: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """(f x n x i) A V q for real AV (n x r) and complex q (f x r x i): two real matrix
+    products over all frequencies at once (a batched complex product is ~10x slower)."""
+    f, r, i = q.shape
+    Q = np.moveaxis(q, 1, 0).reshape(r, f * i)
+    out = AV @ Q.real + 1j * (AV @ Q.imag)
+    return np.moveaxis(out.reshape(AV.shape[0], f, i), 0, 1)
+
+
 def residuals(KV, MV, CV, B: np.ndarray, q: np.ndarray, w: np.ndarray) -> np.ndarray:
     """||(K - w^2 M + i w C) V q - B||_F / ||B||_F per frequency."""
-    R = (np.einsum("nr,fri->fni", KV, q) - (w**2)[:, None, None] * np.einsum("nr,fri->fni", MV, q)
-         + 1j * w[:, None, None] * np.einsum("nr,fri->fni", CV, q) - B[None])
+    R = (apply_basis(KV, q) - (w**2)[:, None, None] * apply_basis(MV, q)
+         + 1j * w[:, None, None] * apply_basis(CV, q) - B[None])
     return np.linalg.norm(R, axis=(1, 2)) / np.linalg.norm(B)
 
 
@@ -117,6 +141,8 @@ def project(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, *, rtol: float = RTOL,
     # Start at the two ends and the (log) middle of the band.
     start = sorted({0, len(freqs) - 1, int(np.argmin(np.abs(np.log(freqs / np.sqrt(freqs[0] * freqs[-1])))))})
     queue = start
+    open_: np.ndarray | None = None
+    res = np.zeros(len(w))
     while True:
         for k in queue:
             lu = factorise(K, M, C, w[k])
@@ -127,18 +153,29 @@ def project(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, *, rtol: float = RTOL,
             KV, MV, CV = (np.hstack([P, A @ added]) for P, A in ((KV, K), (MV, M), (CV, C)))
             shifts.append(k)
         Kr, Mr, Cr = V.T @ KV, V.T @ MV, V.T @ CV
-        q = reduced_solve(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T), Cr, V.T @ B, w)
-        res = residuals(KV, MV, CV, B, q, w)
+        Kr, Mr, Br = 0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T), V.T @ B
+        # Re-solve only what was open; when nothing is, every frequency once more (a grown
+        # basis changes every q), which ends the loop if all of them hold.
+        sel = np.flatnonzero(open_) if open_ is not None and open_.any() else np.arange(len(w))
+        q_sel = reduced_solve(Kr, Mr, Cr, Br, w[sel])
+        res_sel = residuals(KV, MV, CV, B, q_sel, w[sel])
+        res = np.zeros(len(w)) if open_ is None or len(sel) == len(w) else res
+        res[sel] = res_sel
+        if len(sel) == len(w):
+            q = q_sel
         # At a shift X is in the basis: what residual is left there is round-off.
         open_ = (res > rtol) & ~np.isin(np.arange(len(w)), shifts)
         if not open_.any():
-            break
+            if len(sel) == len(w):
+                break
+            queue = []  # no new shift: check every frequency at the next pass
+            continue
         if len(shifts) >= max_shifts:
             return None
         queue = _next_shifts(np.where(open_, res, 0.0), rtol, set(shifts))
         if not queue:  # every open frequency is a shift already: round-off bound
             return None
-    states = np.einsum("nr,fri->fni", V, q)
+    states = apply_basis(V, q)
     return Projection(states=states, residual=res, shifts_hz=freqs[sorted(shifts)],
                       basis_size=V.shape[1])
 

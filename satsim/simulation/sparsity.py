@@ -3,7 +3,7 @@
 The generalised force on DOF i depends on the position (and velocity) of DOF j only where an
 element of the model couples them: a kinematic chain (ancestor and descendant DOFs), a tendon
 (every DOF its path moves), an actuator transmission, or a flex element (the vertices of one
-triangle, and the two triangles beside an edge, which the bending term couples). Columns whose
+triangle, and the two triangles beside an edge where the flex bends). Columns whose
 rows never meet can be perturbed together: one inverse-dynamics evaluation then gives all of them
 (Curtis-Powell-Reid). A model part this module does not know (contacts, equality constraints,
 nodal flexes, body transmissions, subtree sensors at non-zero velocity) returns ``None``: the
@@ -53,6 +53,29 @@ def body_chain_dofs(m: mujoco.MjModel) -> list[np.ndarray]:
     return chains
 
 
+def _all_tendon_dofs(m: mujoco.MjModel, chains: list[np.ndarray]) -> list[np.ndarray | None]:
+    """DOFs of every tendon; fixed tendons over scalar joints (the bending and edge-spring
+    tendons of the shells, thousands of them) in one vectorised pass."""
+    out: list[np.ndarray | None] = [None] * m.ntendon
+    if m.ntendon == 0:
+        return out
+    joint = int(mujoco.mjtWrap.mjWRAP_JOINT)
+    scalar = np.isin(m.jnt_type, [int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HINGE)])
+    wrap_tendon = np.repeat(np.arange(m.ntendon), m.tendon_num)
+    wrap_ok = (m.wrap_type[:len(wrap_tendon)] == joint)
+    wrap_ok &= scalar[np.where(wrap_ok, m.wrap_objid[:len(wrap_tendon)], 0)]
+    fixed = np.ones(m.ntendon, bool)
+    np.logical_and.at(fixed, wrap_tendon, wrap_ok)
+    dof = m.jnt_dofadr[np.where(wrap_ok, m.wrap_objid[:len(wrap_tendon)], 0)]
+    starts = np.asarray(m.tendon_adr)
+    for t in range(m.ntendon):
+        if fixed[t]:
+            out[t] = np.unique(dof[starts[t]:starts[t] + m.tendon_num[t]])
+        else:
+            out[t] = _tendon_dofs(m, t, chains)
+    return out
+
+
 def _tendon_dofs(m: mujoco.MjModel, t: int, chains: list[np.ndarray]) -> np.ndarray | None:
     dofs = [np.zeros(0, dtype=int)]
     for w in range(m.tendon_adr[t], m.tendon_adr[t] + m.tendon_num[t]):
@@ -98,7 +121,10 @@ def _flex_cliques(m: mujoco.MjModel, chains) -> list[np.ndarray] | None:
                             m.flex_elemdataadr[f] + m.flex_elemnum[f] * (dim + 1)].reshape(-1, dim + 1)
         bodies = m.flex_vertbodyid[m.flex_vertadr[f]: m.flex_vertadr[f] + m.flex_vertnum[f]]
         groups = [set(e) for e in elems.tolist()]
-        if dim == 2:
+        # Only flex bending couples the two triangles beside an edge (a stretch-only flex
+        # has no bending data; satsim's shells bend through tendons).
+        bends = m.flex_bending.size > 0 and int(m.flex_bendingadr[f]) >= 0
+        if dim == 2 and bends:
             by_edge: dict[tuple[int, int], list[int]] = {}
             for k, e in enumerate(elems.tolist()):
                 for i in range(3):
@@ -163,7 +189,7 @@ def inverse_dynamics_pattern(m: mujoco.MjModel) -> Pattern | None:
     if m.neq > 0 or not contact_off:
         return None
     chains = body_chain_dofs(m)
-    tendons = [_tendon_dofs(m, t, chains) for t in range(m.ntendon)]
+    tendons = _all_tendon_dofs(m, chains)
     if any(t is None for t in tendons):
         return None
     actuators = [_actuator_dofs(m, a, chains, tendons) for a in range(m.nu)]
