@@ -291,12 +291,21 @@ class CubeModes:
         degenerate group, the group's mean (independent of the basis chosen in the group).
       part_names: the parts (faces, then wheel units).
       groups: index tuples of degenerate groups, in order.
+      peak_share: (n,) the largest kinetic-energy fraction any one part can hold in a mode of
+        the group (largest eigenvalue of Phi_g^T M_part Phi_g over parts); for a single mode,
+        its largest part fraction. Tells a mode pair or triple localised on faces (e.g. 0.5:
+        one face of an opposite pair) from one spread over the box (1/6).
+      peak_part: (n,) the part of ``peak_share`` (the first of equals).
+      shapes: (ndof, n) M-normalised shapes if asked for, else None.
     """
 
     frequencies_hz: np.ndarray
     energy: np.ndarray
     part_names: tuple[str, ...]
     groups: tuple[tuple[int, ...], ...]
+    peak_share: np.ndarray
+    peak_part: tuple[str, ...]
+    shapes: np.ndarray | None = None
 
     def leading(self, mode: int, share: float = 0.5) -> str:
         """Parts holding at least ``share`` of the largest part's kinetic energy, '+'-joined."""
@@ -337,7 +346,8 @@ def degenerate_groups(freqs: np.ndarray, rtol: float = DEGENERACY_RTOL) -> list[
     return groups
 
 
-def cube_modes(spec: CubeSpec, count: int, system: CubeSystem | None = None) -> CubeModes:
+def cube_modes(spec: CubeSpec, count: int, system: CubeSystem | None = None,
+               keep_shapes: bool = False) -> CubeModes:
     """The lowest ``count`` free-free modes (rigid-body modes included) and their leading parts."""
     system = build_system(spec) if system is None else system
     freqs, shapes = fe_solve.modes(system.stiffness, system.mass, count)
@@ -345,9 +355,34 @@ def cube_modes(spec: CubeSpec, count: int, system: CubeSystem | None = None) -> 
                               for pm in system.part_mass])
     energy /= energy.sum(axis=1, keepdims=True)
     groups = degenerate_groups(freqs)
+    share = np.zeros(len(freqs))
+    part = [""] * len(freqs)
     for g in groups:
         energy[g] = energy[g].mean(axis=0)
-    return CubeModes(freqs, energy, system.part_names, tuple(tuple(g) for g in groups))
+        phi = shapes[:, g]
+        peaks = [np.linalg.eigvalsh(phi.T @ (pm @ phi)).max() for pm in system.part_mass]
+        best = int(np.argmax(np.round(peaks, 9)))
+        share[g] = peaks[best] / np.trace(phi.T @ (system.mass @ phi)) * len(g)
+        for i in g:
+            part[i] = system.part_names[best]
+    return CubeModes(freqs, energy, system.part_names, tuple(tuple(g) for g in groups),
+                     share, tuple(part), shapes if keep_shapes else None)
+
+
+def sample_matrix(system: CubeSystem, per_face: int) -> sp.csr_matrix:
+    """(3 P, ndof) world translations at a per_face x per_face grid of points inside each face
+    (cell centres of that grid), faces in FACES order: a mesh-independent view of a shape."""
+    L = system.mesh.nodes.max()
+    s = (np.arange(per_face) + 0.5) / per_face
+    axes = np.eye(3)
+    rows = []
+    for name, o, e1, e2 in FACES:
+        for a in s:
+            for b in s:
+                p = L * (np.array(o) + a * np.array(e1) + b * np.array(e2))
+                rows.extend(_point_row(system.mesh, name, p, axes[i], system.stiffness.shape[0])
+                            for i in range(3))
+    return sp.vstack(rows).tocsr()
 
 
 # ------------------------------------------------------------------------------------ FRFs
@@ -355,11 +390,30 @@ def cube_modes(spec: CubeSpec, count: int, system: CubeSystem | None = None) -> 
 
 #: Modes kept by the reduced FRF: up to this multiple of the highest FRF frequency.
 CUTOFF_FACTOR = 3.0
+#: Margin on the asymptotic mode count, so that one Lanczos run passes the cutoff (the bare
+#: box at 24 cells has 104 plate modes below 600 Hz against 109 from the formula).
+MODE_COUNT_MARGIN = 1.25
+
+
+def expected_mode_count(spec: CubeSpec, cutoff_hz: float) -> int:
+    """Modes below ``cutoff_hz``, estimated: 6 rigid, 6 per wheel unit, and the plates'
+    asymptotic count N(f) = area f / 2 sqrt(rho_h / D) for all six faces, with a margin."""
+    plates = 6 * spec.size**2 * cutoff_hz / 2 * np.sqrt(spec.rho_h / spec.shell.bending)
+    return int(MODE_COUNT_MARGIN * plates) + 6 + 6 * len(spec.wheels) + 10
+
+
+def reduced_basis(spec: CubeSpec, system: CubeSystem, max_hz: float,
+                  cutoff_factor: float = CUTOFF_FACTOR) -> np.ndarray:
+    """Ritz basis of the reduced FRF up to ``max_hz`` (modes to cutoff_factor * max_hz)."""
+    cutoff = cutoff_factor * max_hz
+    basis, _ = fe_solve.ritz_basis(system.stiffness, system.mass, system.damping, system.load,
+                                   cutoff, expected_mode_count(spec, cutoff))
+    return basis
 
 
 def accel_frf(spec: CubeSpec, frequencies_hz: np.ndarray = FRF_GRID_HZ, method: str = "direct",
-              cutoff_factor: float = CUTOFF_FACTOR, system: CubeSystem | None = None
-              ) -> np.ndarray:
+              cutoff_factor: float = CUTOFF_FACTOR, system: CubeSystem | None = None,
+              basis: np.ndarray | None = None) -> np.ndarray:
     """Complex acceleration FRFs (m/s^2 per N of the 'all_wheels' drive), (f, 6):
     top centre x, y, z, then +x side centre x, y, z.
 
@@ -367,7 +421,7 @@ def accel_frf(spec: CubeSpec, frequencies_hz: np.ndarray = FRF_GRID_HZ, method: 
       method: 'direct' (one sparse LU of K - w^2 M + i w C per frequency) or 'reduced'
         (Galerkin projection, full non-proportional damping, on the modes up to
         cutoff_factor * max(frequencies) plus static and damping residuals:
-        fe_solve.ritz_basis).
+        fe_solve.ritz_basis). basis: a basis from :func:`reduced_basis` to reuse.
     """
     system = build_system(spec) if system is None else system
     args = (system.stiffness, system.mass, system.damping, system.load, system.outputs,
@@ -375,8 +429,8 @@ def accel_frf(spec: CubeSpec, frequencies_hz: np.ndarray = FRF_GRID_HZ, method: 
     if method == "direct":
         return fe_solve.frf_direct(*args)
     if method == "reduced":
-        basis, _ = fe_solve.ritz_basis(system.stiffness, system.mass, system.damping,
-                                       system.load, cutoff_factor * float(np.max(args[-1])))
+        if basis is None:
+            basis = reduced_basis(spec, system, float(np.max(args[-1])), cutoff_factor)
         return fe_solve.frf_reduced(*args, basis)
     raise ValueError(f"method must be 'direct' or 'reduced', not {method!r}")
 

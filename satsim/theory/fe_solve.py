@@ -15,8 +15,9 @@ import scipy.sparse.linalg as spla
 from scipy.sparse import csgraph
 from threadpoolctl import threadpool_limits
 
-#: Largest relative residual |A x - b| / |b| accepted from a factorisation without pivoting
-#: (symmetric mode); above it the matrix is refactored with partial pivoting.
+#: Largest normwise backward error |A x - b| / (|A| |x| + |b|) (infinity norms) accepted from a
+#: factorisation without pivoting (symmetric mode); above it the matrix is refactored with
+#: partial pivoting. A stable solve gives ~1e-16 n^(1/2).
 PIVOT_FREE_RESIDUAL = 1e-8
 #: Subgraphs this small end the nested dissection.
 DISSECTION_LEAF = 64
@@ -83,7 +84,9 @@ def factor(matrix: sp.spmatrix, symmetric: bool = True):
     lu = spla.splu(ap, permc_spec="NATURAL", diag_pivot_thresh=0.0,
                    options={"SymmetricMode": True})
     b = np.ones(a.shape[0], dtype=ap.dtype)
-    if np.linalg.norm(ap @ lu.solve(b) - b) > PIVOT_FREE_RESIDUAL * np.linalg.norm(b):
+    x = lu.solve(b)
+    scale = spla.norm(ap, np.inf) * np.linalg.norm(x, np.inf) + np.linalg.norm(b, np.inf)
+    if np.linalg.norm(ap @ x - b, np.inf) > PIVOT_FREE_RESIDUAL * scale:
         lu = spla.splu(ap, permc_spec="MMD_ATA")
     return _PermutedLU(lu, perm)
 
@@ -121,11 +124,14 @@ def mass_root(mass: sp.spmatrix) -> tuple[np.ndarray, sp.csr_matrix]:
     idx = np.flatnonzero(m.diagonal() > 0)
     mtt = m[idx][:, idx].tocsr()
     ncomp, labels = csgraph.connected_components(mtt, directed=False)
-    rows, cols, vals = [], [], []
-    for members in np.split(np.argsort(labels, kind="stable"),
-                            np.cumsum(np.bincount(labels, minlength=ncomp))[:-1]):
-        block = mtt[members][:, members].toarray()
-        low = np.linalg.cholesky(block)
+    sizes = np.bincount(labels, minlength=ncomp)
+    single = sizes[labels] == 1  # lumped DOFs: L = sqrt(m)
+    rows = [np.flatnonzero(single)]
+    cols = [rows[0]]
+    vals = [np.sqrt(mtt.diagonal()[rows[0]])]
+    for comp in np.flatnonzero(sizes > 1):  # rigid bodies: dense Cholesky of the block
+        members = np.flatnonzero(labels == comp)
+        low = np.linalg.cholesky(mtt[members][:, members].toarray())
         r, c = np.nonzero(low)
         rows.append(members[r])
         cols.append(members[c])
@@ -187,7 +193,9 @@ def _shift_invert_modes(k, m, count, sigma, lu):
     order = np.argsort(-nu)
     nu, z = nu[order], z[:, order]
     lam = sigma + 1.0 / nu
-    vec = np.column_stack([lu.solve(embed(low @ z[:, j])) / nu[j] for j in range(count)])
+    rhs = np.zeros((n, count))
+    rhs[idx] = low @ z
+    vec = lu.solve(rhs) / nu
     vec = vec / np.sqrt(np.einsum("ij,ij->j", vec, m @ vec))
     freq = np.sign(lam) * np.sqrt(np.abs(lam)) / (2 * np.pi)
     return freq, vec
@@ -249,18 +257,19 @@ def ritz_basis(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
     sigma = _sigma(shift_hz)
     k, m, c = sp.csc_matrix(stiffness), sp.csc_matrix(mass), sp.csr_matrix(damping)
     lu = factor(k - sigma * m)
-    count = min(first_count, k.shape[0] - 1)
+    most = len(mass_root(m)[0]) - 2
+    count = min(first_count, most)
     while True:
         freq, phi = _shift_invert_modes(k, m, count, sigma, lu)
-        if freq[-1] >= cutoff_hz or count >= len(mass_root(m)[0]) - 2:
+        if freq[-1] >= cutoff_hz or count >= most:
             break
-        count = min(int(1.5 * count) + 1, len(mass_root(m)[0]) - 2)
+        # mode counts grow about linearly with frequency (plates): aim 20 % past the cutoff
+        count = min(max(int(1.2 * count * cutoff_hz / max(freq[-1], 1e-9)), count + 10), most)
     keep = freq <= cutoff_hz
     phi, freq = phi[:, keep], freq[keep]
     r = lu.solve(np.asarray(load, float))[:, None]
     primary = np.column_stack([phi, r])
-    cv = c @ primary
-    damped = np.column_stack([lu.solve(cv[:, j]) for j in range(cv.shape[1])])
+    damped = lu.solve(np.asarray(c @ primary))
     q, _ = np.linalg.qr(np.column_stack([primary, damped]))
     return q, freq
 
@@ -280,6 +289,7 @@ def frf_reduced(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
     result = np.empty((len(frequencies_hz), outr.shape[0]), complex)
     for i, hz in enumerate(frequencies_hz):
         w = 2 * np.pi * hz
-        y = scipy.linalg.solve(kr - w**2 * mr + 1j * w * cr, fr.astype(complex))
+        y = scipy.linalg.solve(kr - w**2 * mr + 1j * w * cr, fr.astype(complex),
+                               assume_a="sym")
         result[i] = -(w**2) * (outr @ y)
     return result
