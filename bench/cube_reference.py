@@ -69,6 +69,13 @@ def matched(reference: np.ndarray, other: np.ndarray) -> tuple[np.ndarray, np.nd
     return cols[order], mac[rows[order], cols[order]]
 
 
+def overlap(a: np.ndarray, b: np.ndarray) -> float:
+    """Mean squared cosine of the principal angles between two sampled subspaces (1 = same)."""
+    qa, _ = np.linalg.qr(a)
+    qb, _ = np.linalg.qr(b)
+    return float(np.sum((qa.T @ qb) ** 2) / a.shape[1])
+
+
 def mode_table(joint: str, meshes: list[int], count: int) -> None:
     runs, times = [], []
     for n in meshes:
@@ -83,26 +90,31 @@ def mode_table(joint: str, meshes: list[int], count: int) -> None:
         runs.append((m, samples))
     fine, fine_samples = runs[-1]
     f = np.empty((len(meshes), count))
-    worst_mac = np.ones(count)
+    worst = np.ones(count)
+    fine_groups = [[i - 6 for i in g] for g in fine.groups if g[0] >= 6]
     for i, (m, samples) in enumerate(runs):
-        idx, mac = matched(fine_samples, samples)
+        idx, _ = matched(fine_samples[:, :count], samples)
         f[i] = m.frequencies_hz[6:][idx]
-        worst_mac = np.minimum(worst_mac, mac)
+        for g in fine_groups:
+            g = [j for j in g if j < count]
+            if g:
+                worst[g] = min(worst[g[0]], overlap(fine_samples[:, g], samples[:, idx[g]]))
     h = 1.0 / np.array(meshes, float)
     size = {i: len(g) for g in fine.groups for i in g}
     print(f"\n## Bare box, {joint} bottom joint: free-free modes (Hz) after 6 rigid-body modes")
     print("times (s): " + ", ".join(f"{n}: {t:.1f}" for n, t in zip(meshes, times)))
     print("coarser meshes matched to the finest by mode shape (MAC of translations sampled at "
-          f"{SAMPLES_PER_FACE} x {SAMPLES_PER_FACE} points per face; degenerate groups: any "
-          "basis, so the MAC of one member can be low)")
+          f"{SAMPLES_PER_FACE} x {SAMPLES_PER_FACE} points per face, Hungarian assignment); "
+          "'match' = worst overlap of the matched mode (or degenerate group's subspace) over "
+          "the meshes")
     head = "".join(f"{n:>10d}" for n in meshes)
-    print(f"{'mode':>4} {'mult':>4}{head}  order  Richardson  min MAC  leading part (finest "
+    print(f"{'mode':>4} {'mult':>4}{head}  order  Richardson    match  leading part (finest "
           "mesh; degenerate group: group mean) and the largest share one part can hold")
     for j in range(count):
         i = j + 6
         r = richardson(h, f[:, j])
         row = "".join(f"{v:10.3f}" for v in f[:, j])
-        print(f"{j + 1:4d} {size[i]:4d}{row} {fmt_order(r)} {fmt_value(r)}  {worst_mac[j]:7.3f}  "
+        print(f"{j + 1:4d} {size[i]:4d}{row} {fmt_order(r)} {fmt_value(r)}  {worst[j]:7.3f}  "
               f"{fine.leading(i)}; one part up to {fine.peak_share[i]:.2f} "
               f"({fine.peak_part[i]})")
 

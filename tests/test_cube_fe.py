@@ -151,6 +151,33 @@ def test_free_stiff_box_bottom_bounces_on_the_reduced_mass(shell):
     assert np.min(np.abs(f / f_hand - 1)) < STIFF_RTOL, (f, f_hand)
 
 
+#: The breathing mode against the clamped plate on the same mesh: with membranes 1e3 times
+#: stiffer the edges barely move (the real membrane lowers the mode by 0.9 %); 1e-3.
+BREATHING_RTOL = 1e-3
+
+
+def test_breathing_mode_of_the_rigid_box_is_the_clamped_plate(shell):
+    # All six faces bulging in (or out) together: by symmetry no edge rotates and, with stiff
+    # membranes, no edge moves, so each face is a clamped plate. It is the box's first
+    # non-degenerate elastic mode.
+    cells = 12
+    stiff_membrane = fe.Shell(shell.bending, shell.poisson, 1e3 * shell.membrane, 1.0)
+    m = C.cube_modes(spec(stiff_membrane, cells, "rigid"), 16)
+    single = [g[0] for g in m.groups if len(g) == 1 and g[0] >= 6]
+    f_box = m.frequencies_hz[single[0]]
+    plate = fe.grid_mesh([0, 0, 0], [SIZE, 0, 0], [0, SIZE, 0], cells, cells, "plate")
+    mats = fe.assemble(plate, fe.Shell(shell.bending, shell.poisson, shell.membrane,
+                                       PLATE_MASS / SIZE**2))
+    p = plate.nodes
+    edge = np.flatnonzero(np.isclose(p[:, 0], 0) | np.isclose(p[:, 0], SIZE)
+                          | np.isclose(p[:, 1], 0) | np.isclose(p[:, 1], SIZE))
+    fixed = np.union1d(fe.node_dofs(np.arange(len(p)), [0, 1, 5]), fe.node_dofs(edge))
+    keep = np.setdiff1d(np.arange(plate.dof_count), fixed)
+    f_plate = fs.modes(fs.restrict(mats.stiffness, keep), fs.restrict(sp.diags(mats.mass), keep),
+                       1)[0][0]
+    assert f_box == pytest.approx(f_plate, rel=BREATHING_RTOL)
+
+
 # ----------------------------------------------------------------------------- wheel unit
 
 

@@ -72,14 +72,15 @@ def one_blas_thread(fn):
     return wrapper
 
 
-def factor(matrix: sp.spmatrix, symmetric: bool = True):
+def factor(matrix: sp.spmatrix, symmetric: bool = True, perm: np.ndarray | None = None):
     """Sparse LU of a square, symmetric (real or complex) matrix in nested-dissection order,
     without pivoting (symmetric mode); refactored with partial pivoting if a test solve's
-    residual exceeds PIVOT_FREE_RESIDUAL. ``symmetric=False``: plain pivoting LU."""
+    residual exceeds PIVOT_FREE_RESIDUAL. ``symmetric=False``: plain pivoting LU. ``perm``: a
+    nested-dissection order to reuse (same sparsity pattern)."""
     a = sp.csc_matrix(matrix)
     if not symmetric:
         return spla.splu(a, permc_spec="MMD_ATA")
-    perm = nested_dissection(a)
+    perm = nested_dissection(a) if perm is None else perm
     ap = a[perm][:, perm].tocsc()
     lu = spla.splu(ap, permc_spec="NATURAL", diag_pivot_thresh=0.0,
                    options={"SymmetricMode": True})
@@ -226,9 +227,10 @@ def frf_direct(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
     out = sp.csr_matrix(outputs)
     f = np.asarray(load, complex)
     result = np.empty((len(frequencies_hz), out.shape[0]), complex)
+    perm = nested_dissection(k + m + c)
     for i, hz in enumerate(frequencies_hz):
         w = 2 * np.pi * hz
-        x = factor(k - w**2 * m + 1j * w * c).solve(f)
+        x = factor(k - w**2 * m + 1j * w * c, perm=perm).solve(f)
         result[i] = -(w**2) * (out @ x)
     return result
 
