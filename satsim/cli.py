@@ -133,8 +133,10 @@ def cmd_modes(args) -> int:
 
         n = write_mode_recording(args.rerun, plant.model, result, name=scenario.name)
         print(f"wrote {args.rerun} ({n} modes)", file=sys.stderr)
-    dominant = [max(shares, key=lambda g: shares[g][i]) if shares else ""
-                for i in range(len(result.frequencies_hz))]
+    from satsim.analysis.mode_groups import mode_groups
+
+    groups = mode_groups(result.frequencies_hz, shares) if shares else []
+    group_of = {i: g for g in groups for i in g.indices}
     normal = 1  # world y: the plate normal (the paper's Y)
     if args.json:
         print(json.dumps({
@@ -144,15 +146,25 @@ def cmd_modes(args) -> int:
             "damped_frequencies_hz": result.damped_frequencies_hz.tolist(),
             "effective_mass_kg": result.effective_mass_kg[:, normal].tolist(),
             "effective_mass_direction": "y (plate normal)",
-            **({"dominant_part": dominant,
+            **({"mode_groups": [{"modes": [i + 1 for i in g.indices],
+                                 "frequencies_hz": list(g.frequencies_hz), "lead": g.label,
+                                 "lead_share": g.lead_share, "energy_share": g.shares}
+                                for g in groups],
                 "energy_share": {g: v.tolist() for g, v in shares.items()}} if shares else {}),
         }, indent=2))
     else:
         print(f"{'mode':>4}  {'f_undamped (Hz)':>16}  {'damping ratio':>13}  {'f_damped (Hz)':>14}"
-              f"  {'m_eff,y (kg)':>12}" + ("  part (energy share)" if shares else ""))
+              f"  {'m_eff,y (kg)':>12}"
+              + ("  group: led by (share of the group's kinetic energy)" if shares else ""))
         for i, (f, z, fd) in enumerate(zip(result.frequencies_hz, result.damping_ratios,
                                            result.damped_frequencies_hz)):
-            part = f"  {dominant[i]} ({shares[dominant[i]][i]:.0%})" if shares else ""
+            part = ""
+            if shares:
+                g = group_of[i]
+                span = (f"{g.indices[0] + 1}" if len(g.indices) == 1
+                        else f"{g.indices[0] + 1}-{g.indices[-1] + 1}")
+                share = "" if g.label.startswith("rigid") else f" ({g.lead_share:.0%})"
+                part = f"  [{span}] {g.label}{share}" if i == g.indices[0] else f"  [{span}]"
             print(f"{i + 1:>4}  {f:>16.6g}  {z:>13.4g}  {fd:>14.6g}  "
                   f"{result.effective_mass_kg[i, normal]:>12.4g}{part}")
     return 0

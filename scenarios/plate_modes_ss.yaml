@@ -2,7 +2,7 @@ name: plate_modes_ss
 description: >
   The paper's honeycomb plate (1 m x 1 m x 30 mm, 50 kg, CFRP [0/45/-45/90/core]s on
   aluminium honeycomb) simply supported on its four edges, as a MuJoCo flex membrane with satsim's
-  Kirchhoff bending on the default near-equilateral mesh (20 cells across). Kirchhoff theory (Navier): 59.29 Hz fundamental,
+  Kirchhoff bending on the default near-equilateral mesh (24 cells across). Kirchhoff theory (Navier): 59.29 Hz fundamental,
   SS (1,1) effective mass 64/pi^4 x 50 = 32.85 kg; core shear lowers it to ~55.7 Hz.
   A unit normal force at the centre; plate-normal acceleration at the centre.
 model:

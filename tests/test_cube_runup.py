@@ -3,8 +3,8 @@ independent linear prediction (sum over wheels of each wheel's load-channel FRF 
 rotating imbalance loads, with its phase), the wheels' phases matter, the elastic bottom
 lowers the response, applied vs physical imbalance, run folder files, bad input.
 
-Coarse cube (4 cells, Euler 5e-5 s: the explicit limit there is 1.06e-4 s) so the whole file
-stays fast; the shipped scenarios are 8 cells at 2e-5 s.
+Coarse cube (4 cells, Euler 5e-5 s, within the explicit limit there) so the whole file stays
+fast.
 """
 
 from __future__ import annotations
@@ -136,7 +136,8 @@ def test_order1_matches_sum_of_wheel_frfs_times_loads(stepped, case):
     """Order 1 at the top and side plate centres on every plateau away from resonance vs the
     independent prediction, within 1 dB."""
     result = stepped[0] if case == "seeded" else stepped[1]
-    assert (~result.near_resonance[:, 0]).sum() >= 3, result.near_resonance
+    # 2 of the 4 plateaus (25 and 75 Hz) sit near modes of the coarse cube: 2 remain
+    assert (~result.near_resonance[:, 0]).sum() >= 2, result.near_resonance
     want = independent_order1(result.scenario, result.track.speed, result.phases_rad)
     errs = compare(result, want)
     assert max(errs.values()) < RUNUP_VS_LINEAR_TOL_DB, errs

@@ -342,8 +342,8 @@ def test_bending_tendons_keep_the_explicit_step_of_the_flex_bending(boundary):
 def test_explicit_step_limit_is_where_mujoco_goes_unstable():
     # On a flat plate the in-plane (membrane, undamped) and plate-normal (bending, C = beta K)
     # DOFs decouple, so every mode is classically damped and the true Euler limit is the
-    # smallest per-mode limit. MuJoCo must go unstable just above it and not just below; the
-    # model-level bound of satsim.simulation.stability must not exceed it.
+    # smallest per-mode limit. MuJoCo must go unstable just above it and not just below, and
+    # satsim.simulation.stability must find it.
     model = plate_model((0.7, 0.5), 10.0, "simply_supported", cells=8)
     plant, lin, _ = linearised(model, with_modes=False)
     K, C = 0.5 * (lin.K + lin.K.T), 0.5 * (lin.C + lin.C.T)
@@ -358,8 +358,8 @@ def test_explicit_step_limit_is_where_mujoco_goes_unstable():
     limit = per_mode[i]
     assert zeta[i] > 0.2  # the default damping makes the binding bending mode strongly damped
     assert limit < 0.9 * 2 / w[-1]
-    bound = stability.step_limit(lin, Integrator.EULER).limit_s
-    assert 0.6 * limit < bound <= limit * (1 + 1e-6)
+    # satsim's limit (largest h with h^2 K + 2 h C <= 4 M) is the per-mode limit here
+    assert stability.step_limit(lin, Integrator.EULER).limit_s == pytest.approx(limit, rel=1e-4)
 
     def grows(h):
         m = copy.copy(plant.model)
@@ -443,8 +443,8 @@ def test_time_domain_matches_linear_frf_with_rk4_not_euler():
     # driving-point acceleration balances F/m_vertex against them, so it is the output most
     # sensitive to integration error. Measured against the linearised FRF at 120 Hz:
     # RK4 +0.25 dB at 0.9 x its limit, +0.07 at half that (second order); MuJoCo's Euler
-    # (explicit in the tendon damping) -2.8 and -1.3 dB (first order). Edge-spring forces are
-    # smooth: within 0.023 dB with both. Spreading the newton over the driven vertex's ring
+    # (explicit in the tendon damping) -3.9 and -1.8 dB (first order). Edge-spring forces are
+    # smooth: within 0.031 dB with both. Spreading the newton over the driven vertex's ring
     # (drive_patch) leaves -0.014 dB with RK4 at 0.9 x its limit.
     from satsim.simulation import dwell
 
@@ -470,7 +470,7 @@ def test_time_domain_matches_linear_frf_with_rk4_not_euler():
     names = plant.output_names
     acc, tr = names.index("accel_center"), names.index("transmissibility")
     for key, e in err.items():
-        assert abs(e[tr]) < 0.03, (key, e)
+        assert abs(e[tr]) < 0.04, (key, e)
     assert abs(err["RK4", 0.9, False][acc]) < 0.35
     assert 3.0 < err["RK4", 0.9, False][acc] / err["RK4", 0.45, False][acc] < 5.0  # 2nd order
     assert err["Euler", 0.9, False][acc] < -0.3

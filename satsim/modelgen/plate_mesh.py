@@ -30,9 +30,10 @@ import numpy as np
 
 from satsim.scenario.schema import Plate
 
-#: Default density (``model.plate.cells``): triangle bases across sqrt(a b). On the paper
-#: plate it gives [19, 22]: first six modes within 0.35 % (SS), 0.8 % (clamped), 1.2 % (free)
-#: of Kirchhoff theory (bench/plate_mesh_convergence.py).
+#: Default density (``model.plate.cells``): triangle bases across sqrt(a b). 24 on the paper
+#: plate gives [24, 28]: first six modes within 0.3 % (SS), 0.6 % (clamped) of Kirchhoff
+#: theory, and NAFEMS FV12 (free) within 0.7 % of Kirchhoff, 1.5 % of the benchmark's values
+#: (bench/plate_bending.py; 20 cells: 0.4 / 0.8 / 1.2 / 2.0 %).
 DEFAULT_CELLS = Plate.model_fields["cells"].default
 
 #: Row height over the equilateral row height, |dz / (h sqrt(3)/2) - 1|, above which a mesh is

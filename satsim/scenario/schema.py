@@ -18,9 +18,10 @@ MIN_STEPS_PER_PERIOD = 20
 
 
 class Strict(BaseModel):
-    """Base for every scenario section: unknown keys are errors, records are frozen."""
+    """Base for every scenario section: unknown keys are errors, records are frozen, numbers
+    are finite (inf and nan are errors)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Integrator(str, enum.Enum):
@@ -172,7 +173,7 @@ class Plate(Strict):
     mass: PositiveFloat  # kg, total (structure + uniform non-structural mass)
     # Mesh density: triangle bases across sqrt(a b); satsim picks the near-equilateral [nx, ny]
     # with the parities the boundary needs. An explicit ``mesh: [nx, ny]`` overrides it.
-    cells: Annotated[int, Field(strict=True, ge=4, le=120)] = 20
+    cells: Annotated[int, Field(strict=True, ge=4, le=120)] = 24
     mesh: Annotated[list[Annotated[int, Field(strict=True, ge=2, le=200)]],
                     Field(min_length=2, max_length=2)] | None = None  # [nx, ny] along a, b
     boundary: Boundary
@@ -363,11 +364,20 @@ class Dwell(Strict):
 class Multisine(Strict):
     """Periodic multisine: lines at multiples of ``resolution_hz`` nearest the requested
     frequencies; ``settle_periods`` discarded, then ``periods`` measured (the last gives the
-    FRF; with two or more, the change between the last two is the residual transient)."""
+    FRF; with two or more, the change between the last two is the residual transient).
+
+    ``runs`` independent simulations of it, started from the linearised periodic steady state
+    at evenly spaced phases of the period (run r at r T / runs), step in parallel threads; the
+    FRF is their mean. With one measured period the change between the first two runs is the
+    residual transient: two runs on two cores cost the wall time of one period where two
+    periods in sequence cost two. 0: one run per available core, at least two when ``periods``
+    is 1.
+    """
 
     resolution_hz: PositiveFloat = 1.0
     periods: Annotated[int, Field(strict=True, ge=1, le=100)] = 2
     settle_periods: Annotated[int, Field(strict=True, ge=0, le=100)] = 0
+    runs: Annotated[int, Field(strict=True, ge=0, le=64)] = 1
     phases: Literal["schroeder", "random"] = "schroeder"
     seed: Annotated[int, Field(strict=True, ge=0)] = 0
 

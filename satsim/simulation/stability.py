@@ -1,9 +1,10 @@
 """Explicit time-step limit of the linearised model, and the check a time-domain run makes.
 
-The limit is the model's own, not an estimate from the scenario: the largest undamped natural
-angular frequency w_max of (K, M) and the largest damping rate c_max of (C, M) (every mode has
-2 zeta w = phi^T C phi / phi^T M phi <= c_max) bound the step a mode can take. Only stepping
-needs it: modes, ``generate`` and the frequency-domain method do not.
+The limit is the model's own, not an estimate from the scenario: for MuJoCo's Euler the
+largest h with h^2 K + 2 h C <= 4 M (every vector, so every mode and every mix of stiffness and
+damping the model has); for RK4 a bound from the largest undamped natural angular frequency
+w_max of (K, M) and the largest damping rate c_max of (C, M). Only stepping needs it: modes,
+``generate`` and the frequency-domain method do not.
 """
 
 from __future__ import annotations
@@ -94,12 +95,49 @@ def _largest(A, M, nv: int) -> float:
     return float(val[0]) * (1 + 1e-5)  # Lanczos tolerance, rounded up
 
 
+def _top_vector(A, M, nv: int) -> tuple[float, np.ndarray]:
+    """Largest eigenvalue of the pencil (A, M) and its eigenvector."""
+    A = 0.5 * (A + A.T)
+    M = 0.5 * (M + M.T)
+    if nv <= _DENSE_NV:
+        Ad = np.asarray(A.todense() if hasattr(A, "todense") else A)
+        Md = np.asarray(M.todense() if hasattr(M, "todense") else M)
+        val, vec = scipy.linalg.eigh(Ad, Md, subset_by_index=[nv - 1, nv - 1])
+        return float(val[0]), vec[:, 0]
+    val, vec = scipy.sparse.linalg.eigsh(A, k=1, M=M, which="LA", tol=1e-8)
+    return float(val[0]), vec[:, 0]
+
+
+def euler_limit(K, M, C, nv: int, *, start: float) -> float:
+    """Largest h with h^2 K + 2 h C <= 4 M (in the sense of quadratic forms).
+
+    MuJoCo's Euler (velocity first, then position, damping explicit) is stable for a mode of
+    (w, c = 2 zeta w) iff h^2 w^2 + 2 h c <= 4 (the Jury conditions of its 2 x 2 amplification
+    matrix), i.e. h <= (sqrt(4 w^2 + c^2) - c) / w^2. Asked of every vector at once, that is
+    the largest eigenvalue of (h^2 K + 2 h C, M) <= 4: the worst combination of stiffness and
+    damping the model really has, not the largest of each paired (the cube's stiffest modes
+    are undamped membrane modes, its most damped ones bending modes). Solved by fixed-point
+    iteration on the top eigenvector (h from its Rayleigh quotients), from ``start``.
+    """
+    h = start
+    for _ in range(20):
+        _, phi = _top_vector(h * h * K + 2 * h * C, M, nv)
+        m = float(phi @ (M @ phi))
+        a, b = float(phi @ (K @ phi)) / m, float(phi @ (C @ phi)) / m
+        new = (np.sqrt(b * b + 4 * a) - b) / a if a > 0 else 2.0 / b
+        if abs(new - h) <= 1e-6 * h:
+            return float(min(new, h))
+        h = new
+    lam, _ = _top_vector(h * h * K + 2 * h * C, M, nv)
+    return float(h * min(1.0, 2.0 / np.sqrt(lam)))  # unconverged: scaled into the safe side
+
+
 def step_limit(lin: LinearModel, integrator: Integrator) -> StepLimit:
     """The explicit step limit of the linearised model under ``integrator``.
 
-    Worst case over the modes the bounds allow: w <= w_max and 2 zeta w <= c_max. For Euler the
-    limit (sqrt(4 w^2 + c^2) - c) / w^2 falls with w and c, so it is taken at (w_max, c_max);
-    for RK4 the minimum over w in [w_max / 20, w_max] with zeta = c_max / (2 w).
+    Euler: :func:`euler_limit` (exact for classically damped modes). RK4: worst case over the
+    modes the bounds w <= w_max and 2 zeta w <= c_max allow, the minimum over w in
+    [w_max / 20, w_max] with zeta = c_max / (2 w).
     """
     K, M, C = lin.sparse
     lam_k = max(_largest(K, M, lin.nv), 0.0)
@@ -108,7 +146,9 @@ def step_limit(lin: LinearModel, integrator: Integrator) -> StepLimit:
     if w_max == 0.0:
         return StepLimit(0.0, c_max, None)
     if integrator is Integrator.EULER:
-        limit = explicit_step_limit(w_max, c_max / (2 * w_max), integrator)
+        bound = explicit_step_limit(w_max, c_max / (2 * w_max), integrator)
+        limit = euler_limit(K, M, C, lin.nv, start=2.0 / w_max) if c_max > 0 else bound
+        limit = max(limit, bound)  # the paired worst case is a lower bound of the limit
     elif integrator is Integrator.RK4:
         limit = min(explicit_step_limit(w, c_max / (2 * w), integrator)
                     for w in np.linspace(w_max / 20, w_max, 40))
