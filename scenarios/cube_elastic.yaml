@@ -11,7 +11,7 @@ model:
   cube:
     size: 1.145
     plate_mass: 50.0
-    cells: 8
+    cells: 12             # default mesh: modes within 2 %, mean accelerations within 3 % of the FE reference (docs/cube.md)
     bottom_joint: elastic
     damping: {ratio: 0.005, reference_hz: 50.0}
   isolator: {leg_stiffness: 50000.0, leg_damping: 100.0, base_radius: 0.16, platform_radius: 0.10,
@@ -20,6 +20,6 @@ model:
 analysis:
   method: multisine
   frequencies_hz: {spacing: linear, start_hz: 1.0, stop_hz: 200.0, count: 200}
-  multisine: {resolution_hz: 1.0, periods: 2}
-  timestep_s: 2.0e-5
+  multisine: {resolution_hz: 1.0, periods: 1, runs: 0}  # one period per run, a run per core
+  timestep_s: 2.1739130434782608e-05   # 1/46000 s (whole steps per 1 s period); Euler limit 2.44e-5 s
   integrator: Euler

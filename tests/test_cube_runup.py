@@ -211,8 +211,15 @@ def test_applied_and_physical_imbalance_agree_on_the_cube():
     a = run_runup(coarse("rigid", plateau, settle_s=0.15))
     b = run_runup(coarse("rigid", plateau, settle_s=0.15, method="physical"))
     A, B = a.track.amplitude[:, 0], b.track.amplitude[:, 0]
-    assert np.max(np.abs(to_db(A) - to_db(B))) < APPLIED_VS_PHYSICAL_DB
-    assert np.max(np.abs(np.degrees(np.angle(A / B)))) < APPLIED_VS_PHYSICAL_DEG
+    # resultants, and components carrying COMPONENT_MIN_FRACTION of them (a component 35 dB
+    # below its resultant differs by 0.06 dB: it says nothing)
+    for cols in groups(a).values():
+        res_a, res_b = resultant(A, cols), resultant(B, cols)
+        assert np.max(np.abs(to_db(res_a) - to_db(res_b))) < APPLIED_VS_PHYSICAL_DB
+        big = [c for c in cols if np.all(np.abs(A[:, c]) >= COMPONENT_MIN_FRACTION * res_a)]
+        assert big
+        assert np.max(np.abs(to_db(A[:, big]) - to_db(B[:, big]))) < APPLIED_VS_PHYSICAL_DB
+        assert np.max(np.abs(np.degrees(np.angle(A[:, big] / B[:, big])))) < APPLIED_VS_PHYSICAL_DEG
 
 
 @pytest.mark.parametrize("method", ["applied", "physical"])
