@@ -1,7 +1,7 @@
 name: cube_elastic_dwell
 description: >
-  Sine-dwell variant of cube_elastic.yaml (issue 8: the main job's model stepped one line at a
-  time): each dwell starts from the linearised steady state, settles 1 cycle and fits 2 cycles
+  Sine-dwell variant of cube_elastic.yaml at 8 cells (the main job's model stepped one line at a
+  time; at 12 cells the 200 dwells would take ~3x longer): each dwell starts from the linearised steady state, settles 1 cycle and fits 2 cycles
   with the model's free decays (short dwells, < 0.05 dB on the lumped and plate models).
   Cube satellite (Kong et al. 2023, Sec. 6, Fig. 13/14): six honeycomb plates, 50 kg each,
   edge 1.145 m (1.5 m^3); six flywheel + isolator units on the bottom plate, two with the
