@@ -221,9 +221,10 @@ def test_free_plate_has_six_rigid_body_modes():
     assert f[6] > 100 * RIGID_MODE_HZ
 
 
-@pytest.mark.parametrize("size,mass", [((0.9, 0.6), 20.0), ((1.3, 1.1), 45.0)])
+@pytest.mark.parametrize("size,mass", [((1.0, 1.0), 50.0), ((0.9, 0.6), 20.0), ((1.3, 1.1), 45.0)])
 def test_free_plate_modes_match_kirchhoff(size, mass):
-    # Free edges: the twisting term with the laminate's own nu (MuJoCo's flex bending acted as
+    # The free 1 m paper plate and two others. Free edges: the twisting term with the
+    # laminate's own nu (MuJoCo's flex bending acted as
     # nu = -1/3 there, up to +33 % on the twisting mode; docs/flex_bending.md).
     model = plate_model(size, mass, "free")
     f = bending_modes(model)[0]
