@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from satsim.analysis.frf import OutputFrf, SweepFrf, to_db
+from satsim.analysis.frf import OutputFrf, SweepFrf, relative_change_db
 from satsim.modelgen import GeneratedModel, generate
 from satsim.progress import SILENT, Progress
 from satsim.scenario.schema import Boundary, IsolatorModel, LumpedModel, Method, Scenario
@@ -95,15 +95,18 @@ def run_frequencies(scenario: Scenario) -> np.ndarray:
 
 
 def run_case(scenario: Scenario, *, study_value: Any = None,
-             progress: Progress = SILENT) -> CaseResult:
+             progress: Progress = SILENT,
+             built: tuple[GeneratedModel, Plant, linear.LinearModel] | None = None
+             ) -> CaseResult:
     """Run one scenario case: linear FRF always, sine dwell unless method is frequency_domain.
 
     Each drive input that a report uses is swept on its own (one sweep per input).
     ``progress`` hears the stages: linearising, the linearised FRF (lines), the sine dwells
-    or each input's multisine (simulated seconds).
+    or each input's multisine (simulated seconds). ``built``: ``build(scenario)`` made
+    already (by the pre-stepping check), not made again.
     """
     progress.stage("linearising")
-    generated, plant, lin = build(scenario)
+    generated, plant, lin = built or build(scenario)
     method = scenario.analysis.method
     if method in (Method.SINE_DWELL, Method.MULTISINE):
         stability.check_timestep(lin, scenario.analysis)
@@ -143,12 +146,13 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
                                           progress=progress.advance, record=record,
                                           unit_states=unit_states[:, :, j])
             traces.extend(res.traces)
-            per_input[name] = (lin_h, res.response, (res.previous, res.response))
+            per_input[name] = (lin_h, res.response, res.check)
             steps += res.steps
         elif dwell_on:
             result = dwells[name]
             traces.extend(result.traces)
-            per_input[name] = (lin_h, result.response, (result.first_half, result.second_half))
+            per_input[name] = (lin_h, result.response,
+                               (result.response + result.residual, result.response))
             steps += int(result.steps.sum())
         else:
             per_input[name] = (lin_h, None, None)
@@ -158,9 +162,9 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
         cols = [plant.output_index(c) for c in rep.components]
         linear_r = _resultant(lin_h[:, cols])
         transient = None
-        if halves is not None:
-            a, b = (_resultant(x[:, cols]) for x in halves)
-            transient = np.abs(to_db(a) - to_db(b))
+        if halves is not None:  # the complex change of the components, re the response
+            a, b = (x[:, cols] for x in halves)
+            transient = relative_change_db(a, b, dwell_h[:, cols])
         outputs.append(OutputFrf(
             name=rep.name, unit=rep.unit,
             response=linear_r if dwell_h is None else _resultant(dwell_h[:, cols]),

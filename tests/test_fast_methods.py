@@ -57,6 +57,26 @@ def test_multisine_matches_exact(name):
     assert np.max(np.abs(ph)) < 0.1
 
 
+@pytest.mark.parametrize("runs", [2, 3])
+def test_multisine_runs_at_other_phases_match_exact(runs):
+    # One measured period per run, runs started at r T / runs from the linear periodic state:
+    # each run's DFT is referred to its own start time, so every run (and their mean) must
+    # still match the exact chain; the two estimates of the transient check agree closely.
+    raw = load_raw(SCENARIOS / "lumped_3stage_y.yaml")
+    raw["analysis"].update(
+        method="multisine",
+        frequencies_hz={"spacing": "linear", "start_hz": 1.0, "stop_hz": 200.0, "count": 200},
+        multisine={"resolution_hz": 1.0, "periods": 1, "runs": runs})
+    scenario = validate(raw)
+    result = run_case(scenario)
+    for o in result.frf.outputs:
+        assert np.max(np.abs(o.db - to_db(o.exact))) < MULTISINE_TOL_DB, o.name
+        assert np.max(o.transient_db) < MULTISINE_TOL_DB, o.name
+    ph = np.degrees(np.angle(result.frf.output("transmissibility").response /
+                             chain_exact(scenario, result.frf.freqs_hz)))
+    assert np.max(np.abs(ph)) < 0.1
+
+
 def test_multisine_design_snaps_to_lines():
     raw = load_raw(SCENARIOS / "lumped_2stage.yaml")
     raw["analysis"].update(method="multisine", frequencies_hz=[0.2, 10.4, 10.6, 97.0],

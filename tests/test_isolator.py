@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from satsim.analysis.frf import to_db
+from satsim.analysis.frf import TRUST_THRESHOLD_DB, to_db
 from satsim.modelgen import generate
 from satsim.modelgen.isolator import isolator_geometry
 from satsim.modelgen.types import GroundReactionTerm, OutputSpec
@@ -119,4 +119,4 @@ def test_transmissibility_time_domain():
         # No anti-resonance in these curves (single-stage isolator): compare everywhere.
         err = np.abs(o.db - to_db(o.linear))
         assert np.max(err) < DWELL_VS_LINEAR_TOL_DB, (axis, err)
-        assert np.max(o.transient_db) < 0.05
+        assert np.max(o.transient_db) < TRUST_THRESHOLD_DB  # every line trusted

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from satsim.analysis.frf import to_db
+from satsim.analysis.frf import TRUST_THRESHOLD_DB, to_db
 from satsim.pipeline import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
@@ -135,7 +135,7 @@ def test_start_from_rest_converges_to_same_answer():
     exact = chain_response(m, k, c, freqs)["transmissibility"]
     err = to_db(result.frf.output("transmissibility").response) - to_db(exact)
     assert np.max(np.abs(err)) < 0.01
-    assert np.max(result.frf.output("transmissibility").transient_db) < 0.01
+    assert np.max(result.frf.output("transmissibility").transient_db) < TRUST_THRESHOLD_DB
 
 
 def test_euler_error_is_first_order_in_timestep():

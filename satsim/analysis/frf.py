@@ -9,6 +9,12 @@ from scipy.signal import find_peaks
 
 #: A peak must stand this far above its surroundings to be reported (dB).
 PEAK_PROMINENCE_DB = 1.0
+#: A line's time-domain value is trusted when its residual transient (``transient_db``) is at
+#: least this far below the response: a complex error of 1 % of |H| moves the magnitude by at
+#: most 0.09 dB and the phase by at most 0.6 deg, inside the 0.1 dB accuracy the tests hold.
+TRUST_THRESHOLD_DB = -40.0
+#: transient_db below this is round-off (a transient that left no trace), shown as the floor.
+TRANSIENT_FLOOR_DB = -200.0
 
 
 def to_db(h: np.ndarray) -> np.ndarray:
@@ -27,7 +33,10 @@ class OutputFrf:
         method frequency_domain).
       linear: (n_freqs,) frequency-domain FRF of the linearised MuJoCo model.
       exact: (n_freqs,) independent reference solution, where one exists.
-      transient_db: (n_freqs,) residual transient left in the dwell window, where simulated.
+      transient_db: (n_freqs,) residual transient of the time-domain value, in dB re the
+        response: 20 log10(|transient left in the complex value| / |response|)
+        (``relative_change_db`` of the simulation's two estimates), where simulated; above
+        TRUST_THRESHOLD_DB the line's value cannot be trusted (``untrusted``).
       reference, reference_label: a comparison curve that is not an exact solution (e.g. the
         paper's lumped model beside a multi-DOF run) and its legend text.
     """
@@ -49,6 +58,14 @@ class OutputFrf:
     def phase_deg(self) -> np.ndarray:
         return np.degrees(np.angle(self.response))
 
+    @property
+    def untrusted(self) -> np.ndarray:
+        """(n_freqs,) bool: lines whose residual transient is above TRUST_THRESHOLD_DB (all
+        False where no transient was measured)."""
+        if self.transient_db is None:
+            return np.zeros(len(self.response), dtype=bool)
+        return ~(np.asarray(self.transient_db) <= TRUST_THRESHOLD_DB)  # NaN: untrusted
+
 
 @dataclass(frozen=True)
 class SweepFrf:
@@ -64,6 +81,22 @@ class SweepFrf:
             if o.name == name:
                 return o
         raise KeyError(name)
+
+
+def relative_change_db(a: np.ndarray, b: np.ndarray, response: np.ndarray) -> np.ndarray:
+    """(n_freqs,) 20 log10(||a - b|| / ||response||): two estimates a, b of the complex
+    response (n_freqs x n_components: a resultant's components) whose difference is the
+    transient left in it, relative to the response, in dB re the response; at least
+    TRANSIENT_FLOOR_DB."""
+    def norm(x: np.ndarray) -> np.ndarray:
+        x = np.asarray(x)
+        return np.linalg.norm(x.reshape(len(x), -1), axis=1)
+
+    change, size = norm(np.asarray(a) - np.asarray(b)), norm(response)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        db = 20 * np.log10(change / size)
+    return np.where(np.isnan(db) & (change == 0), TRANSIENT_FLOOR_DB,
+                    np.maximum(db, TRANSIENT_FLOOR_DB))
 
 
 def peaks(freqs_hz: np.ndarray, h: np.ndarray) -> list[dict[str, float]]:

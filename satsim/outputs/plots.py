@@ -10,7 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from satsim.analysis.frf import SweepFrf, to_db
+from satsim.analysis.frf import TRUST_THRESHOLD_DB, SweepFrf, to_db
 
 
 def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
@@ -22,6 +22,7 @@ def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for j, name in enumerate(names):
         ax = axes[j, 0]
+        flagged = False  # one legend entry for the untrusted lines of every case
         for k, (value, sweep) in enumerate(sweeps):
             o = sweep.output(name)
             f = sweep.freqs_hz
@@ -34,6 +35,13 @@ def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
                             label=None if case else "linearised MuJoCo")
                 what = "MuJoCo " + sweep.method.replace("_", " ")
                 ax.semilogx(f, o.db, "o", color=c, ms=3, label=case or what)
+                bad = o.untrusted
+                if bad.any():  # only lines whose residual transient is too large
+                    ax.semilogx(f[bad], o.db[bad], "x", color="red", ms=7, mew=1.5,
+                                label=None if flagged else
+                                f"residual transient > {TRUST_THRESHOLD_DB:g} dB re response "
+                                f"(untrusted)")
+                    flagged = True
             if o.reference is not None:
                 ax.semilogx(f, to_db(o.reference), ":", color="0.3", lw=1.2,
                             label=None if k else o.reference_label)

@@ -10,7 +10,14 @@ import mujoco
 import numpy as np
 
 import satsim
-from satsim.analysis.frf import band_mean, band_mean_db, max_abs_error_db, peaks
+from satsim.analysis.frf import (
+    TRUST_THRESHOLD_DB,
+    SweepFrf,
+    band_mean,
+    band_mean_db,
+    max_abs_error_db,
+    peaks,
+)
 from satsim.outputs.tables import column_units
 from satsim.pipeline import CaseResult
 from satsim.scenario.schema import Scenario
@@ -47,10 +54,35 @@ def case_summary(case: CaseResult) -> dict[str, Any]:
     if sweep.method != "frequency_domain":
         out["max_abs_error_db_vs_linear"] = {
             o.name: max_abs_error_db(o.response, o.linear) for o in sweep.outputs}
-        out["max_residual_transient_db"] = float(
-            max(np.max(o.transient_db) for o in sweep.outputs))
+        out["residual_transient"] = residual_transient(sweep)
         out["time_steps"] = sweep.extra.get("steps")
     return out
+
+
+def residual_transient(sweep: SweepFrf) -> dict[str, Any]:
+    """How far each output's time-domain lines can be trusted: the worst residual transient
+    (dB re the response) and the lines above TRUST_THRESHOLD_DB, by output."""
+    untrusted = {}
+    for o in sweep.outputs:
+        bad = np.flatnonzero(o.untrusted)
+        if bad.size:
+            untrusted[o.name] = [
+                {"frequency_hz": float(sweep.freqs_hz[i]),
+                 "transient_db_re_response": _finite([o.transient_db[i]])[0],
+                 "value_db": _finite([o.db[i]])[0]} for i in bad]
+    return {
+        "definition": "20 log10(|transient left in the line's complex value| / |value|), a "
+                      "resultant's components together. Sine dwell: what the fit (drive plus "
+                      "the model's free decays) leaves unexplained, as the amplitude of a sine "
+                      "at the drive frequency with the residual's RMS. Multisine: the decay "
+                      "still in the last period, extrapolated from one-period windows a "
+                      "quarter period apart (two runs of one period: their difference). Above "
+                      "the threshold a line's value cannot be trusted",
+        "threshold_db_re_response": TRUST_THRESHOLD_DB,
+        "worst_db_re_response": {o.name: _finite([np.max(o.transient_db)])[0]
+                                 for o in sweep.outputs if o.transient_db is not None},
+        "untrusted_lines": untrusted,
+    }
 
 
 def build_summary(scenario: Scenario, cases: list[CaseResult], *,

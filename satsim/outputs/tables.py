@@ -24,7 +24,7 @@ def column_units(sweep: SweepFrf) -> dict[str, str]:
             units[f"{o.name}_lumped_db"] = f"dB re 1 {o.unit}"
         if sweep.method != "frequency_domain":
             units[f"{o.name}_linear_db"] = f"dB re 1 {o.unit}"
-            units[f"{o.name}_transient_db"] = "dB"
+            units[f"{o.name}_transient_db"] = f"dB re |{o.name}| (residual transient)"
     return units
 
 

@@ -90,16 +90,16 @@ class DwellResult:
       freqs_hz: (n_freqs,)
       response: (n_freqs x n_outputs) complex output amplitude per unit drive amplitude,
         convention y(t) = Im(response * F e^{i 2 pi f t}).
-      first_half, second_half: (n_freqs x n_outputs) the same fitted on each half of the
-        window; their difference is the residual transient the window still contains.
+      residual: (n_freqs x n_outputs) what the window holds beyond the fitted model (drive
+        plus free decays), as the largest error it can put into ``response``: the amplitude of
+        a sine at the drive frequency with the fit residual's RMS (``residual_bound``).
       steps: (n_freqs,) time steps simulated per frequency.
       traces: one Trace per frequency when a Recording was asked for, else empty.
     """
 
     freqs_hz: np.ndarray
     response: np.ndarray
-    first_half: np.ndarray
-    second_half: np.ndarray
+    residual: np.ndarray
     steps: np.ndarray
     traces: tuple[Trace, ...] = ()
 
@@ -242,15 +242,15 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
 
     model_poles = lin.free_decay_poles
 
-    def fits(i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Window, first half, second half of dwell i (the halves measure the transient)."""
+    def fits(i: int) -> tuple[np.ndarray, np.ndarray]:
+        """Response of dwell i and the bound on what the window's unexplained part can
+        have put into it."""
         plan = plans[i]
         t = (plan.settle + np.arange(plan.window)) * h
-        combine = _combiner(plant, plan.freq_hz, amp * fundamental[i], int(member_input[i]))
-        half = plan.window // 2
-        return tuple(combine(fit_harmonic(t[part], windows[i][part], plan.freq_hz,
-                                          model_poles).amplitude)
-                     for part in (slice(None), slice(None, half), slice(half, None)))
+        scale = amp * fundamental[i]
+        fit = fit_harmonic(t, windows[i], plan.freq_hz, model_poles)
+        combine = _combiner(plant, plan.freq_hz, scale, int(member_input[i]))
+        return combine(fit.amplitude), residual_bound(fit.residual_rms, plan.freq_hz, scale)
 
     # The least-squares fits release the GIL: spread them over the same threads as the steps,
     # each with a one-thread BLAS (nested BLAS threads oversubscribe the cores).
@@ -260,14 +260,14 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     nf = len(freq_plans)
     for k, j in enumerate(input_indices):
         rows = range(k * nf, (k + 1) * nf)
-        response, first, second = (np.array([fitted[i][c] for i in rows]).reshape(nf, n_out)
-                                   for c in range(3))
+        response, residual = (np.array([fitted[i][c] for i in rows]).reshape(nf, n_out)
+                              for c in range(2))
         traces = ()
         if keep is not None:
             traces = tuple(_trace(m, plans[i].freq_hz, plant.input_names[j], kept[i])
                            for i in rows)
-        results.append(DwellResult(np.array([p.freq_hz for p in freq_plans]), response, first,
-                                   second, np.array([p.total for p in freq_plans]), traces))
+        results.append(DwellResult(np.array([p.freq_hz for p in freq_plans]), response,
+                                   residual, np.array([p.total for p in freq_plans]), traces))
     return results
 
 
@@ -293,6 +293,15 @@ def feedthrough(plant: Plant, lin: linear.LinearModel, input_index: int) -> np.n
     """
     acc = lin.Sa @ np.linalg.solve(lin.M, lin.B[:, input_index])
     return np.concatenate([plant.W0 @ acc, plant.W1 @ acc])
+
+
+def residual_bound(residual_rms: np.ndarray, freq_hz: float, scale: float) -> np.ndarray:
+    """(n_outputs,) the most a fit residual of RMS ``residual_rms`` (2 n_outputs: the sensor
+    and rate parts, as fitted) can move an output's amplitude per unit drive: a sine at the
+    drive frequency of that RMS has amplitude sqrt(2) RMS; the rate part counts w times."""
+    n = len(residual_rms) // 2
+    w = 2 * np.pi * freq_hz
+    return np.sqrt(2) * (residual_rms[:n] + w * residual_rms[n:]) / abs(scale)
 
 
 def _combiner(plant: Plant, freq_hz: float, scale: float, input_index: int):

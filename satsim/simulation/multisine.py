@@ -4,6 +4,8 @@ u(t) = A sum_k sin(w_k t + phi_k), w_k = 2 pi k df, Schroeder phases phi_k = -pi
 One period T = 1/df holds every line exactly (no leakage). Starting from the linearised
 model's periodic steady state, what must decay is only the discrete-vs-linear difference;
 the last period gives the FRF, the one before it (if run) shows what transient is left.
+Several runs started at evenly spaced phases of the period step in parallel threads and are
+averaged; with one measured period, the difference between two of them is the transient check.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from satsim.analysis import transient
 from satsim.scenario.schema import Analysis, InitialState
 from satsim.simulation import linear
 from satsim.simulation.dwell import (
@@ -24,9 +27,13 @@ from satsim.simulation.dwell import (
 )
 from satsim.simulation.plant import Plant
 from satsim.simulation.stepping import run_chunked, state_at
+from satsim.simulation.threads import thread_count
 
 #: Most frames kept for logs from the last period (bounds log size on large meshes).
 MAX_RECORDED_FRAMES = 1000
+#: One-period windows over the last two periods (ending a quarter period apart) from which
+#: the transient left in the last period is extrapolated (analysis.transient.residual).
+RESIDUAL_WINDOWS = 5
 
 
 def recording_decimation(steps_per_period: int, timestep: float, top_hz: float,
@@ -62,7 +69,7 @@ def design(freqs_hz: np.ndarray, analysis: Analysis) -> MultisineDesign:
     """Snap the requested frequencies to lines k df (df = analysis.multisine.resolution_hz)."""
     ms = analysis.multisine
     h = analysis.timestep_s
-    n = max(2, int(round(1.0 / (ms.resolution_hz * h))))
+    n = max(2, round(1.0 / (ms.resolution_hz * h)))
     df = 1.0 / (n * h)
     k = np.unique(np.maximum(1, np.round(np.asarray(freqs_hz) / df).astype(int)))
     if ms.phases == "schroeder":
@@ -72,24 +79,43 @@ def design(freqs_hz: np.ndarray, analysis: Analysis) -> MultisineDesign:
     return MultisineDesign(harmonics=k, resolution_hz=df, steps_per_period=n, phases=phases)
 
 
-def simulated_time(freqs_hz: np.ndarray, analysis: Analysis) -> float:
-    """Simulated seconds of one input's multisine (settling and measured periods): what
-    ``run_multisine`` reports progress in."""
+def run_count(analysis: Analysis) -> int:
+    """Parallel runs of the multisine (``analysis.multisine.runs``; 0: one per available core,
+    at least two when one period is measured, so the result carries a transient check)."""
     ms = analysis.multisine
-    return ((ms.settle_periods + ms.periods) * design(freqs_hz, analysis).steps_per_period
-            * analysis.timestep_s)
+    if ms.runs > 0:
+        return ms.runs
+    return max(2 if ms.periods == 1 else 1, thread_count(analysis.threads))
+
+
+def simulated_time(freqs_hz: np.ndarray, analysis: Analysis) -> float:
+    """Simulated seconds of one input's multisine (settling and measured periods of every
+    run): what ``run_multisine`` reports progress in."""
+    ms = analysis.multisine
+    return (run_count(analysis) * (ms.settle_periods + ms.periods)
+            * design(freqs_hz, analysis).steps_per_period * analysis.timestep_s)
 
 
 @dataclass(frozen=True)
 class MultisineResult:
-    """FRF per line. ``response`` from the last period; ``previous`` from the period before
-    (equal to ``response`` when only one period is measured)."""
+    """FRF per line (n_lines x n_outputs).
+
+    Attributes:
+      response: the mean over the runs of each run's last period.
+      check: two estimates whose difference is the residual transient: ``response`` plus
+        the transient its runs' last periods still hold (extrapolated from shifted one-period
+        windows over the last two periods: analysis.transient) and ``response`` (two or more
+        periods), else the first two runs' last periods; both ``response`` for a single run of
+        one period (no check).
+      steps: steps taken over all runs.
+    """
 
     freqs_hz: np.ndarray
     response: np.ndarray
-    previous: np.ndarray
+    check: tuple[np.ndarray, np.ndarray]
     steps: int
     traces: tuple[Trace, ...] = ()
+    runs: int = 1
 
 
 def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
@@ -116,38 +142,43 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     fund = amp * _sum_sines(w, des.phases, n_step * h, sinc)
     periods = ms.settle_periods + ms.periods
     total = periods * N
+    runs = run_count(analysis)
+    start = np.array([round(r * N / runs) for r in range(runs)])  # first step of each run
     pattern = plant.G[input_index]
     n_out = len(plant.output_names)
     W = np.vstack([plant.W0, plant.W1])
     offsets = np.concatenate([plant.offsets, np.zeros(n_out)])
     feed = feedthrough(plant, lin, input_index)
     keep_from = (periods - min(ms.periods, 2)) * N  # the last (up to) two periods are kept
-    window = np.empty((total - keep_from, 2 * n_out))
+    window = np.empty((runs, total - keep_from, 2 * n_out))
     decim = (recording_decimation(N, h, float(des.freqs_hz.max()), record.frames_per_period)
              if record is not None else 1)
     kept: list[tuple] = []
 
     def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
-        steps = np.rint(t / h).astype(int) % N
+        steps = (np.rint(t / h).astype(int) + start[idx][:, None]) % N
         return held[steps][:, :, None] * pattern[None, None, :]
 
-    def on_chunk(_i, step0, t, ctrl, state, sens) -> None:
+    def on_chunk(i, step0, t, ctrl, state, sens) -> None:
         steps = np.arange(step0, step0 + len(t))
-        u = held[steps % N]
-        y = sens @ W.T + offsets + np.outer(fund[steps % N] - u, feed)
+        phase = (steps + start[i]) % N
+        u = held[phase]
+        y = sens @ W.T + offsets + np.outer(fund[phase] - u, feed)
         sel = steps >= keep_from
-        window[steps[sel] - keep_from] = y[sel]
-        if record is not None:
+        window[i, steps[sel] - keep_from] = y[sel]
+        if record is not None and i == 0:
             rec = (steps >= total - N) & ((steps - (total - N)) % decim == 0)
             if rec.any():
                 kept.append((t[rec], u[rec], sens[rec], state[rec]))
 
     if analysis.settle.initial_state is InitialState.LINEAR_STEADY_STATE:
-        x0 = state_at(plant.model, *_periodic_state(lin, des, amp, input_index, unit_states))
+        x0 = np.array([state_at(plant.model, *_periodic_state(lin, des, amp, input_index,
+                                                               unit_states, s0 * h))
+                       for s0 in start])
     else:
-        x0 = state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv))
-    run_chunked(plant.model, x0[None, :], np.array([total]), control, on_chunk, timestep=h,
-                nthread=1,
+        x0 = np.tile(state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv)), (runs, 1))
+    run_chunked(plant.model, x0, np.full(runs, total), control, on_chunk, timestep=h,
+                nthread=runs,
                 diverged=lambda i, k, s: divergence_message(plant, lin, analysis, "multisine", k, s),
                 step_progress=(lambda k: progress(k * h)) if progress else None)
 
@@ -159,8 +190,23 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
         drive = (amp * sinc * np.exp(1j * des.phases))[:, None]
         return Y / drive + plant.Wu[:, input_index][None, :]
 
-    last = per_period(window[-N:], (total - N) * h)
-    prev = per_period(window[:N], keep_from * h) if len(window) >= 2 * N else last
+    # Each run's time origin is its start step: the DFT phase is referred to absolute time.
+    last = [per_period(window[r, -N:], (start[r] + total - N) * h) for r in range(runs)]
+    response = np.mean(last, axis=0)
+    if window.shape[1] >= 2 * N:
+        # What each run's last period still holds of the decaying transient, from windows
+        # RESIDUAL_WINDOWS - 1 quarter periods apart over the last two periods (see
+        # analysis.transient); check = (response + that, response).
+        shift = N // (RESIDUAL_WINDOWS - 1)
+        left = np.mean([transient.residual(np.array([
+            per_period(window[r, N - j * shift:2 * N - j * shift],
+                       (start[r] + keep_from + N - j * shift) * h)
+            for j in range(RESIDUAL_WINDOWS - 1, -1, -1)])) for r in range(runs)], axis=0)
+        check = (response + left, response)
+    elif runs >= 2:
+        check = (last[0], last[1])
+    else:
+        check = (response, response)
     traces = ()
     if record is not None and kept:
         t, u, s, x = (np.concatenate([p[k] for p in kept]) for k in range(4))
@@ -168,8 +214,8 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
         traces = (Trace(freq_hz=float(des.resolution_hz), input_name=plant.input_names[input_index],
                         time_s=t, drive_n=u, sensordata=s, state_time_s=x[:, 0],
                         qpos=x[:, 1:1 + m.nq], qvel=x[:, 1 + m.nq:1 + m.nq + m.nv]),)
-    return MultisineResult(freqs_hz=des.freqs_hz, response=last, previous=prev, steps=total,
-                           traces=traces)
+    return MultisineResult(freqs_hz=des.freqs_hz, response=response, check=check,
+                           steps=runs * total, traces=traces, runs=runs)
 
 
 def _sum_sines(w: np.ndarray, phases: np.ndarray, t: np.ndarray,
@@ -184,14 +230,16 @@ def _sum_sines(w: np.ndarray, phases: np.ndarray, t: np.ndarray,
 
 
 def _periodic_state(lin, des: MultisineDesign, amp: float, input_index: int,
-                    unit_states: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-    """q(0), qdot(0) of the linear periodic steady state: Im sum_k X_k, Im sum_k i w_k X_k."""
+                    unit_states: np.ndarray | None, t0: float = 0.0
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """q(t0), qdot(t0) of the linear periodic steady state: Im sum_k X_k e^(i w_k t0),
+    Im sum_k i w_k X_k e^(i w_k t0)."""
     q = np.zeros(lin.nv, dtype=complex)
     v = np.zeros(lin.nv, dtype=complex)
     for k, (f, p) in enumerate(zip(des.freqs_hz, des.phases)):
         unit = (linear.steady_state_unit(lin, f, input_index) if unit_states is None
                 else unit_states[k])
-        X = amp * np.exp(1j * p) * unit
+        X = amp * np.exp(1j * (p + 2 * np.pi * f * t0)) * unit
         q += X
         v += 1j * 2 * np.pi * f * X
     return q.imag, v.imag
