@@ -88,10 +88,12 @@ def _load(args):
 
 
 def _checked(cases) -> list:
-    """The model each case steps, after every check the run makes before stepping."""
-    from satsim.preflight import check
+    """Each case checked as the run checks it before stepping (preflight.Prepared: the model
+    it steps; what the check built is kept for a single case only, to bound memory)."""
+    from satsim.preflight import Prepared, prepare
 
-    return [check(case) for _, case in cases]
+    out = [prepare(case) for _, case in cases]
+    return out if len(out) == 1 else [Prepared(p.generated) for p in out]
 
 
 def cmd_validate(args) -> int:
@@ -172,7 +174,7 @@ def cmd_modes(args) -> int:
 
 def cmd_generate(args) -> int:
     _, _, cases = _load(args)
-    generated = _checked(cases)[0]  # what `run` steps and writes (a study: its first case)
+    generated = _checked(cases)[0].generated  # what `run` steps and writes (a study: case 0)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(generated.xml)
     print(f"wrote {args.out}")
@@ -188,7 +190,7 @@ def cmd_run(args) -> int:
     from satsim.pipeline import run_case
 
     raw, scenario, cases = _load(args)
-    _checked(cases)
+    prepared = _checked(cases)  # every case, before any runs
     out = args.out or Path("runs") / scenario.name
     if scenario.analysis.method is Method.RUN_UP:
         return _run_runup(args, raw, scenario, cases, out)
@@ -199,7 +201,8 @@ def cmd_run(args) -> int:
             bars.prefix = scenario.name + (f" case {k + 1}/{len(cases)} "
                                            f"({scenario.study.parameter} = {value})"
                                            if scenario.study else "")
-            results.append(run_case(case, study_value=value, progress=bars))
+            results.append(run_case(case, study_value=value, progress=bars,
+                                    built=prepared[k].built))
         bars.close()
         (tmp / "model.xml").write_text(results[0].generated.xml)
         (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))

@@ -2,16 +2,23 @@
 
 ``satsim validate``, ``run``, ``generate`` and the study loader all call ``check``; the schema
 (``satsim.scenario``) has already checked what the data alone decides (types, ranges, the
-fields each ``analysis.method`` needs), this adds what needs the generated model or the
+fields each ``analysis.method`` needs), this adds what needs the generated model (that
+MuJoCo compiles it), its linearisation (the time step of a time-domain FRF against the model's stability limit) or the
 run-up's speed schedule. What ``check`` returns is the MJCF that ``satsim run`` steps and
 writes to ``model.xml``: the FRF methods' generated model, or a run-up's driven rotor model.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from satsim.modelgen import GeneratedModel, generate
+from satsim.pipeline import build
 from satsim.runup import check_runup, runup_model
-from satsim.scenario.schema import Method, Scenario
+from satsim.scenario.schema import TIME_DOMAIN_FRF_METHODS, Method, Scenario
+from satsim.simulation.linear import LinearModel
+from satsim.simulation.plant import Plant, compile_model
+from satsim.simulation.stability import check_timestep
 
 
 def check(scenario: Scenario) -> GeneratedModel:
@@ -21,7 +28,29 @@ def check(scenario: Scenario) -> GeneratedModel:
       ScenarioError: what the run would refuse before stepping, one line per problem naming
         the key path, the bad value and what is allowed.
     """
-    if scenario.analysis.method is Method.RUN_UP:
+    return prepare(scenario).generated
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """A checked case: the model it steps, and (time-domain FRF methods) the compiled plant and
+    linearisation the check made, for the run to reuse (``pipeline.run_case(built=...)``)."""
+
+    generated: GeneratedModel
+    built: tuple[GeneratedModel, Plant, LinearModel] | None = None
+
+
+def prepare(scenario: Scenario) -> Prepared:
+    """``check``, keeping what it built (see Prepared)."""
+    a = scenario.analysis
+    if a.method is Method.RUN_UP:
         check_runup(scenario)
-        return runup_model(scenario).generated
-    return generate(scenario)
+        generated = runup_model(scenario).generated
+    elif a.method in TIME_DOMAIN_FRF_METHODS:  # the step must be stable: needs the linear model
+        built = build(scenario)
+        check_timestep(built[2], a)
+        return Prepared(built[0], built)
+    else:
+        generated = generate(scenario)
+    compile_model(generated.xml)  # MuJoCo's own refusals (e.g. a mass below mjMINVAL)
+    return Prepared(generated)

@@ -48,6 +48,31 @@ BAD_INPUTS = [
     (["model.chain.1.name=plate"],
      "model.chain: stage names must be unique; repeated: plate"),
     (["name=null"], "name: expected a string, got NoneType None"),
+    (["model.chain.0.mass=.inf"], "model.chain[0].mass: inf is not allowed; allowed: a finite "
+     "number (kg)"),
+    (["model.chain.1.damping=.nan"], "model.chain[1].damping: nan is not allowed; allowed: a "
+     "finite number (N s/m)"),
+    (["model.chain.1.mass=1e-12"],
+     "model: MuJoCo cannot compile the generated model: mass and inertia of moving bodies must "
+     "be larger than mjMINVAL (Element name 'flywheel', id 2, line 14); allowed: values that "
+     "give every moving body a mass and inertia above mjMINVAL (1e-15) and finite geometry"),
+    (["analysis.frequencies_hz=null"],
+     "analysis.frequencies_hz: required field is missing for analysis.method 'sine_dwell'; "
+     "allowed: a list of frequencies in Hz or a grid {spacing: linear|log, start_hz, stop_hz, "
+     "count}"),
+    (["analysis.timestep_s=1e-9"],
+     "analysis.timestep_s: 1e-09 s makes the sine_dwell run 1.84e+11 time steps (every line's "
+     "settling and dwell / timestep_s); allowed: at most 5e+07; raise timestep_s, shorten "
+     "analysis.settle or analysis.dwell, or take fewer or higher frequencies"),
+    (["excitation.kind=imbalance"],
+     "excitation.kind: 'imbalance' drives run-ups only; analysis.method 'sine_dwell' drives "
+     "unit forces; allowed: 'unit_force' (or analysis.method: 'run_up')"),
+    # 12 cells across sqrt(ab) of a 1 m x 1 cm strip: 120 bases along a, 12 x 0.1 / (sqrt(3)/2) = 1.39 rows along b.
+    (["model={kind: plate, plate: {size: [1.0, 0.01], mass: 5.0, boundary: clamped, "
+      "cells: 12}}"],
+     "model.plate.size: a 1 x 0.01 m plate at cells 12 needs about [120, 1.39] "
+     "near-equilateral cells; allowed: 2 to 200 along each side, i.e. a / b from 0.0278 to 48 "
+     "at cells 12 (or change model.plate.cells)"),
 ]
 
 

@@ -148,6 +148,9 @@ def describe_error(err: dict[str, Any], allowed_keys: dict[tuple, list[str]]) ->
                     "dict_type": "a mapping", "model_type": "a mapping",
                     "model_attributes_type": "a mapping"}[kind]
         return f"{path}: expected {expected}, got {type(value).__name__} {value!r}"
+    if kind == "finite_number":
+        return f"{path}: {value!r} is not allowed; allowed: a finite number" + (
+            f" ({unit})" if unit else "")
     if kind in ("literal_error", "enum"):
         return f"{path}: {value!r} is not allowed; allowed: {ctx.get('expected')}"
     if kind == "union_tag_invalid":

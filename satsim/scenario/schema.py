@@ -15,6 +15,15 @@ NonNegativeFloat = Annotated[float, Field(strict=True, ge=0)]
 #: Fewest time steps per period of the highest drive frequency. Below ~20 the zero-order-hold
 #: of the drive and the integrator's phase error exceed 0.1 dB (see bench/integrator_error.py).
 MIN_STEPS_PER_PERIOD = 20
+#: Most time steps one time-domain run may take (per drive input and multisine run): 27x the
+#: longest shipped run (a lumped chain's 80 sine dwells, 1.8e6 steps); beyond it a run takes
+#: days and its per-step bookkeeping gigabytes (a run-up's frame selection holds a few
+#: values per step).
+MAX_TIME_STEPS = 50_000_000
+
+
+#: Most cells along one side of a plate mesh (``model.plate.mesh``, or what ``cells`` implies).
+MAX_PLATE_MESH = 200
 
 
 class Strict(BaseModel):
@@ -174,12 +183,31 @@ class Plate(Strict):
     # Mesh density: triangle bases across sqrt(a b); satsim picks the near-equilateral [nx, ny]
     # with the parities the boundary needs. An explicit ``mesh: [nx, ny]`` overrides it.
     cells: Annotated[int, Field(strict=True, ge=4, le=120)] = 24
-    mesh: Annotated[list[Annotated[int, Field(strict=True, ge=2, le=200)]],
+    mesh: Annotated[list[Annotated[int, Field(strict=True, ge=2, le=MAX_PLATE_MESH)]],
                     Field(min_length=2, max_length=2)] | None = None  # [nx, ny] along a, b
     boundary: Boundary
     elastic: ElasticEdges = ElasticEdges()
     laminate: Laminate = Laminate()
     damping: PlateDamping = PlateDamping()
+
+    @model_validator(mode="after")
+    def _meshable(self) -> Plate:
+        """The density must give a near-equilateral mesh inside the explicit mesh's bounds:
+        about cells sqrt(a/b) triangle bases along a and cells sqrt(b/a) / (sqrt(3)/2) rows
+        along b, each from 2 to MAX_PLATE_MESH."""
+        if self.mesh is not None:
+            return self
+        a, b = self.size
+        nx, ny = self.cells * (a / b) ** 0.5, self.cells * (b / a) ** 0.5 / (3 ** 0.5 / 2)
+        if not (2 <= nx <= MAX_PLATE_MESH and 2 <= ny <= MAX_PLATE_MESH):
+            lo = max((2 / self.cells) ** 2, (self.cells / (MAX_PLATE_MESH * 3 ** 0.5 / 2)) ** 2)
+            hi = min((MAX_PLATE_MESH / self.cells) ** 2, self.cells ** 2 / 3)
+            raise ValueError(
+                f"@size: a {a:g} x {b:g} m plate at cells {self.cells} needs about "
+                f"[{nx:.3g}, {ny:.3g}] near-equilateral cells; allowed: 2 to {MAX_PLATE_MESH} "
+                f"along each side, i.e. a / b from {lo:.3g} to {hi:.3g} at cells {self.cells} "
+                f"(or change model.plate.cells)")
+        return self
 
 
 class PlateModel(Strict):
@@ -563,6 +591,40 @@ class Scenario(Strict):
         return self
 
 
+def time_steps(a: Analysis) -> tuple[float, str]:
+    """Time steps of one run of ``a``'s method (per drive input and multisine run; 0 for the
+    frequency domain) and how to shorten it (for messages)."""
+    h = a.timestep_s
+    if a.method is Method.RUN_UP:
+        return (a.run_up.profile.duration_s / h,
+                "analysis.run_up.profile.duration_s / timestep_s; raise timestep_s or shorten "
+                "duration_s")
+    if a.method is Method.MULTISINE:
+        ms = a.multisine
+        per_period = max(2.0, round(1.0 / (ms.resolution_hz * h)))
+        return ((ms.settle_periods + ms.periods) * per_period,
+                "(settle_periods + periods) / (resolution_hz * timestep_s) of "
+                "analysis.multisine; raise timestep_s or resolution_hz, or take fewer periods")
+    if a.method is Method.SINE_DWELL:
+        f = a.frequencies()
+        settle = np.maximum(a.settle.cycles / f, a.settle.min_time_s)
+        window = np.ceil(np.maximum(a.dwell.cycles, a.dwell.min_time_s * f) - 1e-9) / f
+        return (float(np.sum(settle + window) / h),
+                "every line's settling and dwell / timestep_s; raise timestep_s, shorten "
+                "analysis.settle or analysis.dwell, or take fewer or higher frequencies")
+    return 0.0, ""
+
+
+def step_problems(a: Analysis) -> list[str]:
+    """The run's time steps beyond MAX_TIME_STEPS, as a problem of analysis.timestep_s."""
+    steps, what = time_steps(a)
+    if steps <= MAX_TIME_STEPS:
+        return []
+    why, fix = what.split("; ", 1)
+    return [f"analysis.timestep_s: {a.timestep_s:g} s makes the {a.method.value} run "
+            f"{steps:.3g} time steps ({why}); allowed: at most {MAX_TIME_STEPS:.3g}; {fix}"]
+
+
 def method_problems(sc: Scenario) -> list[str]:
     """Why the scenario's sections do not fit its ``analysis.method``, one "path: message"
     per problem (empty when they fit): the excitation, model kind, wheel phases, time step
@@ -577,6 +639,7 @@ def method_problems(sc: Scenario) -> list[str]:
             f"{n} wheel(s) of model.kind {model.kind!r}; allowed: a list of {n} "
             f"angle(s) in degrees, one per wheel in model order")
     if a.method is not Method.RUN_UP:
+        problems += step_problems(a)
         if exc.kind is not ExcitationKind.UNIT_FORCE:
             problems.append(
                 f"excitation.kind: {exc.kind.value!r} drives run-ups only; analysis.method "
@@ -591,6 +654,7 @@ def method_problems(sc: Scenario) -> list[str]:
                         f"'cube'; got {model.kind!r}")
     rpm = a.run_up.top_speed_rpm()
     hmax = max([*a.run_up.orders, *exc.imbalance.orders(), 1.0])
+    problems += step_problems(a)
     top_hz = hmax * rpm / 60.0
     limit = 1.0 / (MIN_STEPS_PER_PERIOD * a.timestep_s)
     if top_hz > limit:

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from satsim.errors import ScenarioError
 from satsim.modelgen.types import GeneratedModel, GroundReactionTerm, SensorTerm, SpringForceTerm
 
 
@@ -94,9 +95,24 @@ def input_matrix(model: mujoco.MjModel, generated: GeneratedModel) -> np.ndarray
     return G
 
 
+def compile_model(xml: str) -> mujoco.MjModel:
+    """The compiled MJCF; ScenarioError where MuJoCo refuses it (values the schema allows can
+    still make a model MuJoCo rejects, e.g. a mass below mjMINVAL): one line with MuJoCo's
+    reason and the element it names."""
+    try:
+        return mujoco.MjModel.from_xml_string(xml)
+    except ValueError as err:
+        lines = [ln.strip() for ln in str(err).splitlines() if ln.strip()]
+        reason = lines[0].removeprefix("Error: ") if lines else "unknown error"
+        where = f" ({'; '.join(lines[1:])})" if len(lines) > 1 else ""
+        raise ScenarioError(f"model: MuJoCo cannot compile the generated model: {reason}"
+                            f"{where}; allowed: values that give every moving body a mass and "
+                            f"inertia above mjMINVAL (1e-15) and finite geometry") from None
+
+
 def compile_plant(generated: GeneratedModel) -> Plant:
     """Compile the MJCF and build the output maps from the compiled model."""
-    model = mujoco.MjModel.from_xml_string(generated.xml)
+    model = compile_model(generated.xml)
     G = input_matrix(model, generated)
     n_out = len(generated.outputs)
     W0 = np.zeros((n_out, model.nsensordata))
