@@ -14,17 +14,35 @@ from satsim.scenario import load_raw, validate
 from satsim.simulation import dwell
 
 
+def _euler_limit_of_chain(chain) -> float:
+    """Largest h with 4M - h^2 K - 2h C positive semi-definite (semi-implicit Euler's bound
+    for M q'' + C q' + K q = 0), by bisection on the chain's own matrices (theory.chain)."""
+    from scipy.linalg import eigvalsh
+
+    from satsim.theory.chain import chain_matrices
+
+    M, K, C = chain_matrices([s.mass for s in chain], [s.stiffness for s in chain],
+                             [s.damping for s in chain])
+    lo, hi = 0.0, 1.0
+    for _ in range(100):
+        h = 0.5 * (lo + hi)
+        lo, hi = (h, hi) if eigvalsh(4 * M - h * h * K - 2 * h * C).min() >= 0 else (lo, h)
+    return lo
+
+
 def test_explicit_step_too_large_is_refused_before_stepping(tmp_path, capsys):
-    # The 3-stage chain's plate mode (87.7 Hz) under Euler needs h < 2/omega = 3.6 ms (with its
-    # damping rate, 3.29 ms; 0.9 of that is allowed).
+    # The 3-stage chain's plate mode (87.7 Hz) under Euler needs h < 2/omega = 3.6 ms; with the
+    # damping, the bound from the chain's matrices (0.9 of it is allowed) is lower still.
     out = tmp_path / "run"
     code = main(["run", str(SCENARIOS / "lumped_3stage_y.yaml"), "--out", str(out), "--quiet",
                  "--set", "analysis.integrator=Euler", "--set", "analysis.timestep_s=0.005",
                  "--set", "analysis.frequencies_hz=[1.0, 2.0]"])
     err = capsys.readouterr().err
     assert code == 2, err
-    assert ("analysis.timestep_s: 0.005 s exceeds the Euler stability limit of this model, "
-            "0.00296 s (highest natural frequency 87.72 Hz") in err
+    limit = 0.9 * _euler_limit_of_chain(
+        validate(load_raw(SCENARIOS / "lumped_3stage_y.yaml")).model.chain)
+    assert (f"analysis.timestep_s: 0.005 s exceeds the Euler stability limit of this model, "
+            f"{limit:.3g} s (highest natural frequency 87.72 Hz") in err
     assert not out.exists() and not list(tmp_path.iterdir())
 
 

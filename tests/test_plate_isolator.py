@@ -20,9 +20,12 @@ from satsim.simulation.plant import compile_plant
 TD_VS_LINEAR_TOL_DB = 0.5
 
 
-def scenario(name: str, **analysis):
+def scenario(name: str, cells: int | None = None, **analysis):
+    """The shipped scenario with ``analysis`` updated (and the plate at ``cells``)."""
     raw = load_raw(SCENARIOS / f"{name}.yaml")
     raw["analysis"].update(analysis)
+    if cells is not None:
+        raw["model"]["plate"]["cells"] = cells
     return validate(raw)
 
 
@@ -56,7 +59,9 @@ def test_elastic_reaction_springs_equal_momentum_balance():
 
 @pytest.mark.parametrize("name", ["plate_rigid", "plate_elastic"])
 def test_time_domain_matches_linear(name):
-    sc = scenario(name, method="multisine",
+    # The stepped model against its own linearisation: a coarser plate (8 cells) than shipped
+    # keeps the run short; nothing in the comparison depends on the mesh.
+    sc = scenario(name, cells=8, method="multisine",
                   frequencies_hz={"spacing": "linear", "start_hz": 10.0, "stop_hz": 200.0,
                                   "count": 20},
                   multisine={"resolution_hz": 10.0, "periods": 3})

@@ -8,6 +8,7 @@ import json
 import pytest
 from conftest import SCENARIOS
 
+from satsim.analysis.frf import TRUST_THRESHOLD_DB
 from satsim.cli import main
 from satsim.scenario import load_scenario
 
@@ -23,7 +24,9 @@ def shortened(path):
     scenario = load_scenario(path)
     extra = []
     if scenario.model.kind == "cube":
-        extra = ["--set", "model.cube.cells=5"]  # the shipped 8 cells are for the main job
+        extra = ["--set", "model.cube.cells=5"]  # the shipped cells are for the main job
+    elif getattr(scenario.model, "plate", None) is not None:  # the shipped 12-24 cells are for the FRFs
+        extra = ["--set", "model.plate.cells=6", "--set", "model.plate.mesh=null"]
     if scenario.analysis.method.value == "run_up":
         return ["--set", "analysis.run_up.profile.duration_s=0.6",
                 "--set", "analysis.settle.min_time_s=0.1", *extra]
@@ -96,7 +99,10 @@ def test_summary_of_full_2stage_run(tmp_path):
     peaks = [p["frequency_hz"] for p in summary["peaks"]["transmissibility"]]
     # Exact peak frequencies of this chain lie within one grid step of the modes.
     assert any(abs(p - 52.4) < 52.4 * 0.08 for p in peaks), peaks
-    assert summary["max_residual_transient_db"] < 0.05
+    transient = summary["residual_transient"]
+    assert transient["threshold_db_re_response"] == TRUST_THRESHOLD_DB
+    assert transient["untrusted_lines"] == {}
+    assert transient["worst_db_re_response"]["transmissibility"] < TRUST_THRESHOLD_DB
 
 
 def test_frequency_domain_method(tmp_path):
