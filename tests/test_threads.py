@@ -17,16 +17,19 @@ def _blas_threads() -> set[int]:
 
 
 def test_cores_from_affinity_and_budget():
-    assert threads.available_cores() == len(os.sched_getaffinity(0))
-    assert threads.thread_count(0) == threads.available_cores()
-    assert threads.thread_count(3) == 3
+    previous = threads.core_budget()  # a pytest-xdist worker runs under its share (conftest)
     with threadpool_limits(limits=None):  # set_core_budget leaves BLAS at 1 for good
         try:
+            threads.set_core_budget(None)
+            assert threads.available_cores() == len(os.sched_getaffinity(0))
+            assert threads.thread_count(0) == threads.available_cores()
+            assert threads.thread_count(3) == 3
             threads.set_core_budget(1)
             assert threads.available_cores() == 1 and threads.thread_count(0) == 1
-        finally:
             threads.set_core_budget(None)
-    assert threads.available_cores() == len(os.sched_getaffinity(0))
+            assert threads.available_cores() == len(os.sched_getaffinity(0))
+        finally:
+            threads.set_core_budget(previous)
 
 
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="one core: BLAS has one thread")

@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import os
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from typing import ParamSpec, TypeVar
@@ -40,6 +41,11 @@ def thread_count(requested: int = 0) -> int:
     return requested if requested > 0 else available_cores()
 
 
+def core_budget() -> int | None:
+    """The cap ``set_core_budget`` put on ``available_cores`` (None: no cap)."""
+    return _budget
+
+
 def set_core_budget(cores: int | None) -> None:
     """Cap ``available_cores`` for this process (a pool worker: its share of the cores), and
     keep BLAS/OpenMP at one thread for good; None lifts the cap."""
@@ -49,11 +55,17 @@ def set_core_budget(cores: int | None) -> None:
         _controller().limit(limits=1)
 
 
-@functools.cache
+_found: tuple[int, ThreadpoolController | None] = (-1, None)
+
+
 def _controller() -> ThreadpoolController:
-    """The loaded BLAS/OpenMP libraries, found once (finding them costs ~1 ms; a limit
-    through this controller ~25 us)."""
-    return ThreadpoolController()
+    """The loaded BLAS/OpenMP libraries (finding them costs ~1 ms; a limit through the
+    controller ~25 us), found again only when modules were imported since (scipy brings its
+    own OpenBLAS beside numpy's: a controller found before it was loaded would miss it)."""
+    global _found
+    if _found[0] != len(sys.modules) or _found[1] is None:
+        _found = (len(sys.modules), ThreadpoolController())
+    return _found[1]
 
 
 @contextlib.contextmanager
