@@ -31,7 +31,10 @@ def test_signal_removes_the_scratch_folder(tmp_path, signum, code, line):
         [sys.executable, "-m", "satsim", "run", str(SCENARIOS / "lumped_2stage.yaml"),
          "--out", str(out), "--quiet", *LONG_RUN],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"})
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        # A pytest-xdist worker ignores SIGINT and a child inherits that (Python then installs
+        # no KeyboardInterrupt handler): the run starts with the default, as from a shell.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.monotonic() + START_TIMEOUT_S
         while not list(tmp_path.glob(".run.*")):
