@@ -9,7 +9,7 @@ from conftest import SCENARIOS
 from satsim.analysis.frf import to_db
 from satsim.pipeline import run_case
 from satsim.scenario import load_raw, validate
-from satsim.simulation.multisine import design
+from satsim.simulation.multisine import design, euler_operators
 from satsim.theory.chain import chain_response
 
 #: Issue 8: short dwells within 0.05 dB, multisine within 0.1 dB of the reference.
@@ -135,3 +135,33 @@ def test_separable_prefix_drops_decays_that_look_like_the_drive():
     Q, _ = np.linalg.qr(far)
     left = np.linalg.norm(drive - Q @ (Q.T @ drive), axis=0) / np.linalg.norm(drive, axis=0)
     assert np.all(left >= MIN_DRIVE_SEPARATION)
+
+
+def test_euler_operators_tend_to_the_continuous_ones():
+    # w_e^2 = 4 sin^2(w h/2)/h^2 = w^2 (1 - (w h)^2/12 + ...), s_c = (1 - e^{-iwh})/h
+    # = i w + w^2 h / 2 + ...: the series, not the code's own formula, is the reference.
+    w, h = 2 * np.pi * np.array([1.0, 50.0, 200.0]), 2e-5
+    we2, sc = euler_operators(w, h)
+    # Tolerances: the first omitted terms, (w h)^4 / 360 and (w h)^3 / 24 relative.
+    np.testing.assert_allclose(we2, w**2 * (1 - (w * h) ** 2 / 12), rtol=1e-8)
+    np.testing.assert_allclose(sc, 1j * w + w**2 * h / 2 - 1j * w**3 * h**2 / 6, rtol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["lumped_2stage", "lumped_3stage_y"])
+def test_euler_multisine_starts_on_its_own_periodic_orbit(name):
+    # One period per run from Euler's periodic orbit: nothing is left to decay, so two runs
+    # started half a period apart agree to round-off (from the continuous steady state the
+    # O(w h) mismatch left up to -37 dB on the 3-stage chain), and the line values differ
+    # from the exact chain only by Euler's first-order error (h = 2e-5 s: < 0.05 dB).
+    raw = load_raw(SCENARIOS / f"{name}.yaml")
+    raw["analysis"].update(
+        method="multisine", integrator="Euler", timestep_s=2e-5,
+        frequencies_hz={"spacing": "linear", "start_hz": 1.0, "stop_hz": 200.0, "count": 200},
+        multisine={"resolution_hz": 1.0, "periods": 1, "runs": 2})
+    scenario = validate(raw)
+    result = run_case(scenario)
+    o = result.frf.output("transmissibility")
+    assert np.max(o.transient_db) < -100.0
+    assert not o.untrusted.any()
+    exact = chain_exact(scenario, result.frf.freqs_hz)
+    assert np.max(np.abs(o.db - to_db(exact))) < 0.05

@@ -1,9 +1,11 @@
 """Periodic multisine: every frequency line at once, FRF per line from whole periods.
 
 u(t) = A sum_k sin(w_k t + phi_k), w_k = 2 pi k df, Schroeder phases phi_k = -pi k (k-1) / K.
-One period T = 1/df holds every line exactly (no leakage). Starting from the linearised
-model's periodic steady state, what must decay is only the discrete-vs-linear difference;
-the last period gives the FRF, the one before it (if run) shows what transient is left.
+One period T = 1/df holds every line exactly (no leakage). Under Euler the run starts on
+the periodic orbit of the Euler step itself (``euler_periodic_states``): nothing is left to
+decay. Other integrators start from the linearised model's periodic steady state, and what
+must decay is the discrete-vs-linear difference. The last period gives the FRF, the one
+before it (if run) shows what transient is left.
 Several runs started at evenly spaced phases of the period step in parallel threads and are
 averaged; with one measured period, the difference between two of them is the transient check.
 """
@@ -13,11 +15,14 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
+import scipy.sparse
 
 from satsim.analysis import transient
-from satsim.scenario.schema import Analysis, InitialState
+from satsim.scenario.schema import Analysis, InitialState, Integrator
 from satsim.simulation import linear
+from satsim.simulation.krylov import extend_basis
 from satsim.simulation.dwell import (
     Recording,
     Trace,
@@ -171,9 +176,22 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
             if rec.any():
                 kept.append((t[rec], u[rec], sens[rec], state[rec]))
 
+    discrete_h = None
     if analysis.settle.initial_state is InitialState.LINEAR_STEADY_STATE:
+        if unit_states is None:
+            unit_states = np.array([linear.steady_state_unit(lin, f, input_index)
+                                    for f in des.freqs_hz])
+        if analysis.integrator is Integrator.EULER:
+            # Start on the periodic orbit of the Euler step itself, not the continuous one:
+            # then nothing is left to decay (else the O(w h) mismatch decays at the modes'
+            # own rates, over seconds for lightly damped plate modes).
+            euler, residual = euler_periodic_states(plant.model, lin, des.freqs_hz, h,
+                                                    input_index, unit_states)
+            if np.max(residual) <= EULER_STATE_RTOL:
+                unit_states, discrete_h = euler, h
         x0 = np.array([state_at(plant.model, *_periodic_state(lin, des, amp, input_index,
-                                                               unit_states, s0 * h))
+                                                               unit_states, s0 * h,
+                                                               discrete_h=discrete_h))
                        for s0 in start])
     else:
         x0 = np.tile(state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv)), (runs, 1))
@@ -230,16 +248,69 @@ def _sum_sines(w: np.ndarray, phases: np.ndarray, t: np.ndarray,
 
 
 def _periodic_state(lin, des: MultisineDesign, amp: float, input_index: int,
-                    unit_states: np.ndarray | None, t0: float = 0.0
-                    ) -> tuple[np.ndarray, np.ndarray]:
-    """q(t0), qdot(t0) of the linear periodic steady state: Im sum_k X_k e^(i w_k t0),
-    Im sum_k i w_k X_k e^(i w_k t0)."""
+                    unit_states: np.ndarray | None, t0: float = 0.0, *,
+                    discrete_h: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """q(t0), qdot(t0) of the periodic steady state.
+
+    Continuous (``discrete_h`` None): Im sum_k X_k e^(i w_k t0), Im sum_k i w_k X_k e^(i w_k t0),
+    X_k the linear state per unit of the sinc-corrected fundamental. Euler's orbit
+    (``discrete_h`` = h, X_k from ``euler_periodic_states``): the held drive of step n is
+    sampled at t_n + h/2, so Q_k = X_k e^(i w_k (t0 + h/2)), and q_(n+1) = q_n + h v_(n+1)
+    gives V_k = Q_k (1 - e^(-i w_k h)) / h."""
     q = np.zeros(lin.nv, dtype=complex)
     v = np.zeros(lin.nv, dtype=complex)
     for k, (f, p) in enumerate(zip(des.freqs_hz, des.phases)):
         unit = (linear.steady_state_unit(lin, f, input_index) if unit_states is None
                 else unit_states[k])
-        X = amp * np.exp(1j * (p + 2 * np.pi * f * t0)) * unit
-        q += X
-        v += 1j * 2 * np.pi * f * X
+        w = 2 * np.pi * f
+        if discrete_h is None:
+            X = amp * np.exp(1j * (p + w * t0)) * unit
+            q += X
+            v += 1j * w * X
+        else:
+            X = amp * np.exp(1j * (p + w * (t0 + 0.5 * discrete_h))) * unit
+            q += X
+            v += X * (1 - np.exp(-1j * w * discrete_h)) / discrete_h
     return q.imag, v.imag
+
+
+#: Largest relative residual ||Z_h X - b|| / ||b|| accepted for Euler's periodic states
+#: (above it the run starts from the continuous steady state, as for the other integrators).
+EULER_STATE_RTOL = 1e-3
+
+
+def euler_operators(w: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """(w_e^2, s_c) of MuJoCo's semi-implicit Euler step on M q'' + C q' + K q = B u at
+    steady state e^(i w n h): q_(n+1) = q_n + h v_(n+1), M (v_(n+1) - v_n) = h (B u_n - K q_n -
+    C v_n) give (K + s_c C - w_e^2 M) Q = B U with w_e^2 = 4 sin^2(w h / 2) / h^2 and
+    s_c = (1 - e^(-i w h)) / h (both -> w^2 and i w as h -> 0)."""
+    w = np.asarray(w, dtype=float)
+    return (2 * np.sin(0.5 * w * h) / h) ** 2, (1 - np.exp(-1j * w * h)) / h
+
+
+def euler_periodic_states(model, lin, freqs_hz: np.ndarray, h: float, input_index: int,
+                          continuous: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """States X_k (n_lines x nv) per unit input of Euler's periodic orbit at each line, and
+    the relative residual of each (n_lines,).
+
+    Solved in the span of the continuous states ``continuous`` (n_lines x nv, the Euler
+    states differ from them by O(w h)), the residual checked on the full matrices. Joint
+    damping that MuJoCo's Euler treats implicitly (``eulerdamp``) adds h D to the mass.
+    """
+    K, M, C = lin.sparse
+    if not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_EULERDAMP:
+        damping = np.asarray(model.dof_damping, dtype=float)
+        if damping.any():
+            M = M + h * scipy.sparse.diags(damping)
+    b = lin.B[:, input_index].astype(float)
+    X = np.asarray(continuous)
+    V = extend_basis(np.zeros((lin.nv, 0)), np.hstack([X.real.T, X.imag.T, b[:, None]]))
+    KV, MV, CV = (np.asarray(A @ V) for A in (K, M, C))
+    Kr, Mr, Cr, br = V.T @ KV, V.T @ MV, V.T @ CV, V.T @ b
+    we2, sc = euler_operators(2 * np.pi * np.asarray(freqs_hz), h)
+    Z = Kr[None] - we2[:, None, None] * Mr[None] + sc[:, None, None] * Cr[None]
+    q = np.linalg.solve(Z, np.broadcast_to(br.astype(complex), (len(we2), len(br)))[..., None])
+    q = q[..., 0]
+    states = q @ V.T
+    R = q @ KV.T - we2[:, None] * (q @ MV.T) + sc[:, None] * (q @ CV.T) - b[None]
+    return states, np.linalg.norm(R, axis=1) / np.linalg.norm(b)
