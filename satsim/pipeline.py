@@ -103,13 +103,13 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     Each drive input that a report uses is swept on its own (one sweep per input).
     ``progress`` hears the stages: linearising, the linearised FRF (lines), the sine dwells
     or each input's multisine (simulated seconds). ``built``: ``build(scenario)`` made
-    already (by the pre-stepping check), not made again.
+    and its time step checked already (``preflight.prepare``), neither done again.
     """
     progress.stage("linearising")
     generated, plant, lin = built or build(scenario)
     method = scenario.analysis.method
-    if method in (Method.SINE_DWELL, Method.MULTISINE):
-        stability.check_timestep(lin, scenario.analysis)
+    if built is None and method in (Method.SINE_DWELL, Method.MULTISINE):
+        stability.check_timestep(lin, scenario.analysis)  # preflight checked what it built
     freqs = run_frequencies(scenario)
     reports = generated.report_list()
     exact = exact_outputs(scenario, freqs)

@@ -106,8 +106,15 @@ def extend_basis(V: np.ndarray, W: np.ndarray, drop: float = 1e-10) -> np.ndarra
 
 def reduced_solve(Kr, Mr, Cr, Br, w: np.ndarray) -> np.ndarray:
     """q (n_freqs x r x n_inputs) of the projected system at angular frequencies w."""
-    Z = Kr[None] - (w**2)[:, None, None] * Mr[None] + 1j * w[:, None, None] * Cr[None]
-    return np.linalg.solve(Z, np.broadcast_to(Br.astype(complex), (len(w),) + Br.shape))
+    return pencil_solve(Kr, Mr, Cr, Br, -(w**2), 1j * w)
+
+
+def pencil_solve(Kr, Mr, Cr, Br, mass_coef: np.ndarray, damping_coef: np.ndarray) -> np.ndarray:
+    """q (n x r x n_inputs) solving (Kr + mass_coef Mr + damping_coef Cr) q = Br for each of
+    the n coefficient pairs (continuous steady state: -w^2 and i w)."""
+    Z = (Kr[None] + np.asarray(mass_coef)[:, None, None] * Mr[None]
+         + np.asarray(damping_coef)[:, None, None] * Cr[None])
+    return np.linalg.solve(Z, np.broadcast_to(Br.astype(complex), (len(Z),) + Br.shape))
 
 
 def apply_basis(AV: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -121,8 +128,14 @@ def apply_basis(AV: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 def residuals(KV, MV, CV, B: np.ndarray, q: np.ndarray, w: np.ndarray) -> np.ndarray:
     """||(K - w^2 M + i w C) V q - B||_F / ||B||_F per frequency."""
-    R = (apply_basis(KV, q) - (w**2)[:, None, None] * apply_basis(MV, q)
-         + 1j * w[:, None, None] * apply_basis(CV, q) - B[None])
+    return pencil_residuals(KV, MV, CV, B, q, -(w**2), 1j * w)
+
+
+def pencil_residuals(KV, MV, CV, B: np.ndarray, q: np.ndarray, mass_coef: np.ndarray,
+                     damping_coef: np.ndarray) -> np.ndarray:
+    """||(K + mass_coef M + damping_coef C) V q - B||_F / ||B||_F per coefficient pair."""
+    R = (apply_basis(KV, q) + np.asarray(mass_coef)[:, None, None] * apply_basis(MV, q)
+         + np.asarray(damping_coef)[:, None, None] * apply_basis(CV, q) - B[None])
     return np.linalg.norm(R, axis=(1, 2)) / np.linalg.norm(B)
 
 

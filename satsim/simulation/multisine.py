@@ -22,7 +22,7 @@ import scipy.sparse
 from satsim.analysis import transient
 from satsim.scenario.schema import Analysis, InitialState, Integrator
 from satsim.simulation import linear
-from satsim.simulation.krylov import extend_basis
+from satsim.simulation.krylov import apply_basis, extend_basis, pencil_residuals, pencil_solve
 from satsim.simulation.dwell import (
     Recording,
     Trace,
@@ -189,9 +189,8 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
                                                     input_index, unit_states)
             if np.max(residual) <= EULER_STATE_RTOL:
                 unit_states, discrete_h = euler, h
-        x0 = np.array([state_at(plant.model, *_periodic_state(lin, des, amp, input_index,
-                                                               unit_states, s0 * h,
-                                                               discrete_h=discrete_h))
+        x0 = np.array([state_at(plant.model, *_periodic_state(lin, des, amp, unit_states,
+                                                               s0 * h, discrete_h=discrete_h))
                        for s0 in start])
     else:
         x0 = np.tile(state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv)), (runs, 1))
@@ -247,8 +246,8 @@ def _sum_sines(w: np.ndarray, phases: np.ndarray, t: np.ndarray,
     return out
 
 
-def _periodic_state(lin, des: MultisineDesign, amp: float, input_index: int,
-                    unit_states: np.ndarray | None, t0: float = 0.0, *,
+def _periodic_state(lin, des: MultisineDesign, amp: float, unit_states: np.ndarray,
+                    t0: float = 0.0, *,
                     discrete_h: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """q(t0), qdot(t0) of the periodic steady state.
 
@@ -260,8 +259,7 @@ def _periodic_state(lin, des: MultisineDesign, amp: float, input_index: int,
     q = np.zeros(lin.nv, dtype=complex)
     v = np.zeros(lin.nv, dtype=complex)
     for k, (f, p) in enumerate(zip(des.freqs_hz, des.phases)):
-        unit = (linear.steady_state_unit(lin, f, input_index) if unit_states is None
-                else unit_states[k])
+        unit = unit_states[k]
         w = 2 * np.pi * f
         if discrete_h is None:
             X = amp * np.exp(1j * (p + w * t0)) * unit
@@ -302,15 +300,11 @@ def euler_periodic_states(model, lin, freqs_hz: np.ndarray, h: float, input_inde
         damping = np.asarray(model.dof_damping, dtype=float)
         if damping.any():
             M = M + h * scipy.sparse.diags(damping)
-    b = lin.B[:, input_index].astype(float)
+    b = lin.B[:, [input_index]].astype(float)
     X = np.asarray(continuous)
-    V = extend_basis(np.zeros((lin.nv, 0)), np.hstack([X.real.T, X.imag.T, b[:, None]]))
+    V = extend_basis(np.zeros((lin.nv, 0)), np.hstack([X.real.T, X.imag.T, b]))
     KV, MV, CV = (np.asarray(A @ V) for A in (K, M, C))
-    Kr, Mr, Cr, br = V.T @ KV, V.T @ MV, V.T @ CV, V.T @ b
     we2, sc = euler_operators(2 * np.pi * np.asarray(freqs_hz), h)
-    Z = Kr[None] - we2[:, None, None] * Mr[None] + sc[:, None, None] * Cr[None]
-    q = np.linalg.solve(Z, np.broadcast_to(br.astype(complex), (len(we2), len(br)))[..., None])
-    q = q[..., 0]
-    states = q @ V.T
-    R = q @ KV.T - we2[:, None] * (q @ MV.T) + sc[:, None] * (q @ CV.T) - b[None]
-    return states, np.linalg.norm(R, axis=1) / np.linalg.norm(b)
+    q = pencil_solve(V.T @ KV, V.T @ MV, V.T @ CV, V.T @ b, -we2, sc)
+    return (apply_basis(V, q)[:, :, 0],
+            pencil_residuals(KV, MV, CV, b, q, -we2, sc))
