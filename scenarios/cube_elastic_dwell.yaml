@@ -21,9 +21,10 @@ model:
              height: 0.08, base_pair_angle_deg: 20.0, platform_pair_angle_deg: 20.0,
              platform_mass: 1.5}
 analysis:
-  # 1 mN per wheel and axis: the FRF is per newton, and at 1 N the free box's rigid rotations
-  # (mrad at 1 Hz) turn the plate sensors' frames enough to mix lines (residual up to -13 dB
-  # re the response above 65 Hz, 0.5 dB off the linear FRF); at 1 mN every line is below -50 dB.
+  # 1 mN per wheel and axis, as cube_elastic.yaml: the FRF is per newton, and at 1 N the free
+  # box's rigid rotations (mrad at 1 Hz) turn the plate sensors' frames enough to mix the
+  # multisine's lines (measured there: residual up to -13 dB re the response, 0.5 dB off the
+  # linear FRF; at 1 mN below -53 dB). A dwell drives one line at a time; not measured here.
   force_amplitude_n: 1.0e-3
   method: sine_dwell
   frequencies_hz: {spacing: linear, start_hz: 1.0, stop_hz: 200.0, count: 200}
