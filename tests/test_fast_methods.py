@@ -147,21 +147,82 @@ def test_euler_operators_tend_to_the_continuous_ones():
     np.testing.assert_allclose(sc, 1j * w + w**2 * h / 2 - 1j * w**3 * h**2 / 6, rtol=1e-6)
 
 
-@pytest.mark.parametrize("name", ["lumped_2stage", "lumped_3stage_y"])
-def test_euler_multisine_starts_on_its_own_periodic_orbit(name):
-    # One period per run from Euler's periodic orbit: nothing is left to decay, so two runs
-    # started half a period apart agree to round-off (from the continuous steady state the
-    # O(w h) mismatch left up to -37 dB on the 3-stage chain), and the line values differ
-    # from the exact chain only by Euler's first-order error (h = 2e-5 s: < 0.05 dB).
+def _euler_multisine(name: str, **multisine):
     raw = load_raw(SCENARIOS / f"{name}.yaml")
     raw["analysis"].update(
         method="multisine", integrator="Euler", timestep_s=2e-5,
         frequencies_hz={"spacing": "linear", "start_hz": 1.0, "stop_hz": 200.0, "count": 200},
-        multisine={"resolution_hz": 1.0, "periods": 1, "runs": 2})
-    scenario = validate(raw)
+        multisine={"resolution_hz": 1.0, "periods": 1, **multisine})
+    return validate(raw)
+
+
+@pytest.mark.parametrize("name,runs", [("lumped_2stage", 2), ("lumped_3stage_y", 2),
+                                       ("lumped_3stage_y", 3), ("lumped_3stage_y", 1)])
+def test_euler_multisine_starts_on_its_own_periodic_orbit(name, runs):
+    # One period split between the runs, each started on Euler's periodic orbit at its own
+    # phase: nothing is left to decay, so the joins carry round-off only (from the
+    # continuous steady state the O(w h) mismatch left up to -37 dB on the 3-stage chain),
+    # the runs step one period between them, and the line values differ from the exact
+    # chain only by Euler's first-order error (h = 2e-5 s: < 0.05 dB).
+    scenario = _euler_multisine(name, runs=runs)
     result = run_case(scenario)
     o = result.frf.output("transmissibility")
     assert np.max(o.transient_db) < -100.0
     assert not o.untrusted.any()
+    assert result.frf.extra["steps"] == design(result.frf.freqs_hz, scenario.analysis).steps_per_period
     exact = chain_exact(scenario, result.frf.freqs_hz)
     assert np.max(np.abs(o.db - to_db(exact))) < 0.05
+
+
+#: The joins' transient is computed for the linearised Euler step, which a chain of slide
+#: joints and springs is: predicted and true transient agree to round-off on it (measured
+#: within 0.11 dB, the rest the reference's own residual); 0.5 dB is the tolerance.
+JOIN_CHECK_TOL_DB = 0.5
+
+
+@pytest.mark.parametrize("name,runs", [("lumped_3stage_y", 2), ("lumped_2stage", 3)])
+def test_split_period_check_is_the_transient_the_joins_leave(monkeypatch, name, runs):
+    """Started off the orbit (on the continuous steady state instead), each run carries a
+    real transient into the joined period. The check, computed from the state mismatch at
+    the joins alone, must equal the true error of every line against a settled run of the
+    same Euler model (independent: one whole period discarded, no joins), and flag exactly
+    the lines whose true error is above the trust threshold."""
+    from satsim.analysis.frf import TRUST_THRESHOLD_DB
+    from satsim.simulation import multisine
+
+    settled = run_case(_euler_multisine(name, runs=1, settle_periods=1))
+    truth = settled.frf.output("transmissibility").response
+    monkeypatch.setattr(multisine, "euler_periodic_states",
+                        lambda model, lin, f, h, i, continuous: (np.asarray(continuous),
+                                                                 np.zeros(len(f))))
+    o = run_case(_euler_multisine(name, runs=runs)).frf.output("transmissibility")
+    true_db = 20 * np.log10(np.abs(o.response - truth) / np.abs(truth))
+    assert true_db.max() > TRUST_THRESHOLD_DB  # the start really left a transient
+    sel = true_db > -100.0
+    assert sel.sum() > 150
+    assert np.max(np.abs(o.transient_db[sel] - true_db[sel])) < JOIN_CHECK_TOL_DB
+    clear = np.abs(true_db - TRUST_THRESHOLD_DB) > JOIN_CHECK_TOL_DB
+    np.testing.assert_array_equal(o.untrusted[clear], (true_db > TRUST_THRESHOLD_DB)[clear])
+
+
+def test_split_period_log_frames_cover_the_period_in_order():
+    """Logs of a split period: frames from every run, in time order, evenly spaced over
+    one period, each with the state MuJoCo reached after that step."""
+    from satsim.pipeline import build
+    from satsim.simulation import multisine
+    from satsim.simulation.dwell import Recording
+
+    scenario = _euler_multisine("lumped_3stage_y", runs=3)
+
+    _, plant, lin = build(scenario)
+    freqs = scenario.analysis.frequencies()
+    res = multisine.run_multisine(plant, lin, freqs, scenario.analysis,
+                                  record=Recording(frames_per_period=8, periods=1))
+    (trace,) = res.traces
+    des = design(freqs, scenario.analysis)
+    h = scenario.analysis.timestep_s
+    step = np.diff(trace.time_s)
+    np.testing.assert_allclose(step, step[0], rtol=1e-9)
+    assert trace.time_s[0] == 0.0
+    assert trace.time_s[-1] + step[0] == pytest.approx(des.steps_per_period * h)
+    np.testing.assert_allclose(trace.state_time_s, trace.time_s + h, rtol=1e-9)

@@ -394,12 +394,15 @@ class Multisine(Strict):
     frequencies; ``settle_periods`` discarded, then ``periods`` measured (the last gives the
     FRF; with two or more, the change between the last two is the residual transient).
 
-    ``runs`` independent simulations of it, started from the linearised periodic steady state
-    at evenly spaced phases of the period (run r at r T / runs), step in parallel threads; the
-    FRF is their mean. With one measured period the change between the first two runs is the
-    residual transient: two runs on two cores cost the wall time of one period where two
-    periods in sequence cost two. 0: one run per available core, at least two when ``periods``
-    is 1.
+    ``runs`` simulations started from the linearised periodic steady state at evenly spaced
+    phases of the period (run r at r T / runs) step in parallel threads. Under Euler with one
+    measured period and no settling they start on the Euler step's own periodic orbit and
+    split the period between them (run r steps from r T / runs to the next run's start): the
+    joined period gives the FRF, and the state mismatch at the joins gives each line's
+    residual transient; two runs on two cores cost the wall time of half a period. Otherwise
+    each run steps every period and the FRF is their mean; with one measured period the
+    change between the first two runs is the residual transient. 0: one run per available
+    core (at least two when ``periods`` is 1 and the period is not split).
     """
 
     resolution_hz: PositiveFloat = 1.0

@@ -39,13 +39,19 @@ class Projection:
       residual: (n_freqs,) relative residual ||Z V q - B||_F / ||B||_F at each frequency (at
         the shifts, where X is in the basis, only round-off).
       shifts_hz: frequencies where a sparse factorisation was made.
-      basis_size: columns of V.
+      basis: (nv x r) the real orthonormal basis V (its span holds every X(w) within
+        ``rtol``; systems near this one can be solved in it too).
     """
 
     states: np.ndarray
     residual: np.ndarray
     shifts_hz: np.ndarray
-    basis_size: int
+    basis: np.ndarray
+
+    @property
+    def basis_size(self) -> int:
+        """Columns of V."""
+        return self.basis.shape[1]
 
 
 #: Largest relative residual of a test solve accepted from a factorisation with diagonal
@@ -189,8 +195,7 @@ def project(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, *, rtol: float = RTOL,
         if not queue:  # every open frequency is a shift already: round-off bound
             return None
     states = apply_basis(V, q)
-    return Projection(states=states, residual=res, shifts_hz=freqs[sorted(shifts)],
-                      basis_size=V.shape[1])
+    return Projection(states=states, residual=res, shifts_hz=freqs[sorted(shifts)], basis=V)
 
 
 def _next_shifts(res: np.ndarray, rtol: float, used: set[int], most: int = 4) -> list[int]:

@@ -3,11 +3,14 @@
 u(t) = A sum_k sin(w_k t + phi_k), w_k = 2 pi k df, Schroeder phases phi_k = -pi k (k-1) / K.
 One period T = 1/df holds every line exactly (no leakage). Under Euler the run starts on
 the periodic orbit of the Euler step itself (``euler_periodic_states``): nothing is left to
-decay. Other integrators start from the linearised model's periodic steady state, and what
-must decay is the discrete-vs-linear difference. The last period gives the FRF, the one
-before it (if run) shows what transient is left.
-Several runs started at evenly spaced phases of the period step in parallel threads and are
-averaged; with one measured period, the difference between two of them is the transient check.
+decay, so one measured period is split between the runs (run r steps its share from the
+orbit state at its own phase, in parallel threads) and the joined period gives the FRF; the
+state mismatch where one run ends and the next began is all the transient the joined period
+can hold, and ``junction_states`` turns it into each line's error (exact for the linearised
+step), the transient check. Other integrators start from the linearised model's periodic
+steady state, and what must decay is the discrete-vs-linear difference: each run steps whole
+periods from its own phase, the last period gives the FRF, the one before it (if run) shows
+what transient is left, and with one period the difference between two runs is the check.
 """
 
 from __future__ import annotations
@@ -18,10 +21,11 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 import scipy.sparse
+import scipy.sparse.linalg
 
 from satsim.analysis import transient
 from satsim.scenario.schema import Analysis, InitialState, Integrator
-from satsim.simulation import linear
+from satsim.simulation import krylov, linear
 from satsim.simulation.krylov import apply_basis, extend_basis, pencil_residuals, pencil_solve
 from satsim.simulation.dwell import (
     Recording,
@@ -84,21 +88,36 @@ def design(freqs_hz: np.ndarray, analysis: Analysis) -> MultisineDesign:
     return MultisineDesign(harmonics=k, resolution_hz=df, steps_per_period=n, phases=phases)
 
 
+def splits_period(analysis: Analysis) -> bool:
+    """One measured period, nothing discarded, Euler started on its periodic orbit: the
+    period is split between the runs (run r steps its share of it from the orbit at its own
+    phase) and the joins carry the transient check (``junction_states``)."""
+    ms = analysis.multisine
+    return (analysis.integrator is Integrator.EULER and ms.periods == 1
+            and ms.settle_periods == 0
+            and analysis.settle.initial_state is InitialState.LINEAR_STEADY_STATE)
+
+
 def run_count(analysis: Analysis) -> int:
     """Parallel runs of the multisine (``analysis.multisine.runs``; 0: one per available core,
-    at least two when one period is measured, so the result carries a transient check)."""
+    and where the period is not split at least two when one period is measured, so the
+    result carries a transient check)."""
     ms = analysis.multisine
     if ms.runs > 0:
         return ms.runs
+    if splits_period(analysis):
+        return thread_count(analysis.threads)
     return max(2 if ms.periods == 1 else 1, thread_count(analysis.threads))
 
 
 def simulated_time(freqs_hz: np.ndarray, analysis: Analysis) -> float:
     """Simulated seconds of one input's multisine (settling and measured periods of every
-    run): what ``run_multisine`` reports progress in."""
+    run; a split period once in all): what ``run_multisine`` reports progress in."""
     ms = analysis.multisine
-    return (run_count(analysis) * (ms.settle_periods + ms.periods)
-            * design(freqs_hz, analysis).steps_per_period * analysis.timestep_s)
+    period = design(freqs_hz, analysis).steps_per_period * analysis.timestep_s
+    if splits_period(analysis):
+        return period
+    return run_count(analysis) * (ms.settle_periods + ms.periods) * period
 
 
 @dataclass(frozen=True)
@@ -106,12 +125,15 @@ class MultisineResult:
     """FRF per line (n_lines x n_outputs).
 
     Attributes:
-      response: the mean over the runs of each run's last period.
-      check: two estimates whose difference is the residual transient: ``response`` plus
-        the transient its runs' last periods still hold (extrapolated from shifted one-period
-        windows over the last two periods: analysis.transient) and ``response`` (two or more
-        periods), else the first two runs' last periods; both ``response`` for a single run of
-        one period (no check).
+      response: split period (``splits_period``): the DFT of the joined period; else the
+        mean over the runs of each run's last period.
+      check: two estimates whose difference is the residual transient: split period:
+        ``response`` and ``response`` less the transient the joins leave in it (exact for
+        the linearised Euler step: ``junction_states``); two or more periods: ``response``
+        plus the transient its runs' last periods still hold (extrapolated from shifted
+        one-period windows over the last two periods: analysis.transient) and ``response``;
+        else the first two runs' last periods; both ``response`` for a single run of one
+        period (no check).
       steps: steps taken over all runs.
     """
 
@@ -145,20 +167,27 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     # One period of the held drive (sampled at step midpoints) and of its fundamentals.
     held = amp * _sum_sines(w, des.phases, (n_step + 0.5) * h)
     fund = amp * _sum_sines(w, des.phases, n_step * h, sinc)
+    split = splits_period(analysis)
     periods = ms.settle_periods + ms.periods
     total = periods * N
-    runs = run_count(analysis)
+    runs = min(run_count(analysis), N) if split else run_count(analysis)
     start = np.array([round(r * N / runs) for r in range(runs)])  # first step of each run
+    # Split: run r steps from its start to the next run's (the last to the period's end).
+    steps_of = np.diff(np.append(start, N)) if split else np.full(runs, total)
     pattern = plant.G[input_index]
     n_out = len(plant.output_names)
     W = np.vstack([plant.W0, plant.W1])
     offsets = np.concatenate([plant.offsets, np.zeros(n_out)])
     feed = feedthrough(plant, lin, input_index)
-    keep_from = (periods - min(ms.periods, 2)) * N  # the last (up to) two periods are kept
-    window = np.empty((runs, total - keep_from, 2 * n_out))
+    keep_from = 0 if split else (periods - min(ms.periods, 2)) * N  # the last (up to) two periods
+    # Split: one joined period, indexed by phase; else each run's kept periods.
+    window = (np.empty((N, 2 * n_out)) if split
+              else np.empty((runs, total - keep_from, 2 * n_out)))
     decim = (recording_decimation(N, h, float(des.freqs_hz.max()), record.frames_per_period)
              if record is not None else 1)
     kept: list[tuple] = []
+    x0 = _initial_states(plant, lin, des, analysis, amp, start, input_index, unit_states)
+    ends = np.empty_like(x0)
 
     def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
         steps = (np.rint(t / h).astype(int) + start[idx][:, None]) % N
@@ -169,46 +198,64 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
         phase = (steps + start[i]) % N
         u = held[phase]
         y = sens @ W.T + offsets + np.outer(fund[phase] - u, feed)
-        sel = steps >= keep_from
-        window[i, steps[sel] - keep_from] = y[sel]
-        if record is not None and i == 0:
-            rec = (steps >= total - N) & ((steps - (total - N)) % decim == 0)
-            if rec.any():
-                kept.append((t[rec], u[rec], sens[rec], state[rec]))
+        if split:
+            window[phase] = y
+            rec = phase % decim == 0
+        else:
+            sel = steps >= keep_from
+            window[i, steps[sel] - keep_from] = y[sel]
+            last = steps >= total - N
+            rec = last & ((steps - (total - N)) % decim == 0) if i == 0 else np.zeros_like(last)
+        if record is not None and rec.any():
+            kept.append((phase[rec] * h if split else t[rec], u[rec], sens[rec], state[rec]))
+        if step0 + len(t) == steps_of[i]:
+            ends[i] = state[-1]
 
-    discrete_h = None
-    if analysis.settle.initial_state is InitialState.LINEAR_STEADY_STATE:
-        if unit_states is None:
-            unit_states = np.array([linear.steady_state_unit(lin, f, input_index)
-                                    for f in des.freqs_hz])
-        if analysis.integrator is Integrator.EULER:
-            # Start on the periodic orbit of the Euler step itself, not the continuous one:
-            # then nothing is left to decay (else the O(w h) mismatch decays at the modes'
-            # own rates, over seconds for lightly damped plate modes).
-            euler, residual = euler_periodic_states(plant.model, lin, des.freqs_hz, h,
-                                                    input_index, unit_states)
-            if np.max(residual) <= EULER_STATE_RTOL:
-                unit_states, discrete_h = euler, h
-        x0 = np.array([state_at(plant.model, *_periodic_state(lin, des, amp, unit_states,
-                                                               s0 * h, discrete_h=discrete_h))
-                       for s0 in start])
-    else:
-        x0 = np.tile(state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv)), (runs, 1))
-    run_chunked(plant.model, x0, np.full(runs, total), control, on_chunk, timestep=h,
+    run_chunked(plant.model, x0, steps_of, control, on_chunk, timestep=h,
                 nthread=runs,
                 diverged=lambda i, k, s: divergence_message(plant, lin, analysis, "multisine", k, s),
                 step_progress=(lambda k: progress(k * h)) if progress else None)
 
+    drive = (amp * sinc * np.exp(1j * des.phases))[:, None]
+
+    def lines(F: np.ndarray) -> np.ndarray:
+        """Outputs per unit drive from the DFT sum_n y_n e^(-i w n h) of the recorded
+        columns over one period (absolute step n)."""
+        Z = 1j * (2.0 / N) * F  # Im-convention amplitudes
+        return (Z[:, :n_out] + 1j * w[:, None] * Z[:, n_out:]) / drive
+
     def per_period(block: np.ndarray, t0: float) -> np.ndarray:
         F = np.fft.rfft(block, axis=0)[des.harmonics]  # (K x 2 n_out)
-        c = (2.0 / N) * F * np.exp(-1j * w * t0)[:, None]
-        Z = 1j * c  # Im-convention amplitudes
-        Y = Z[:, :n_out] + 1j * w[:, None] * Z[:, n_out:]
-        drive = (amp * sinc * np.exp(1j * des.phases))[:, None]
-        return Y / drive + plant.Wu[:, input_index][None, :]
+        return lines(F * np.exp(-1j * w * t0)[:, None]) + plant.Wu[:, input_index][None, :]
 
-    # Each run's time origin is its start step: the DFT phase is referred to absolute time.
-    last = [per_period(window[r, -N:], (start[r] + total - N) * h) for r in range(runs)]
+    if split:
+        response = per_period(window, 0.0)
+        # The transient the joins leave: its states' DFT, then the sensors' and outputs'.
+        jq, jv = _joins(plant.model, ends, x0[(np.arange(runs) + 1) % runs])
+        Q, V, A = junction_states(plant.model, lin, des.freqs_hz, h, start + steps_of, jq, jv)
+        S = Q @ lin.Sq.T + V @ lin.Sv.T + A @ lin.Sa.T
+        check = (response, response - lines(S @ W.T))
+    else:
+        # Each run's time origin is its start step: the DFT phase is referred to absolute time.
+        last = [per_period(window[r, -N:], (start[r] + total - N) * h) for r in range(runs)]
+        response = np.mean(last, axis=0)
+        check = _run_check(window, last, per_period, start, keep_from, N, h)
+    traces = ()
+    if record is not None and kept:
+        t, u, s, x = (np.concatenate([p[k] for p in kept]) for k in range(4))
+        order = np.argsort(t, kind="stable")
+        t, u, s, x = t[order], u[order], s[order], x[order]
+        m = plant.model
+        traces = (Trace(freq_hz=float(des.resolution_hz), input_name=plant.input_names[input_index],
+                        time_s=t, drive_n=u, sensordata=s, state_time_s=x[:, 0],
+                        qpos=x[:, 1:1 + m.nq], qvel=x[:, 1 + m.nq:1 + m.nq + m.nv]),)
+    return MultisineResult(freqs_hz=des.freqs_hz, response=response, check=check,
+                           steps=int(steps_of.sum()), traces=traces, runs=runs)
+
+
+def _run_check(window: np.ndarray, last: list[np.ndarray], per_period, start: np.ndarray,
+               keep_from: int, N: int, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """The transient check of whole-period runs (``MultisineResult.check``)."""
     response = np.mean(last, axis=0)
     if window.shape[1] >= 2 * N:
         # What each run's last period still holds of the decaying transient, from windows
@@ -218,21 +265,49 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
         left = np.mean([transient.residual(np.array([
             per_period(window[r, N - j * shift:2 * N - j * shift],
                        (start[r] + keep_from + N - j * shift) * h)
-            for j in range(RESIDUAL_WINDOWS - 1, -1, -1)])) for r in range(runs)], axis=0)
-        check = (response + left, response)
-    elif runs >= 2:
-        check = (last[0], last[1])
-    else:
-        check = (response, response)
-    traces = ()
-    if record is not None and kept:
-        t, u, s, x = (np.concatenate([p[k] for p in kept]) for k in range(4))
-        m = plant.model
-        traces = (Trace(freq_hz=float(des.resolution_hz), input_name=plant.input_names[input_index],
-                        time_s=t, drive_n=u, sensordata=s, state_time_s=x[:, 0],
-                        qpos=x[:, 1:1 + m.nq], qvel=x[:, 1 + m.nq:1 + m.nq + m.nv]),)
-    return MultisineResult(freqs_hz=des.freqs_hz, response=response, check=check,
-                           steps=runs * total, traces=traces, runs=runs)
+            for j in range(RESIDUAL_WINDOWS - 1, -1, -1)])) for r in range(len(last))], axis=0)
+        return response + left, response
+    if len(last) >= 2:
+        return last[0], last[1]
+    return response, response
+
+
+def _initial_states(plant: Plant, lin: linear.LinearModel, des: MultisineDesign,
+                    analysis: Analysis, amp: float, start: np.ndarray, input_index: int,
+                    unit_states: np.ndarray | None) -> np.ndarray:
+    """Full-physics state of each run at its start step (state time = that step's time)."""
+    h = analysis.timestep_s
+    if analysis.settle.initial_state is not InitialState.LINEAR_STEADY_STATE:
+        return np.tile(state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv)), (len(start), 1))
+    if unit_states is None:
+        unit_states = np.array([linear.steady_state_unit(lin, f, input_index)
+                                for f in des.freqs_hz])
+    discrete_h = None
+    if analysis.integrator is Integrator.EULER:
+        # Start on the periodic orbit of the Euler step itself, not the continuous one:
+        # then nothing is left to decay (else the O(w h) mismatch decays at the modes'
+        # own rates, over seconds for lightly damped plate modes).
+        euler, residual = euler_periodic_states(plant.model, lin, des.freqs_hz, h,
+                                                input_index, unit_states)
+        if np.max(residual) <= EULER_STATE_RTOL:
+            unit_states, discrete_h = euler, h
+    x0 = np.array([state_at(plant.model, *_periodic_state(lin, des, amp, unit_states,
+                                                           s0 * h, discrete_h=discrete_h))
+                   for s0 in start])
+    if splits_period(analysis):
+        x0[:, 0] = start * h  # the joined period's traces carry absolute times
+    return x0
+
+
+def _joins(model: mujoco.MjModel, ends: np.ndarray, nexts: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """(runs x nv) position and velocity differences, end state of each run less the start
+    state of the run that takes over from it (positions in the tangent space)."""
+    nq, nv = model.nq, model.nv
+    dq = np.empty((len(ends), nv))
+    for r, (a, b) in enumerate(zip(ends, nexts)):
+        mujoco.mj_differentiatePos(model, dq[r], 1.0, b[1:1 + nq], a[1:1 + nq])
+    return dq, ends[:, 1 + nq:1 + nq + nv] - nexts[:, 1 + nq:1 + nq + nv]
 
 
 def _sum_sines(w: np.ndarray, phases: np.ndarray, t: np.ndarray,
@@ -286,25 +361,111 @@ def euler_operators(w: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
     return (2 * np.sin(0.5 * w * h) / h) ** 2, (1 - np.exp(-1j * w * h)) / h
 
 
+def euler_mass(model: mujoco.MjModel, M, h: float):
+    """The mass Euler's velocity update sees: M + h D where MuJoCo treats joint damping D
+    implicitly (``eulerdamp``, on unless disabled)."""
+    if not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_EULERDAMP:
+        damping = np.asarray(model.dof_damping, dtype=float)
+        if damping.any():
+            return M + h * scipy.sparse.diags(damping)
+    return M
+
+
 def euler_periodic_states(model, lin, freqs_hz: np.ndarray, h: float, input_index: int,
                           continuous: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """States X_k (n_lines x nv) per unit input of Euler's periodic orbit at each line, and
     the relative residual of each (n_lines,).
 
     Solved in the span of the continuous states ``continuous`` (n_lines x nv, the Euler
-    states differ from them by O(w h)), the residual checked on the full matrices. Joint
-    damping that MuJoCo's Euler treats implicitly (``eulerdamp``) adds h D to the mass.
+    states differ from them by O(w h)), the residual checked on the full matrices.
     """
     K, M, C = lin.sparse
-    if not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_EULERDAMP:
-        damping = np.asarray(model.dof_damping, dtype=float)
-        if damping.any():
-            M = M + h * scipy.sparse.diags(damping)
     b = lin.B[:, [input_index]].astype(float)
     X = np.asarray(continuous)
     V = extend_basis(np.zeros((lin.nv, 0)), np.hstack([X.real.T, X.imag.T, b]))
+    states, residual = _euler_in_basis(K, euler_mass(model, M, h), C, b, V,
+                                       2 * np.pi * np.asarray(freqs_hz), h)
+    return states[:, :, 0], residual
+
+
+def _euler_in_basis(K, M, C, B: np.ndarray, V: np.ndarray, w: np.ndarray, h: float
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """X (n x nv x n_rhs) solving Euler's (K + s_c C - w_e^2 M) X = B in the span of V, and
+    the relative residual at each frequency on the full matrices."""
     KV, MV, CV = (np.asarray(A @ V) for A in (K, M, C))
-    we2, sc = euler_operators(2 * np.pi * np.asarray(freqs_hz), h)
-    q = pencil_solve(V.T @ KV, V.T @ MV, V.T @ CV, V.T @ b, -we2, sc)
-    return (apply_basis(V, q)[:, :, 0],
-            pencil_residuals(KV, MV, CV, b, q, -we2, sc))
+    we2, sc = euler_operators(w, h)
+    q = pencil_solve(V.T @ KV, V.T @ MV, V.T @ CV, V.T @ B, -we2, sc)
+    return apply_basis(V, q), pencil_residuals(KV, MV, CV, B, q, -we2, sc)
+
+
+#: Relative residual of the join-transient solves (the check needs a few digits at most).
+JUNCTION_RTOL = 1e-3
+
+
+def euler_solve(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, h: float,
+                rtol: float = JUNCTION_RTOL) -> np.ndarray:
+    """X (n_freqs x nv x n_rhs) solving Euler's (K + s_c C - w_e^2 M) X = B at each line.
+
+    Small systems: dense solves. Large ones: in the Krylov basis of the continuous system
+    (krylov.project), the residual checked at every line on the full matrices; lines
+    still above ``rtol`` (or all, without a converged basis) get a sparse factorisation.
+    """
+    w = 2 * np.pi * np.asarray(freqs_hz, dtype=float)
+    we2, sc = euler_operators(w, h)
+    B = np.asarray(B, dtype=float)
+    K, M, C = (scipy.sparse.csc_matrix(A) for A in (K, M, C))
+    if K.shape[0] <= linear.DENSE_SOLVE_MAX_NV:
+        Kd, Md, Cd = (A.toarray() for A in (K, M, C))
+        return np.array([np.linalg.solve(Kd - a * Md + c * Cd, B) for a, c in zip(we2, sc)])
+    proj = krylov.project(K, M, C, B, freqs_hz, rtol=rtol)
+    if proj is None:
+        X, res = np.zeros((len(w), K.shape[0], B.shape[1]), dtype=complex), np.full(len(w), np.inf)
+    else:
+        X, res = _euler_in_basis(K, M, C, B, proj.basis, w, h)
+    for k in np.flatnonzero(res > rtol):
+        Z = (K - we2[k] * M + sc[k] * C).tocsc()
+        X[k] = scipy.sparse.linalg.splu(Z, permc_spec="MMD_AT_PLUS_A").solve(B.astype(complex))
+    return X
+
+
+def junction_states(model: mujoco.MjModel, lin: linear.LinearModel, freqs_hz: np.ndarray,
+                    h: float, ends_at: np.ndarray, jq: np.ndarray, jv: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """What the joins of a split period leave in its DFT: sum_n e_n z^-n (z = e^(i w h)) of
+    the state error e_n over the joined period, for its positions Q, velocities V and the
+    accelerations A the sensors see (each n_lines x nv).
+
+    Run s ends at step ``ends_at[s]`` (the last at N) with state error r_s = (jq_s, jv_s)
+    against the orbit state the next run starts from. For the linearised Euler step
+    q_(n+1) = q_n + h v_(n+1), M_e (v_(n+1) - v_n) = -h (K q_n + C v_n) (M_e: ``euler_mass``),
+    the error sequence of the joined period is periodic with jumps g = -r_s where the runs
+    take over, and whatever error each run started with cancels out of it:
+      (K + s_c C - w_e^2 M_e) Q = (M_e / h - C) Gv + ((z - 1) M_e / h^2 + C / h) Gq,
+      V = s_c Q + Gv - Gq / h,  A = -M^-1 (K Q + C V),
+    with G = -sum_s r_s z^(-ends_at[s]) (with one run: the classic periodicity residual
+    x(N) - x(0) of one period).
+    """
+    K, M, C = lin.sparse
+    Me = euler_mass(model, M, h)
+    w = 2 * np.pi * np.asarray(freqs_hz, dtype=float)
+    z = np.exp(1j * w * h)
+    _, sc = euler_operators(w, h)
+    runs = len(ends_at)
+    a = (Me @ jv.T) / h - C @ jv.T + (C @ jq.T) / h  # (nv x runs)
+    b = (Me @ jq.T) / h**2
+    rhs = np.hstack([a, b])
+    scale = np.linalg.norm(rhs, axis=0)
+    scale[scale == 0] = 1.0
+    X = euler_solve(K, Me, C, rhs / scale, freqs_hz, h) * scale
+    phase = np.exp(-1j * np.outer(w, ends_at) * h)  # (n_lines x runs): z^-ends_at
+    Q = -(np.einsum("kns,ks->kn", X[:, :, :runs], phase)
+          + (z - 1)[:, None] * np.einsum("kns,ks->kn", X[:, :, runs:], phase))
+    Gq, Gv = -phase @ jq, -phase @ jv
+    V = sc[:, None] * Q + Gv - Gq / h
+    force = -(K @ Q.T + C @ V.T)
+    if lin.nv <= linear.DENSE_SOLVE_MAX_NV:
+        A = np.linalg.solve(M.toarray(), force)
+    else:
+        lu = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(M))
+        A = lu.solve(np.ascontiguousarray(force.real)) + 1j * lu.solve(np.ascontiguousarray(force.imag))
+    return Q, V, A.T
