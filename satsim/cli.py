@@ -202,7 +202,7 @@ def cmd_run(args) -> int:
                                            f"({scenario.study.parameter} = {value})"
                                            if scenario.study else "")
             results.append(run_case(case, study_value=value, progress=bars,
-                                    built=prepared[k].built))
+                                    built=prepared[k].built, plant=prepared[k].plant))
         bars.close()
         (tmp / "model.xml").write_text(results[0].generated.xml)
         (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))

@@ -33,13 +33,16 @@ class CaseResult:
     #: input name -> (n_freqs x n_outputs) complex FRF of every output (``generated.outputs``
     #: order) per unit of that input: the run's main result (time domain, else linear).
     components: dict[str, np.ndarray] = field(default_factory=dict)
+    #: The compiled model the case ran (outputs describe it without compiling it again).
+    plant: Plant | None = None
 
 
-def build(scenario: Scenario) -> tuple[GeneratedModel, Plant, linear.LinearModel]:
-    """Generate, compile and linearise the scenario's model."""
-    generated = generate(scenario)
-    plant = compile_plant(generated)
-    return generated, plant, linear.linearize(plant)
+def build(scenario: Scenario, plant: Plant | None = None
+          ) -> tuple[GeneratedModel, Plant, linear.LinearModel]:
+    """Generate, compile and linearise the scenario's model (``plant``: compiled already)."""
+    if plant is None:
+        plant = compile_plant(generate(scenario))
+    return plant.source, plant, linear.linearize(plant)
 
 
 def lumped_references(scenario: Scenario, freqs_hz: np.ndarray
@@ -96,17 +99,18 @@ def run_frequencies(scenario: Scenario) -> np.ndarray:
 
 def run_case(scenario: Scenario, *, study_value: Any = None,
              progress: Progress = SILENT,
-             built: tuple[GeneratedModel, Plant, linear.LinearModel] | None = None
-             ) -> CaseResult:
+             built: tuple[GeneratedModel, Plant, linear.LinearModel] | None = None,
+             plant: Plant | None = None) -> CaseResult:
     """Run one scenario case: linear FRF always, sine dwell unless method is frequency_domain.
 
     Each drive input that a report uses is swept on its own (one sweep per input).
     ``progress`` hears the stages: linearising, the linearised FRF (lines), the sine dwells
     or each input's multisine (simulated seconds). ``built``: ``build(scenario)`` made
-    and its time step checked already (``preflight.prepare``), neither done again.
+    and its time step checked already (``preflight.prepare``), neither done again;
+    ``plant``: the scenario's model compiled already (not generated and compiled again).
     """
     progress.stage("linearising")
-    generated, plant, lin = built or build(scenario)
+    generated, plant, lin = built or build(scenario, plant)
     method = scenario.analysis.method
     if built is None and method in (Method.SINE_DWELL, Method.MULTISINE):
         stability.check_timestep(lin, scenario.analysis)  # preflight checked what it built
@@ -179,4 +183,5 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     return CaseResult(scenario=scenario, study_value=study_value, generated=generated,
                       frf=sweep, modes=lin.default_modes, traces=tuple(traces),
                       components={n: (lin_h if h is None else h)
-                                  for n, (lin_h, h, _) in per_input.items()})
+                                  for n, (lin_h, h, _) in per_input.items()},
+                      plant=plant)

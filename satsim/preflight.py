@@ -17,7 +17,7 @@ from satsim.pipeline import build
 from satsim.runup import check_runup, runup_model
 from satsim.scenario.schema import TIME_DOMAIN_FRF_METHODS, Method, Scenario
 from satsim.simulation.linear import LinearModel
-from satsim.simulation.plant import Plant, compile_model
+from satsim.simulation.plant import Plant, compile_model, compile_plant
 from satsim.simulation.stability import check_timestep
 
 
@@ -38,6 +38,8 @@ class Prepared:
 
     generated: GeneratedModel
     built: tuple[GeneratedModel, Plant, LinearModel] | None = None
+    #: The frequency-domain method's compiled model (``pipeline.run_case(plant=...)``).
+    plant: Plant | None = None
 
 
 def prepare(scenario: Scenario) -> Prepared:
@@ -46,11 +48,11 @@ def prepare(scenario: Scenario) -> Prepared:
     if a.method is Method.RUN_UP:
         check_runup(scenario)
         generated = runup_model(scenario).generated
-    elif a.method in TIME_DOMAIN_FRF_METHODS:  # the step must be stable: needs the linear model
+        compile_model(generated.xml)  # MuJoCo's own refusals (e.g. a mass below mjMINVAL)
+        return Prepared(generated)
+    if a.method in TIME_DOMAIN_FRF_METHODS:  # the step must be stable: needs the linear model
         built = build(scenario)
         check_timestep(built[2], a)
         return Prepared(built[0], built)
-    else:
-        generated = generate(scenario)
-    compile_model(generated.xml)  # MuJoCo's own refusals (e.g. a mass below mjMINVAL)
-    return Prepared(generated)
+    plant = compile_plant(generate(scenario))  # MuJoCo's own refusals, as compile_model
+    return Prepared(plant.source, plant=plant)

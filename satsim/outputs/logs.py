@@ -137,10 +137,11 @@ def _drive_directions(model: mujoco.MjModel) -> np.ndarray:
     return out
 
 
-def model_info(generated, *, absolute_outputs: bool = False) -> ModelInfo:
+def model_info(generated, *, absolute_outputs: bool = False, plant=None) -> ModelInfo:
     """Describe ``generated`` (a GeneratedModel) for the logs; ``absolute_outputs``: its
-    output units are already absolute (a run-up's N, m/s^2), not per newton of drive."""
-    plant = compile_plant(generated)
+    output units are already absolute (a run-up's N, m/s^2), not per newton of drive;
+    ``plant``: ``generated`` compiled already."""
+    plant = plant or compile_plant(generated)
     m = plant.model
     per_actuator = _drive_directions(m)
     G = np.asarray(plant.G, dtype=float)
@@ -391,7 +392,8 @@ def write_logs(folder: Path, *, scenario_text: str, scenario, results,
         raise ValueError("write_logs: results is empty; give one CaseResult per study case")
     log = scenario.outputs.log
     ext = extension or LogExtension()
-    infos = [model_info(r.generated, absolute_outputs=ext.absolute_outputs) for r in results]
+    infos = [model_info(r.generated, absolute_outputs=ext.absolute_outputs,
+                        plant=r.plant) for r in results]
     segments = layout(results, infos)
     true = [poses(infos[s.case], np.asarray(s.trace.qpos)) for s in segments]
     files: list[Path] = []

@@ -50,6 +50,7 @@ class RunUpCase:
     traces: tuple
     frf: None = None
     study_value: None = None
+    plant: None = None  # compiled again by model_info
 
 
 def load_unit(name: str) -> str:

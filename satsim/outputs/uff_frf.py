@@ -151,7 +151,7 @@ def frf_datasets(results, *, study_parameter: str | None = None
     """
     if not results:
         raise OutputError("frf.uff: no case to write")
-    plant = compile_plant(results[0].generated)
+    plant = results[0].plant or compile_plant(results[0].generated)
     try:
         ch = channels(plant)
     except ValueError as err:

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import copy
 import functools
+import queue
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import mujoco
@@ -19,7 +21,7 @@ import scipy.sparse.linalg
 
 from satsim.simulation import krylov, sparsity
 from satsim.simulation.plant import Plant
-from satsim.simulation.threads import single_threaded
+from satsim.simulation.threads import single_threaded, thread_count
 
 #: Finite-difference step for mjd_inverseFD (m or rad). Joint springs are linear; tendon
 #: legs are geometrically nonlinear, so a one-sided difference errs by O(eps / leg length)
@@ -168,29 +170,42 @@ def _coloured_jacobians(m: mujoco.MjModel, d: mujoco.MjData, qvel0: np.ndarray):
         return None
     qpos0 = m.qpos0.copy()
     zero = np.zeros(nv)
+    # MuJoCo's inverse dynamics releases the GIL: the colours are differenced on the
+    # available cores, each thread with its own MjData (3.7 -> 2.6 s linearising the cube).
+    workers = thread_count()
+    datas = queue.SimpleQueue()
+    for _ in range(workers):
+        datas.put(copy.copy(d))
 
-    def perturbed(direction: np.ndarray, kind: str, h: float):
+    def perturbed(dd: mujoco.MjData, direction: np.ndarray, kind: str, h: float):
         if kind == "q":
             q = qpos0.copy()
             mujoco.mj_integratePos(m, q, direction, h)
-            return _inverse(m, d, q, qvel0, zero)
+            return _inverse(m, dd, q, qvel0, zero)
         if kind == "v":
-            return _inverse(m, d, qpos0, qvel0 + h * direction, zero)
-        return _inverse(m, d, qpos0, qvel0, h * direction)
+            return _inverse(m, dd, qpos0, qvel0 + h * direction, zero)
+        return _inverse(m, dd, qpos0, qvel0, h * direction)
 
     def centred(direction: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray]:
-        fp, sp = perturbed(direction, kind, FD_EPS)
-        fm, sm = perturbed(direction, kind, -FD_EPS)
+        dd = datas.get()
+        try:
+            fp, sp = perturbed(dd, direction, kind, FD_EPS)
+            fm, sm = perturbed(dd, direction, kind, -FD_EPS)
+        finally:
+            datas.put(dd)
         return (fp - fm) / (2 * FD_EPS), (sp - sm) / (2 * FD_EPS)
 
     out = {}
     rows_f, cols_f = pat.force.nonzero()
     rows_s, cols_s = pat.sensor.nonzero()
+    with ThreadPoolExecutor(workers) as pool:
+        for kind in ("q", "v", "a"):
+            out[kind] = list(pool.map(centred, [(colour == c).astype(float)
+                                                for c in range(n_colours)],
+                                      [kind] * n_colours))
     for kind in ("q", "v", "a"):
-        df = np.zeros((n_colours, nv))
-        ds = np.zeros((n_colours, ns))
-        for c in range(n_colours):
-            df[c], ds[c] = centred((colour == c).astype(float), kind)
+        df = np.array([f for f, _ in out[kind]]).reshape(n_colours, nv)
+        ds = np.array([s for _, s in out[kind]]).reshape(n_colours, ns)
         F = np.zeros((nv, nv))
         F[rows_f, cols_f] = df[colour[cols_f], rows_f]
         S = np.zeros((ns, nv))
@@ -330,11 +345,11 @@ def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False
     freqs = np.asarray(freqs_hz, dtype=float)
     states = frequency_states(lin, freqs, progress)
     w = 2 * np.pi * freqs
-    s = (np.einsum("sn,fni->fsi", lin.Sq, states)
-         + 1j * w[:, None, None] * np.einsum("sn,fni->fsi", lin.Sv, states)
-         - (w**2)[:, None, None] * np.einsum("sn,fni->fsi", lin.Sa, states))
-    out = (np.einsum("os,fsi->foi", lin.W0, s)
-           + 1j * w[:, None, None] * np.einsum("os,fsi->foi", lin.W1, s) + lin.Wu[None])
+    # Matrix products broadcast over the frequencies (np.einsum without optimize loops: 2 s
+    # on the cube's 200 lines, these take milliseconds).
+    s = (lin.Sq @ states + 1j * w[:, None, None] * (lin.Sv @ states)
+         - (w**2)[:, None, None] * (lin.Sa @ states))
+    out = lin.W0 @ s + 1j * w[:, None, None] * (lin.W1 @ s) + lin.Wu[None]
     return (out, states) if keep_states else out
 
 
@@ -380,14 +395,15 @@ def modes(lin: LinearModel, count: int | None = None) -> Modes:
     Lanczos, damping ratios as modal projections phi^T C phi / (2 w) (exact for
     proportional damping, which flex stiffness damping is).
     """
-    K, M = _symmetric(lin.K), _symmetric(lin.M)
     if lin.nv <= DENSE_MODES_MAX_NV:
+        K, M = _symmetric(lin.K), _symmetric(lin.M)
         n = lin.nv if count is None else min(count, lin.nv)
         lam, phi = scipy.linalg.eigh(K, M, subset_by_index=[0, n - 1])
         zeta, fd = _damping(lin, n)
     else:
         n = min(count or DEFAULT_SPARSE_MODES, lin.nv - 2)
-        Ks, Ms = scipy.sparse.csc_matrix(K), scipy.sparse.csc_matrix(M)
+        Ks, Ms, Cs = lin.sparse  # sparse throughout: dense 4032^2 work was 2 s of 2.4 on the cube
+        Ks, Ms = (_symmetric(A).tocsc() for A in (Ks, Ms))
         # A small negative shift, (2 pi 0.1 Hz)^2, keeps rigid-body (zero) modes off the pole
         # and, being small, leaves the cluster at zero well separated from the first flexible
         # modes (a large shift merged them and Lanczos lost some of the zero modes).
@@ -397,10 +413,10 @@ def modes(lin: LinearModel, count: int | None = None) -> Modes:
         lam, phi = lam[order], phi[:, order]
         w = np.sqrt(np.clip(lam, 0.0, None))
         with np.errstate(divide="ignore", invalid="ignore"):
-            zeta = np.einsum("ij,ik,kj->j", phi, lin.C, phi) / (2 * w)
+            zeta = np.sum(phi * (Cs @ phi), axis=0) / (2 * w)
         fd = w * np.sqrt(np.clip(1 - zeta**2, 0, None)) / (2 * np.pi)
     freqs = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
-    gamma = phi.T @ (lin.M @ lin.translation.T)  # (n x 3) participation factors
+    gamma = phi.T @ (lin.sparse[1] @ lin.translation.T)  # (n x 3) participation factors
     return Modes(frequencies_hz=freqs, shapes=phi, damping_ratios=zeta, damped_frequencies_hz=fd,
                  effective_mass_kg=gamma**2)
 

@@ -26,7 +26,6 @@ import scipy.sparse.linalg
 from satsim.analysis import transient
 from satsim.scenario.schema import Analysis, InitialState, Integrator
 from satsim.simulation import krylov, linear
-from satsim.simulation.krylov import apply_basis, extend_basis, pencil_residuals, pencil_solve
 from satsim.simulation.dwell import (
     Recording,
     Trace,
@@ -34,6 +33,7 @@ from satsim.simulation.dwell import (
     drive_fundamental,
     feedthrough,
 )
+from satsim.simulation.krylov import apply_basis, extend_basis, pencil_residuals, pencil_solve
 from satsim.simulation.plant import Plant
 from satsim.simulation.stepping import run_chunked, state_at
 from satsim.simulation.threads import thread_count
