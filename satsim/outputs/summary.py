@@ -76,8 +76,10 @@ def residual_transient(sweep: SweepFrf) -> dict[str, Any]:
                       "the model's free decays) leaves unexplained, as the amplitude of a sine "
                       "at the drive frequency with the residual's RMS. Multisine: the decay "
                       "still in the last period, extrapolated from one-period windows a "
-                      "quarter period apart (two runs of one period: their difference). Above "
-                      "the threshold a line's value cannot be trusted",
+                      "quarter period apart; one period split between runs (Euler): what "
+                      "the state mismatch at the joins leaves in the line, through the "
+                      "linearised step; other runs of one period: the difference of two. "
+                      "Above the threshold a line's value cannot be trusted",
         "threshold_db_re_response": TRUST_THRESHOLD_DB,
         "worst_db_re_response": {o.name: _finite([np.max(o.transient_db)])[0]
                                  for o in sweep.outputs if o.transient_db is not None},

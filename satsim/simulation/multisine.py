@@ -167,10 +167,13 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     # One period of the held drive (sampled at step midpoints) and of its fundamentals.
     held = amp * _sum_sines(w, des.phases, (n_step + 0.5) * h)
     fund = amp * _sum_sines(w, des.phases, n_step * h, sinc)
-    split = splits_period(analysis)
+    # The joins' check knows positions and velocities: a model with actuator activations
+    # steps whole periods instead (at least two runs, so it still has a check).
+    split = splits_period(analysis) and plant.model.na == 0
     periods = ms.settle_periods + ms.periods
     total = periods * N
-    runs = min(run_count(analysis), N) if split else run_count(analysis)
+    runs = run_count(analysis)
+    runs = min(runs, N) if split else max(runs, 2) if splits_period(analysis) else runs
     start = np.array([round(r * N / runs) for r in range(runs)])  # first step of each run
     # Split: run r steps from its start to the next run's (the last to the period's end).
     steps_of = np.diff(np.append(start, N)) if split else np.full(runs, total)
