@@ -89,9 +89,11 @@ def design(freqs_hz: np.ndarray, analysis: Analysis) -> MultisineDesign:
 
 
 def splits_period(analysis: Analysis) -> bool:
-    """One measured period, nothing discarded, Euler started on its periodic orbit: the
-    period is split between the runs (run r steps its share of it from the orbit at its own
-    phase) and the joins carry the transient check (``junction_states``)."""
+    """One measured period, nothing discarded, Euler started from the linearised steady state
+    (its own periodic orbit where that solve converges): the period is split between the
+    runs (run r steps its share of it from the orbit at its own phase) and the joins carry
+    the transient check (``junction_states``; it holds from any start, so a start off the
+    orbit shows as flagged lines, not as a wrong FRF)."""
     ms = analysis.multisine
     return (analysis.integrator is Integrator.EULER and ms.periods == 1
             and ms.settle_periods == 0
