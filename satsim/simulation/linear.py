@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import copy
 import functools
-import queue
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import mujoco
@@ -21,7 +19,7 @@ import scipy.sparse.linalg
 
 from satsim.simulation import krylov, sparsity
 from satsim.simulation.plant import Plant
-from satsim.simulation.threads import single_threaded, thread_count
+from satsim.simulation.threads import single_threaded
 
 #: Finite-difference step for mjd_inverseFD (m or rad). Joint springs are linear; tendon
 #: legs are geometrically nonlinear, so a one-sided difference errs by O(eps / leg length)
@@ -170,42 +168,32 @@ def _coloured_jacobians(m: mujoco.MjModel, d: mujoco.MjData, qvel0: np.ndarray):
         return None
     qpos0 = m.qpos0.copy()
     zero = np.zeros(nv)
-    # MuJoCo's inverse dynamics releases the GIL: the colours are differenced on the
-    # available cores, each thread with its own MjData (3.7 -> 2.6 s linearising the cube).
-    workers = thread_count()
-    datas = queue.SimpleQueue()
-    for _ in range(workers):
-        datas.put(copy.copy(d))
 
-    def perturbed(dd: mujoco.MjData, direction: np.ndarray, kind: str, h: float):
+    def perturbed(direction: np.ndarray, kind: str, h: float):
         if kind == "q":
             q = qpos0.copy()
             mujoco.mj_integratePos(m, q, direction, h)
-            return _inverse(m, dd, q, qvel0, zero)
+            return _inverse(m, d, q, qvel0, zero)
         if kind == "v":
-            return _inverse(m, dd, qpos0, qvel0 + h * direction, zero)
-        return _inverse(m, dd, qpos0, qvel0, h * direction)
+            return _inverse(m, d, qpos0, qvel0 + h * direction, zero)
+        return _inverse(m, d, qpos0, qvel0, h * direction)
 
     def centred(direction: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray]:
-        dd = datas.get()
-        try:
-            fp, sp = perturbed(dd, direction, kind, FD_EPS)
-            fm, sm = perturbed(dd, direction, kind, -FD_EPS)
-        finally:
-            datas.put(dd)
+        fp, sp = perturbed(direction, kind, FD_EPS)
+        fm, sm = perturbed(direction, kind, -FD_EPS)
         return (fp - fm) / (2 * FD_EPS), (sp - sm) / (2 * FD_EPS)
 
     out = {}
     rows_f, cols_f = pat.force.nonzero()
     rows_s, cols_s = pat.sensor.nonzero()
-    with ThreadPoolExecutor(workers) as pool:
-        for kind in ("q", "v", "a"):
-            out[kind] = list(pool.map(centred, [(colour == c).astype(float)
-                                                for c in range(n_colours)],
-                                      [kind] * n_colours))
+    # One thread on purpose: differencing the colours on both cores (MuJoCo releases the GIL)
+    # saved 0.8 s of 3.7 alone but made two runs at once 1.56x one alone (bench/threads.py,
+    # the runs themselves; 1.06x on one thread).
     for kind in ("q", "v", "a"):
-        df = np.array([f for f, _ in out[kind]]).reshape(n_colours, nv)
-        ds = np.array([s for _, s in out[kind]]).reshape(n_colours, ns)
+        df = np.zeros((n_colours, nv))
+        ds = np.zeros((n_colours, ns))
+        for c in range(n_colours):
+            df[c], ds[c] = centred((colour == c).astype(float), kind)
         F = np.zeros((nv, nv))
         F[rows_f, cols_f] = df[colour[cols_f], rows_f]
         S = np.zeros((ns, nv))
