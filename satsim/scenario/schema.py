@@ -600,21 +600,21 @@ def time_steps(a: Analysis) -> tuple[float, str]:
     h = a.timestep_s
     if a.method is Method.RUN_UP:
         return (a.run_up.profile.duration_s / h,
-                "analysis.run_up.profile.duration_s / timestep_s; raise timestep_s or shorten "
-                "duration_s")
+                ("analysis.run_up.profile.duration_s / timestep_s; raise timestep_s or shorten "
+                "duration_s"))
     if a.method is Method.MULTISINE:
         ms = a.multisine
         per_period = max(2.0, round(1.0 / (ms.resolution_hz * h)))
         return ((ms.settle_periods + ms.periods) * per_period,
-                "(settle_periods + periods) / (resolution_hz * timestep_s) of "
-                "analysis.multisine; raise timestep_s or resolution_hz, or take fewer periods")
+                ("(settle_periods + periods) / (resolution_hz * timestep_s) of "
+                "analysis.multisine; raise timestep_s or resolution_hz, or take fewer periods"))
     if a.method is Method.SINE_DWELL:
         f = a.frequencies()
         settle = np.maximum(a.settle.cycles / f, a.settle.min_time_s)
         window = np.ceil(np.maximum(a.dwell.cycles, a.dwell.min_time_s * f) - 1e-9) / f
         return (float(np.sum(settle + window) / h),
-                "every line's settling and dwell / timestep_s; raise timestep_s, shorten "
-                "analysis.settle or analysis.dwell, or take fewer or higher frequencies")
+                ("every line's settling and dwell / timestep_s; raise timestep_s, shorten "
+                "analysis.settle or analysis.dwell, or take fewer or higher frequencies"))
     return 0.0, ""
 
 
@@ -624,8 +624,8 @@ def step_problems(a: Analysis) -> list[str]:
     if steps <= MAX_TIME_STEPS:
         return []
     why, fix = what.split("; ", 1)
-    return [f"analysis.timestep_s: {a.timestep_s:g} s makes the {a.method.value} run "
-            f"{steps:.3g} time steps ({why}); allowed: at most {MAX_TIME_STEPS:.3g}; {fix}"]
+    return [(f"analysis.timestep_s: {a.timestep_s:g} s makes the {a.method.value} run "
+            f"{steps:.3g} time steps ({why}); allowed: at most {MAX_TIME_STEPS:.3g}; {fix}")]
 
 
 def method_problems(sc: Scenario) -> list[str]:
@@ -641,8 +641,8 @@ def method_problems(sc: Scenario) -> list[str]:
             f"excitation.imbalance.phases_deg: {len(phases)} angle(s) given for the "
             f"{n} wheel(s) of model.kind {model.kind!r}; allowed: a list of {n} "
             f"angle(s) in degrees, one per wheel in model order")
+    problems += step_problems(a)
     if a.method is not Method.RUN_UP:
-        problems += step_problems(a)
         if exc.kind is not ExcitationKind.UNIT_FORCE:
             problems.append(
                 f"excitation.kind: {exc.kind.value!r} drives run-ups only; analysis.method "
@@ -657,7 +657,6 @@ def method_problems(sc: Scenario) -> list[str]:
                         f"'cube'; got {model.kind!r}")
     rpm = a.run_up.top_speed_rpm()
     hmax = max([*a.run_up.orders, *exc.imbalance.orders(), 1.0])
-    problems += step_problems(a)
     top_hz = hmax * rpm / 60.0
     limit = 1.0 / (MIN_STEPS_PER_PERIOD * a.timestep_s)
     if top_hz > limit:

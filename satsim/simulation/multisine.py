@@ -175,7 +175,10 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     periods = ms.settle_periods + ms.periods
     total = periods * N
     runs = run_count(analysis)
-    runs = min(runs, N) if split else max(runs, 2) if splits_period(analysis) else runs
+    if split:
+        runs = min(runs, N)
+    elif splits_period(analysis):  # counted for a split period: whole periods need two
+        runs = max(runs, 2)
     start = np.array([round(r * N / runs) for r in range(runs)])  # first step of each run
     # Split: run r steps from its start to the next run's (the last to the period's end).
     steps_of = np.diff(np.append(start, N)) if split else np.full(runs, total)
@@ -192,6 +195,8 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
              if record is not None else 1)
     kept: list[tuple] = []
     x0 = _initial_states(plant, lin, des, analysis, amp, start, input_index, unit_states)
+    if split:
+        x0[:, 0] = start * h  # the joined period's traces carry absolute times
     ends = np.empty_like(x0)
 
     def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -280,7 +285,7 @@ def _run_check(window: np.ndarray, last: list[np.ndarray], per_period, start: np
 def _initial_states(plant: Plant, lin: linear.LinearModel, des: MultisineDesign,
                     analysis: Analysis, amp: float, start: np.ndarray, input_index: int,
                     unit_states: np.ndarray | None) -> np.ndarray:
-    """Full-physics state of each run at its start step (state time = that step's time)."""
+    """Full-physics state of each run at its start step (state time 0)."""
     h = analysis.timestep_s
     if analysis.settle.initial_state is not InitialState.LINEAR_STEADY_STATE:
         return np.tile(state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv)), (len(start), 1))
@@ -296,12 +301,9 @@ def _initial_states(plant: Plant, lin: linear.LinearModel, des: MultisineDesign,
                                                 input_index, unit_states)
         if np.max(residual) <= EULER_STATE_RTOL:
             unit_states, discrete_h = euler, h
-    x0 = np.array([state_at(plant.model, *_periodic_state(lin, des, amp, unit_states,
-                                                           s0 * h, discrete_h=discrete_h))
-                   for s0 in start])
-    if splits_period(analysis):
-        x0[:, 0] = start * h  # the joined period's traces carry absolute times
-    return x0
+    return np.array([state_at(plant.model, *_periodic_state(lin, des, amp, unit_states,
+                                                             s0 * h, discrete_h=discrete_h))
+                     for s0 in start])
 
 
 def _joins(model: mujoco.MjModel, ends: np.ndarray, nexts: np.ndarray
