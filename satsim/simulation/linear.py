@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import copy
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -17,7 +17,7 @@ import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
 
-from satsim.simulation import krylov, sparsity
+from satsim.simulation import fixed_tendons, krylov, sparsity
 from satsim.simulation.plant import Plant
 from satsim.simulation.threads import single_threaded
 
@@ -48,6 +48,10 @@ class LinearModel:
     Wu: np.ndarray
     translation: np.ndarray  # (3 x nv) generalised displacement of a unit rigid x/y/z shift
     method: str = ""  # how K, C and the sensor maps were differenced
+    #: (K, M, C) sparse where ``linearize`` assembled them so, else None (``sparse`` then
+    #: converts the dense ones). Not an init field: ``dataclasses.replace`` (a blend of two
+    #: linearisations) must not carry the old model's sparse matrices into the new one.
+    sparse_kmc: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def nv(self) -> int:
@@ -56,6 +60,8 @@ class LinearModel:
     @functools.cached_property
     def sparse(self) -> tuple[scipy.sparse.csc_matrix, ...]:
         """(K, M, C) as sparse matrices (the linearisation is mostly zeros on meshes)."""
+        if self.sparse_kmc is not None:
+            return self.sparse_kmc
         return tuple(scipy.sparse.csc_matrix(A) for A in (self.K, self.M, self.C))
 
     @functools.cached_property
@@ -94,15 +100,23 @@ def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
     nv = m.nv
     M = np.zeros((nv, nv))
     mujoco.mj_fullM(m, d, M)
-    jac = method = None
+    jac = method = sparse_kmc = None
     if coloured:
         jac = _coloured_jacobians(m, d, qvel0)
         method = None if jac is None else f"coloured finite differences ({jac[-1]} colours)"
         jac = None if jac is None else jac[:-1]
     if jac is None:
-        jac = _dense_jacobians(m, d)
+        d.qpos[:] = m.qpos0  # the coloured attempt left d at its last perturbed point
+        d.qvel[:] = qvel0
+        d.qacc[:] = 0
+        d.ctrl[:] = base_ctrl
+        mujoco.mj_forward(m, d)
+        K, C, Sq, Sv, Sa = _dense_jacobians(m, d)
         method = "finite differences per DOF (mjd_inverseFD)"
-    K, C, Sq, Sv, Sa = jac
+    else:  # assembled sparse: dense nv^2 work was 1.7 s of 3.9 on the 12-cell cube
+        Ks, Cs, Sq, Sv, Sa = jac
+        sparse_kmc = (Ks.tocsc(), _sparse_mass(m, d).tocsc(), Cs.tocsc())
+        K, C = Ks.toarray(), Cs.toarray()
     # Generalised force per unit of each drive input (actuators are linear in ctrl).
     d.qpos[:] = m.qpos0
     d.qvel[:] = qvel0
@@ -117,9 +131,19 @@ def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
         B[:, j] = d.qfrc_actuator - f0
     d.ctrl[:] = base_ctrl
     mujoco.mj_forward(m, d)
-    return LinearModel(M=M, K=K, C=C, B=B, Sq=Sq, Sv=Sv, Sa=Sa,
-                       W0=plant.W0, W1=plant.W1, Wu=plant.Wu,
-                       translation=rigid_translations(m, d), method=method)
+    lin = LinearModel(M=M, K=K, C=C, B=B, Sq=Sq, Sv=Sv, Sa=Sa,
+                      W0=plant.W0, W1=plant.W1, Wu=plant.Wu,
+                      translation=rigid_translations(m, d), method=method)
+    object.__setattr__(lin, "sparse_kmc", sparse_kmc)  # frozen: set once, here
+    return lin
+
+
+def _sparse_mass(m: mujoco.MjModel, d: mujoco.MjData) -> scipy.sparse.csr_matrix:
+    """M from MuJoCo's own sparse storage (d.M: the lower triangle, row-compressed by
+    M_rowadr / M_rownnz / M_colind, after mj_forward), symmetric and full."""
+    rows = np.repeat(np.arange(m.nv), m.M_rownnz)
+    L = scipy.sparse.csr_matrix((d.M.copy(), (rows, m.M_colind.copy())), shape=(m.nv, m.nv))
+    return (L + L.T - scipy.sparse.diags(L.diagonal())).tocsr()
 
 
 def _dense_jacobians(m: mujoco.MjModel, d: mujoco.MjData) -> tuple[np.ndarray, ...]:
@@ -156,59 +180,79 @@ COLOUR_CHECK_RTOL = 1e-6
 
 def _coloured_jacobians(m: mujoco.MjModel, d: mujoco.MjData, qvel0: np.ndarray):
     """(K, C, Sq, Sv, Sa, n_colours) by coloured centred differences, or None where the model
-    has parts the pattern does not cover or the directional check fails."""
-    pat = sparsity.inverse_dynamics_pattern(m)
+    has parts the pattern does not cover or the directional check fails.
+
+    Fixed tendons with a linear spring-dashpot are not differenced: their K and C are exact
+    from the model (``fixed_tendons``); the rest is differenced on a copy without them. The
+    directional check differences the whole model ``m``, so it checks the sum.
+    """
+    tendons = fixed_tendons.linear_fixed_tendons(m)
+    rest = fixed_tendons.without(m, tendons) if len(tendons.ids) else m
+    rest_data = mujoco.MjData(rest) if len(tendons.ids) else d
+    pat = sparsity.inverse_dynamics_pattern(rest)
     if pat is None or (len(pat.subtree_rows) and np.any(qvel0)):
         return None
     nv, ns = m.nv, m.nsensordata
-    stacked = scipy.sparse.vstack([pat.force, pat.sensor]).tocsr()
-    colour = sparsity.colour_columns(stacked)
+    colour = sparsity.colour_columns(scipy.sparse.vstack([pat.force, pat.sensor]).tocsr())
     n_colours = int(colour.max()) + 1 if nv else 0
     if n_colours >= nv:
         return None
     qpos0 = m.qpos0.copy()
     zero = np.zeros(nv)
 
-    def perturbed(direction: np.ndarray, kind: str, h: float):
-        if kind == "q":
-            q = qpos0.copy()
-            mujoco.mj_integratePos(m, q, direction, h)
-            return _inverse(m, d, q, qvel0, zero)
-        if kind == "v":
-            return _inverse(m, d, qpos0, qvel0 + h * direction, zero)
-        return _inverse(m, d, qpos0, qvel0, h * direction)
-
-    def centred(direction: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray]:
-        fp, sp = perturbed(direction, kind, FD_EPS)
-        fm, sm = perturbed(direction, kind, -FD_EPS)
+    def centred(direction: np.ndarray, kind: str, model=rest, data=rest_data):
+        """Centred difference of (force, sensors) along ``direction`` in q, v or qacc."""
+        out = []
+        for h in (FD_EPS, -FD_EPS):
+            q, v, a = qpos0.copy(), qvel0, zero
+            if kind == "q":
+                mujoco.mj_integratePos(model, q, direction, h)
+            elif kind == "v":
+                v = qvel0 + h * direction
+            else:
+                a = h * direction
+            out.append(_inverse(model, data, q, v, a))
+        (fp, sp), (fm, sm) = out
         return (fp - fm) / (2 * FD_EPS), (sp - sm) / (2 * FD_EPS)
 
-    out = {}
     rows_f, cols_f = pat.force.nonzero()
     rows_s, cols_s = pat.sensor.nonzero()
+
+    def differenced(kind: str, colours: np.ndarray, forces: bool):
+        """(F sparse or None, S dense) from one centred difference per colour."""
+        n = int(colours.max()) + 1 if len(colours) else 0
+        df = np.zeros((n, nv))
+        ds = np.zeros((n, ns))
+        for c in range(n):
+            df[c], ds[c] = centred((colours == c).astype(float), kind)
+        F = (scipy.sparse.csr_matrix((df[colours[cols_f], rows_f], (rows_f, cols_f)),
+                                     shape=(nv, nv)) if forces else None)
+        S = np.zeros((ns, nv))
+        S[rows_s, cols_s] = ds[colours[cols_s], rows_s]
+        return F, S
+
     # One thread on purpose: differencing the colours on both cores (MuJoCo releases the GIL)
     # saved 0.8 s of 3.7 alone but made two runs at once 1.56x one alone (bench/threads.py,
     # the runs themselves; 1.06x on one thread).
-    for kind in ("q", "v", "a"):
-        df = np.zeros((n_colours, nv))
-        ds = np.zeros((n_colours, ns))
-        for c in range(n_colours):
-            df[c], ds[c] = centred((colour == c).astype(float), kind)
-        F = np.zeros((nv, nv))
-        F[rows_f, cols_f] = df[colour[cols_f], rows_f]
-        S = np.zeros((ns, nv))
-        S[rows_s, cols_s] = ds[colour[cols_s], rows_s]
-        out[kind] = (F, S)
-    Sq, Sv, Sa = out["q"][1], out["v"][1], out["a"][1]
+    K, Sq = differenced("q", colour, True)
+    C, Sv = differenced("v", colour, True)
+    # d qfrc / d qacc is M (mj_fullM): accelerations are differenced for the sensors only, so
+    # only columns that meet in a sensor row must differ in colour (a few, not the mesh's).
+    _, Sa = differenced("a", sparsity.colour_columns(pat.sensor), False)
     _subtree_rows(m, d, qpos0, Sq, Sv, Sa)
-    K, C = out["q"][0], out["v"][0]
-    # Directional check: a random direction differenced as a whole must match the assembly.
+    if len(tendons.ids):
+        Kt, Ct = tendons.matrices()
+        K, C = (K + Kt).tocsr(), (C + Ct).tocsr()
+    # Directional check: a random direction differenced as a whole, on the whole model, must
+    # match the assembly.
     u = np.random.default_rng(0).standard_normal(nv)
-    for kind, F, S in (("q", K, Sq), ("v", C, Sv)):
-        df, ds = centred(u, kind)
+    for kind, F, S in (("q", K, Sq), ("v", C, Sv), ("a", None, Sa)):
+        df, ds = centred(u, kind, m, d)
         for A, got in ((F, df), (S, ds)):
+            if A is None:
+                continue
             want = A @ u
-            scale = np.abs(A) @ np.abs(u)
+            scale = abs(A) @ np.abs(u)
             if np.any(np.abs(got - want) > COLOUR_CHECK_RTOL * scale.max(initial=0.0) + 1e-12):
                 return None
     return K, C, Sq, Sv, Sa, n_colours
@@ -246,22 +290,29 @@ def rigid_translations(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
     Bodies held by the ground (pinned vertices) cannot move and are left out.
     """
     mujoco.mj_forward(m, d)
-    rows = []
+    chains = sparsity.body_chain_dofs(m)  # a body's COM Jacobian is non-zero only there
+    blocks = []
     jac = np.zeros((3, m.nv))
     for b in range(1, m.nbody):
+        if not len(chains[b]):
+            continue
         mujoco.mj_jacBodyCom(m, d, jac, None, b)
-        if np.any(jac):
-            rows.append(jac.copy())
-    if not rows:
+        if np.any(jac[:, chains[b]]):
+            blocks.append((chains[b], jac[:, chains[b]].copy()))
+    if not blocks:
         return np.zeros((3, m.nv))
-    J = np.vstack(rows)
-    target = np.zeros((J.shape[0], 3))
+    n = 3 * len(blocks)
+    rows = np.concatenate([np.repeat(np.arange(3 * i, 3 * i + 3), len(c))
+                           for i, (c, _) in enumerate(blocks)])
+    cols = np.concatenate([np.tile(c, 3) for c, _ in blocks])
+    vals = np.concatenate([v.ravel() for _, v in blocks])
+    Js = scipy.sparse.csr_matrix((vals, (rows, cols)), shape=(n, m.nv))
+    target = np.zeros((n, 3))
     for axis in range(3):
         target[axis::3, axis] = 1.0
     if m.nv <= DENSE_SOLVE_MAX_NV:
-        return np.linalg.lstsq(J, target, rcond=None)[0].T
+        return np.linalg.lstsq(Js.toarray(), target, rcond=None)[0].T
     # Large meshes: J is a few entries per row; minimum-norm least squares by LSQR.
-    Js = scipy.sparse.csr_matrix(J)
     return np.array([scipy.sparse.linalg.lsqr(Js, target[:, axis], atol=1e-14, btol=1e-14,
                                               iter_lim=10 * m.nv)[0] for axis in range(3)])
 

@@ -61,19 +61,31 @@ def _all_tendon_dofs(m: mujoco.MjModel, chains: list[np.ndarray]) -> list[np.nda
         return out
     joint = int(mujoco.mjtWrap.mjWRAP_JOINT)
     scalar = np.isin(m.jnt_type, [int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HINGE)])
-    wrap_tendon = np.repeat(np.arange(m.ntendon), m.tendon_num)
-    wrap_ok = (m.wrap_type[:len(wrap_tendon)] == joint)
-    wrap_ok &= scalar[np.where(wrap_ok, m.wrap_objid[:len(wrap_tendon)], 0)]
+    wrap_tendon, wrap = tendon_wraps(m)
+    wrap_ok = m.wrap_type[wrap] == joint
+    wrap_ok &= scalar[np.where(wrap_ok, m.wrap_objid[wrap], 0)]
     fixed = np.ones(m.ntendon, bool)
     np.logical_and.at(fixed, wrap_tendon, wrap_ok)
-    dof = m.jnt_dofadr[np.where(wrap_ok, m.wrap_objid[:len(wrap_tendon)], 0)]
-    starts = np.asarray(m.tendon_adr)
+    dof = m.jnt_dofadr[np.where(wrap_ok, m.wrap_objid[wrap], 0)]
+    starts = np.cumsum(m.tendon_num) - m.tendon_num  # where each tendon's wraps start in `wrap`
     for t in range(m.ntendon):
-        if fixed[t]:
+        if m.tendon_num[t] == 0:
+            out[t] = np.zeros(0, dtype=int)
+        elif fixed[t]:
             out[t] = np.unique(dof[starts[t]:starts[t] + m.tendon_num[t]])
         else:
             out[t] = _tendon_dofs(m, t, chains)
     return out
+
+
+def tendon_wraps(m: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """(tendon, wrap index) of every wrap of every tendon, tendon by tendon. Read through
+    ``tendon_adr``: a model whose tendon paths were cut (``fixed_tendons.without``) keeps its
+    wrap arrays, so the wraps are not simply 0..nwrap-1."""
+    num = np.asarray(m.tendon_num)
+    tendon = np.repeat(np.arange(m.ntendon), num)
+    first = np.cumsum(num) - num
+    return tendon, np.repeat(np.asarray(m.tendon_adr), num) + np.arange(len(tendon)) - first[tendon]
 
 
 def _tendon_dofs(m: mujoco.MjModel, t: int, chains: list[np.ndarray]) -> np.ndarray | None:
