@@ -21,9 +21,11 @@ import scipy.sparse.linalg
 
 from satsim.simulation.threads import single_threaded
 
-#: Relative residual at which a frequency is converged (the outputs then agree with direct
-#: solves to about this, measured on the cube: see tests/test_fast_methods.py).
-RTOL = 1e-6
+#: Relative residual at which a frequency is converged. The states come out far closer than
+#: this, because the last pass re-solves every frequency in the final (larger) basis: on the
+#: 12-cell cube, 1-200 Hz, they agree with direct sparse solves to 4e-7 (8 shifts) at 1e-4 and
+#: to 3e-7 (12 shifts, 1.7x the time) at 1e-6; tests/test_sparse_linear.py holds them to 1e-5.
+RTOL = 1e-4
 #: Taylor moments taken at each shift.
 MOMENTS = 12
 #: Most shifts before the projection gives up (the caller then solves directly).
