@@ -164,13 +164,14 @@ def model_info(generated, *, absolute_outputs: bool = False, plant=None) -> Mode
                     _name(m, mujoco.mjtObj.mjOBJ_SITE, int(m.sensor_objid[s]), "site"))
                    for s in range(m.nsensor)
                    if m.sensor_type[s] == mujoco.mjtSensor.mjSENS_ACCELEROMETER)
-    tendons = []
-    for t in range(m.ntendon):
+    tendons = []  # spatial tendons, whose path starts at a site (not the shells' fixed ones)
+    is_site = np.asarray(m.wrap_type) == mujoco.mjtWrap.mjWRAP_SITE
+    for t in np.flatnonzero(is_site[m.tendon_adr]) if m.ntendon else []:
         adr, num = int(m.tendon_adr[t]), int(m.tendon_num[t])
-        sites = [int(m.wrap_objid[w]) for w in range(adr, adr + num)
-                 if m.wrap_type[w] == mujoco.mjtWrap.mjWRAP_SITE]
+        sites = [int(m.wrap_objid[w]) for w in range(adr, adr + num) if is_site[w]]
         if len(sites) >= 2:
-            tendons.append((_name(m, mujoco.mjtObj.mjOBJ_TENDON, t, "tendon"), np.array(sites)))
+            tendons.append((_name(m, mujoco.mjtObj.mjOBJ_TENDON, int(t), "tendon"),
+                            np.array(sites)))
     flexes = tuple(FlexInfo(name=_name(m, mujoco.mjtObj.mjOBJ_FLEX, f, "flex"),
                             vertadr=int(m.flex_vertadr[f]), vertnum=int(m.flex_vertnum[f]),
                             dim=int(m.flex_dim[f]), cells=_flex_cells(m, f),

@@ -17,8 +17,8 @@ def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
              study_label: str | None = None) -> None:
     """One panel per output: the run's FRF (markers for time domain) with linear and exact curves."""
     names = [o.name for o in sweeps[0][1].outputs]
-    fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.8 * len(names) + 0.6), squeeze=False,
-                             sharex=True)
+    height = 2.8 * len(names) + 0.6  # inches
+    fig, axes = plt.subplots(len(names), 1, figsize=(8, height), squeeze=False, sharex=True)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for j, name in enumerate(names):
         ax = axes[j, 0]
@@ -55,7 +55,11 @@ def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
     axes[-1, 0].set_xlabel("frequency (Hz)")
     if len(sweeps) > 1:
         title += "\nmarkers: MuJoCo sine dwell, thin line: linearised MuJoCo, dashed: exact"
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    fig.suptitle(title, fontsize=10, y=1 - 0.1 / height, va="top")
+    # Fixed margins in inches (room for the two-line y labels, the x label and a two-line
+    # title): tight_layout drew the 8-panel cube figure once more only to measure it (1.8 s
+    # of 2.5).
+    fig.subplots_adjust(left=1.0 / 8, right=1 - 0.15 / 8, bottom=0.55 / height,
+                        top=1 - (0.75 if len(sweeps) > 1 else 0.45) / height, hspace=0.12)
     fig.savefig(path, dpi=120)
     plt.close(fig)
