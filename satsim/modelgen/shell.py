@@ -70,9 +70,13 @@ def add_bending_tendons(tendons: ET.Element, terms: list[BendingTerm], *,
     Returns:
       the number of tendons written.
     """
+    names: dict[tuple[int, int], str] = {}  # joint names, asked for once per (vertex, axis)
     for r, term in enumerate(terms):
         el = ET.SubElement(tendons, "fixed", name=f"{prefix}{r}", stiffness=fmt(term.stiffness),
                            damping=fmt(beta * term.stiffness), springlength="0")
-        for v, axis, c in zip(term.vertices, term.axes, term.coef):
-            ET.SubElement(el, "joint", joint=joint(int(v), _AXES[int(axis)]), coef=fmt(c))
+        for key, c in zip(zip(term.vertices.tolist(), term.axes.tolist()), term.coef.tolist()):
+            name = names.get(key)
+            if name is None:
+                name = names[key] = joint(key[0], _AXES[key[1]])
+            ET.SubElement(el, "joint", joint=name, coef=repr(c))  # as fmt: repr round-trips
     return len(terms)
