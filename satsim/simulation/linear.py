@@ -188,7 +188,11 @@ def _coloured_jacobians(m: mujoco.MjModel, d: mujoco.MjData, qvel0: np.ndarray):
     """
     tendons = fixed_tendons.linear_fixed_tendons(m)
     rest = fixed_tendons.without(m, tendons) if len(tendons.ids) else m
-    rest_data = mujoco.MjData(rest) if len(tendons.ids) else d
+    rest_data = d
+    if len(tendons.ids):
+        rest_data = mujoco.MjData(rest)
+        rest_data.ctrl[:] = d.ctrl  # the base controls (a speed servo's set point) and
+        rest_data.act[:] = d.act  # activations the linearisation is about
     pat = sparsity.inverse_dynamics_pattern(rest)
     if pat is None or (len(pat.subtree_rows) and np.any(qvel0)):
         return None
