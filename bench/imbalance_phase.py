@@ -1,0 +1,70 @@
+"""What the run-up's "spinning vs at rest" dB figure is made of (issue 17's correction).
+
+    python bench/imbalance_phase.py [--scenario scenarios/isolator_runup.yaml] [--rpm 8000]
+
+The order-1 leg force of the isolator on rigid ground at one wheel speed, from the analytic
+spinning platform on legs (``satsim.theory.spinning_hexapod``, no MuJoCo), for the scenario's
+static (U_s) and dynamic (U_d) imbalance: spinning vs at rest with both imbalances (what the
+run-up's ``at_rest`` prediction compares), against the paper's method (at rest, static
+imbalance only: the unit-force FRF x U_s Omega^2), the gyroscopic part alone (static only,
+spinning vs at rest), and the spread of the spinning-vs-rest change over the relative phase of
+the two imbalances (satsim's loads fix it, ``theory.imbalance.order_phasors``: the static
+force along the wheel angle phi, the dynamic torque along phi + 90 deg; a real wheel's
+relative phase is unknown).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+import satsim.runup as ru
+from satsim.scenario import load_scenario
+from satsim.theory import spinning_hexapod as sh
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenario", type=Path, default=ROOT / "scenarios" / "isolator_runup.yaml")
+    ap.add_argument("--rpm", type=float, default=8000.0)
+    args = ap.parse_args()
+    scenario = load_scenario(args.scenario)
+    both = ru.disturbance_model(scenario.excitation.imbalance)
+    static = dataclasses.replace(both, dynamic=0.0)
+    model = ru.runup_model(scenario)
+    platform = ru._oracle(scenario, model)
+    if platform is None:
+        raise SystemExit(f"{args.scenario}: needs an isolator on rigid ground (the oracle's case)")
+    w = args.rpm * 2 * np.pi / 60
+    f = w / (2 * np.pi)
+    point = platform.platform_com + model.site_offset
+    L_s = ru.order_phasors(static, 1.0, w)
+    L_d = ru.order_phasors(both, 1.0, w) - L_s
+
+    def leg(speed: float, L: np.ndarray) -> float:
+        _, g = sh.forced_response(platform, speed, f, point, model.frame @ L[:3],
+                                  model.frame @ L[3:])
+        return float(np.linalg.norm(g))
+
+    def db(a: float, b: float) -> float:
+        return 20 * np.log10(a / b)
+
+    print(f"{args.scenario.name}, {args.rpm:g} rpm, U_s {both.static:g} kg m, "
+          f"U_d {both.dynamic:g} kg m^2, order-1 leg force (resultant)")
+    print(f"spinning vs at rest, both at satsim's phase:       {db(leg(w, L_s + L_d), leg(0, L_s + L_d)):+6.2f} dB")
+    print(f"spinning, both, vs the paper's U_s-only at rest:    {db(leg(w, L_s + L_d), leg(0, L_s)):+6.2f} dB")
+    print(f"  of which gyroscopic (U_s only, spin vs rest):     {db(leg(w, L_s), leg(0, L_s)):+6.2f} dB")
+    print(f"at rest, both vs U_s only (the two cancel):        {db(leg(0, L_s + L_d), leg(0, L_s)):+6.2f} dB")
+    change = [db(leg(w, L_s + np.exp(1j * p) * L_d), leg(0, L_s + np.exp(1j * p) * L_d))
+              for p in np.radians(np.arange(0.0, 360.0, 5.0))]
+    print(f"spinning vs at rest over the relative phase (5 deg steps): "
+          f"{min(change):+.1f} ... {max(change):+.1f} dB")
+
+
+if __name__ == "__main__":
+    main()
