@@ -7,6 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 from conftest import SCENARIOS
+from wheel_unit_geometry import documented_unit
 
 from satsim.analysis.frf import TRUST_THRESHOLD_DB, to_db
 from satsim.modelgen import generate
@@ -33,13 +34,11 @@ def analytic_modes(model) -> np.ndarray:
     its spin axis (the hinge DOF's momentum stays zero), so it is left out of the body.
     """
     iso, w = model.isolator, model.flywheel
-    geo = isolator_geometry(iso, w)
-    ip, it = hx.cylinder_inertia(iso.platform_mass, iso.platform_radius, iso.platform_thickness)
-    wp, wt = hx.cylinder_inertia(w.mass, w.radius, w.thickness)
+    geo = documented_unit(iso, w)  # docs/wheel_unit.md, not the generator's geometry
     a = geo.spin_axis
-    wheel_inertia = wt * (np.eye(3) - np.outer(a, a))
+    wheel_inertia = geo.wheel_transverse * (np.eye(3) - np.outer(a, a))
     mass, com, inertia = hx.combine_bodies([
-        (iso.platform_mass, geo.platform_com, np.diag([it, ip, it])),
+        (iso.platform_mass, geo.platform_com, geo.platform_inertia),
         (w.mass, geo.wheel_center, wheel_inertia)])
     M = hx.rigid_mass_matrix(mass, com, inertia, com)
     K = hx.leg_matrix(geo.base, geo.platform, com, iso.leg_stiffness)
@@ -73,6 +72,31 @@ def test_modes_match_analytic_rigid_body(changes):
     np.testing.assert_allclose(f[1:], analytic_modes(scenario.model), rtol=MODES_REL_TOL)
 
 
+@pytest.mark.parametrize("changes", GEOMETRIES, ids=["paper", "other", "tilted90"])
+def test_generator_builds_the_documented_geometry(changes):
+    model = iso_scenario(changes).model
+    got = isolator_geometry(model.isolator, model.flywheel)
+    want = documented_unit(model.isolator, model.flywheel)
+    for field in ("base", "platform", "platform_com", "wheel_center", "spin_axis"):
+        np.testing.assert_allclose(getattr(got, field), getattr(want, field), atol=1e-12,
+                                   err_msg=field)
+
+
+def test_default_unit_numbers_by_hand():
+    """docs/wheel_unit.md's default numbers, worked by hand: wheel centre 0.08 + 0.012 + 0.01 +
+    0.03 upright, + 0.12 sin 45 + 0.03 cos 45 tilted, + 0.12 at 90 deg; legs 0.13224 m."""
+    for angle, axis, y in ((0.0, "x", 0.132), (45.0, "x", 0.208066), (90.0, "x", 0.222),
+                           (-45.0, "z", 0.208066)):
+        scenario = iso_scenario({"flywheel": {"mount_angle_deg": angle, "mount_axis": axis}})
+        geo = isolator_geometry(scenario.model.isolator, scenario.model.flywheel)
+        assert geo.wheel_center == pytest.approx([0.0, y, 0.0], abs=1e-6)
+    geo = isolator_geometry(iso_scenario({}).model.isolator, iso_scenario({}).model.flywheel)
+    assert geo.base[0] == pytest.approx([0.157569, 0.0, -0.027784], abs=1e-6)  # 0.16 at -10 deg
+    assert geo.platform[0] == pytest.approx([0.064279, 0.08, -0.076604], abs=1e-6)  # 0.1, -50
+    assert np.linalg.norm(geo.platform - geo.base, axis=1) == pytest.approx([0.13224] * 6,
+                                                                             abs=1e-5)
+
+
 def test_paper_geometry_fundamental_near_14_hz():
     f = analytic_modes(iso_scenario({}).model)
     assert 13.0 < f[0] < 15.0  # the paper: "about 14 Hz"
@@ -83,7 +107,7 @@ def test_leg_stiffness_matrix_is_mujocos():
     scenario = iso_scenario({})
     _, _, lin = build(scenario)
     iso = scenario.model.isolator
-    geo = isolator_geometry(iso, scenario.model.flywheel)
+    geo = documented_unit(iso, scenario.model.flywheel)
     # MuJoCo's free joint: translation of the body origin (platform com) in world axes and
     # rotation in the body frame (world-aligned here).
     K_theory = hx.leg_matrix(geo.base, geo.platform, geo.platform_com, iso.leg_stiffness)

@@ -11,13 +11,13 @@ import mujoco
 import numpy as np
 import pytest
 from conftest import SCENARIOS
+from wheel_unit_geometry import documented_unit
 
 from satsim.analysis import order_tracking as ot
 from satsim.analysis.frf import to_db
 from satsim.cli import main
 from satsim.errors import ScenarioError
 from satsim.modelgen import generate, rotor
-from satsim.modelgen.isolator import isolator_geometry
 from satsim.outputs.runup_files import CSV_FILE, PLOTS, write_runup
 from satsim.pipeline import build
 from satsim.runup import QUASI_STEADY_MIN_RATIO, run_runup, runup_model, sweep_crossings
@@ -27,7 +27,6 @@ from satsim.simulation import linear
 from satsim.simulation import runup as sim
 from satsim.simulation.plant import compile_plant
 from satsim.simulation.stepping import state_at
-from satsim.theory import hexapod as hx
 from satsim.theory import spinning_hexapod as sh
 
 #: Issue acceptance: whirl frequencies of MuJoCo's spinning model vs the analytic one.
@@ -132,14 +131,14 @@ def isolator_scenario(changes: dict, **run_up):
 
 
 def analytic_platform(scenario, servo: rotor.ServoGains | None) -> sh.SpinningPlatform:
-    """The oracle, from the scenario's numbers (same construction as test_isolator)."""
+    """The oracle, from the scenario's numbers and docs/wheel_unit.md's geometry (written in
+    tests/wheel_unit_geometry.py, not the generator's; same construction as test_isolator)."""
     iso, w = scenario.model.isolator, scenario.model.flywheel
-    geo = isolator_geometry(iso, w)
-    ip, it = hx.cylinder_inertia(iso.platform_mass, iso.platform_radius, iso.platform_thickness)
-    wp, wt = hx.cylinder_inertia(w.mass, w.radius, w.thickness)
+    geo = documented_unit(iso, w)
     return sh.SpinningPlatform(geo.base, geo.platform, iso.leg_stiffness, iso.leg_damping,
-                               iso.platform_mass, geo.platform_com, np.diag([it, ip, it]),
-                               w.mass, geo.wheel_center, geo.spin_axis, wp, wt,
+                               iso.platform_mass, geo.platform_com, geo.platform_inertia,
+                               w.mass, geo.wheel_center, geo.spin_axis, geo.wheel_polar,
+                               geo.wheel_transverse,
                                servo.kp if servo else 0.0, servo.kv if servo else 0.0)
 
 
@@ -170,7 +169,7 @@ def test_whirl_frequencies_match_analytic_gyroscopic_model(geometry, prescribed)
     scenario = isolator_scenario(GEOMETRIES[geometry])
     model, plant = spinning_plant(scenario, prescribed)
     sp = analytic_platform(scenario, model.servo)
-    axis = isolator_geometry(scenario.model.isolator, scenario.model.flywheel).spin_axis
+    axis = documented_unit(scenario.model.isolator, scenario.model.flywheel).spin_axis
     fw, bw = [], []
     for rpm in (2000.0, 5000.0, 8000.0):
         plant_lin = sim.linearize_spinning(plant, rpm * RPM)

@@ -1,0 +1,59 @@
+"""The wheel unit's points and inertias as docs/wheel_unit.md states them, for the oracle tests.
+
+Written here from that page, not taken from ``satsim.modelgen.isolator`` (nor the inertia from
+``satsim.theory.hexapod``, which the generator also uses): a mistake in the generator's
+geometry then shows up as a difference instead of cancelling out of the checks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class UnitGeometry:
+    base: np.ndarray  # (6 x 3) leg base points, unit frame (origin: base plane centre, y up)
+    platform: np.ndarray  # (6 x 3) leg platform points; leg i joins base[i] to platform[i]
+    platform_com: np.ndarray
+    wheel_center: np.ndarray
+    spin_axis: np.ndarray
+    platform_inertia: np.ndarray  # (3 x 3) about its centre, y the disk axis
+    wheel_polar: float
+    wheel_transverse: float
+
+
+def _on_ring(radius: float, degrees: list[float], y: float) -> np.ndarray:
+    """Points at ``degrees`` from +x towards +z (the page's convention) at height y."""
+    return np.array([[radius * np.cos(np.radians(d)), y, radius * np.sin(np.radians(d))]
+                     for d in degrees])
+
+
+def documented_unit(iso, wheel) -> UnitGeometry:
+    """From the scenario's ``model.isolator`` and flywheel records."""
+    half_b, half_p = iso.base_pair_angle_deg / 2, iso.platform_pair_angle_deg / 2
+    base_deg, platform_deg = [], []
+    for centre in (0.0, 120.0, 240.0):  # base pairs; each leg goes to the neighbouring pair
+        base_deg += [centre - half_b, centre + half_b]
+        platform_deg += [(centre - 60.0) + half_p, (centre + 60.0) - half_p]  # its nearer point
+    tilt = np.radians(wheel.mount_angle_deg)
+    c, s = np.cos(tilt), np.sin(tilt)
+    axis = {"x": np.array([0.0, c, s]),  # R_x(tilt) applied to +y
+            "z": np.array([-s, c, 0.0]),  # R_z(tilt) applied to +y
+            "y": np.array([0.0, 1.0, 0.0])}[wheel.mount_axis.value]
+    sin_t = 0.0 if wheel.mount_axis.value == "y" else abs(s)
+    cos_t = 1.0 if wheel.mount_axis.value == "y" else abs(c)
+    top = iso.height + iso.platform_thickness
+    centre_y = top + wheel.clearance + wheel.radius * sin_t + 0.5 * wheel.thickness * cos_t
+    m, r, t = iso.platform_mass, iso.platform_radius, iso.platform_thickness
+    across = m * (3 * r**2 + t**2) / 12.0
+    return UnitGeometry(
+        base=_on_ring(iso.base_radius, base_deg, 0.0),
+        platform=_on_ring(iso.platform_radius, platform_deg, iso.height),
+        platform_com=np.array([0.0, iso.height + 0.5 * t, 0.0]),
+        wheel_center=np.array([0.0, centre_y, 0.0]),
+        spin_axis=axis,
+        platform_inertia=np.diag([across, 0.5 * m * r**2, across]),
+        wheel_polar=0.5 * wheel.mass * wheel.radius**2,
+        wheel_transverse=wheel.mass * (3 * wheel.radius**2 + wheel.thickness**2) / 12.0)
