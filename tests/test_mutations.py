@@ -130,8 +130,10 @@ def _label(case) -> str:
     return f"{Path(name).stem}:{kind}:{where}" + ("" if kind == "delete" else f"={value!r}")
 
 
-class _TooLong(Exception):
-    pass
+class _TooLong(BaseException):
+    """The run-time limit. Not an Exception: libraries that catch Exception and warn (rerun's
+    logging did: "RerunWarning: Converting data ...: _TooLong()") must not swallow it and
+    let a mutated run outlive the limit."""
 
 
 def _alarm(_signum, _frame):
