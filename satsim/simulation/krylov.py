@@ -70,7 +70,14 @@ def factorise(K, M, C, w: float):
     SuperLU's symmetric mode (diagonal pivots, kept only if a test solve is accurate) another
     3-10x on the cube (0.14-0.47 s instead of 1.3-1.8 s at nv 4032; fill 9.8 instead of 11.7).
     """
-    Z = (K - w**2 * M + 1j * w * C).tocsc()
+    return factor(K - w**2 * M + 1j * w * C)
+
+
+@single_threaded
+def factor(Z):
+    """Sparse LU of a structurally symmetric matrix Z (``factorise``'s ordering and pivoting:
+    diagonal pivots kept only if a test solve is accurate, else partial pivoting)."""
+    Z = scipy.sparse.csc_matrix(Z)
     lu = scipy.sparse.linalg.splu(Z, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                                   options={"SymmetricMode": True})
     b = np.cos(np.arange(Z.shape[0], dtype=float))  # a deterministic test right-hand side

@@ -430,8 +430,7 @@ def euler_solve(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, h: float,
     else:
         X, res = _euler_in_basis(K, M, C, B, proj.basis, w, h)
     for k in np.flatnonzero(res > rtol):
-        Z = (K - we2[k] * M + sc[k] * C).tocsc()
-        X[k] = scipy.sparse.linalg.splu(Z, permc_spec="MMD_AT_PLUS_A").solve(B.astype(complex))
+        X[k] = krylov.factor(K - we2[k] * M + sc[k] * C).solve(B.astype(complex))
     return X
 
 
