@@ -21,7 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-import satsim.runup as ru
+import satsim.pipeline.runup as ru
+from satsim.excitation.imbalance import disturbance_model, order_phasors
+from satsim.modelgen import runup_model
 from satsim.scenario import load_scenario
 from satsim.theory import spinning_hexapod as sh
 
@@ -34,17 +36,17 @@ def main() -> None:
     ap.add_argument("--rpm", type=float, default=8000.0)
     args = ap.parse_args()
     scenario = load_scenario(args.scenario)
-    both = ru.disturbance_model(scenario.excitation.imbalance)
+    both = disturbance_model(scenario.excitation.imbalance)
     static = dataclasses.replace(both, dynamic=0.0)
-    model = ru.runup_model(scenario)
+    model = runup_model(scenario)
     platform = ru._oracle(scenario, model)
     if platform is None:
         raise SystemExit(f"{args.scenario}: needs an isolator on rigid ground (the oracle's case)")
     w = args.rpm * 2 * np.pi / 60
     f = w / (2 * np.pi)
     point = platform.platform_com + model.site_offset
-    L_s = ru.order_phasors(static, 1.0, w)
-    L_d = ru.order_phasors(both, 1.0, w) - L_s
+    L_s = order_phasors(static, 1.0, w)
+    L_d = order_phasors(both, 1.0, w) - L_s
 
     def leg(speed: float, L: np.ndarray) -> float:
         _, g = sh.forced_response(platform, speed, f, point, model.frame @ L[:3],

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from satsim.analysis.frf import to_db
-from satsim.pipeline import run_case
+from satsim.pipeline.frf import run_case
 from satsim.scenario import load_raw, validate
 from satsim.theory.chain import chain_response
 

@@ -60,8 +60,8 @@ def in_process(scenario: Path, sets: list[str], out: Path) -> dict:
     (a run-up: run_runup and write_runup_logs)."""
     from satsim.outputs.logs import MCAP_FILE, RRD_FILE, write_logs
     from satsim.outputs.runup_logs import write_runup_logs
-    from satsim.pipeline import run_case
-    from satsim.runup import run_runup
+    from satsim.pipeline.frf import run_case
+    from satsim.pipeline.runup import run_runup
     from satsim.scenario import load_raw, study_cases, validate
     from satsim.scenario.schema import Method
 

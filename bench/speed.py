@@ -22,7 +22,7 @@ import mujoco
 import numpy as np
 
 from satsim.modelgen import generate
-from satsim.pipeline import build, run_case
+from satsim.pipeline.frf import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import krylov, linear
 from satsim.simulation.plant import compile_plant

@@ -110,7 +110,7 @@ def cmd_validate(args) -> int:
 
 
 def cmd_modes(args) -> int:
-    from satsim.pipeline import build
+    from satsim.pipeline.frf import build
     from satsim.simulation.linear import modes, participation
 
     _, scenario, _ = _load(args)
@@ -120,18 +120,18 @@ def cmd_modes(args) -> int:
     if args.png is not None:
         if plant.model.nflex == 0:
             raise ScenarioError(f"--png: {scenario.name} has no plate (flex) to draw")
-        from satsim.outputs.mode_plots import plot_mode_shapes
+        from satsim.outputs.modes.plots import plot_mode_shapes
 
         args.png.parent.mkdir(parents=True, exist_ok=True)
         plot_mode_shapes(args.png, plant.model, result, count=6, skip_below_hz=0.1,
                          title=f"{scenario.name}: plate-normal mode shapes")
     if args.uff is not None:
-        from satsim.outputs.uff_modes import write_modes_uff
+        from satsim.outputs.modes.uff import write_modes_uff
 
         n = write_modes_uff(args.uff, plant.model, result, name=scenario.name)
         print(f"wrote {args.uff} ({n} modes)", file=sys.stderr)
     if args.rerun is not None:
-        from satsim.outputs.mode_recording import write_mode_recording
+        from satsim.outputs.modes.recording import write_mode_recording
 
         n = write_mode_recording(args.rerun, plant.model, result, name=scenario.name)
         print(f"wrote {args.rerun} ({n} modes)", file=sys.stderr)
@@ -181,21 +181,45 @@ def cmd_generate(args) -> int:
     return 0
 
 
-def cmd_run(args) -> int:
-    from satsim.outputs.plots import plot_frf
+def _write_run(out: Path, raw: dict, run, write_products) -> int:
+    """The one run-folder assembly of ``satsim run``, every method: in a scratch folder that
+    becomes ``out`` only when everything is written (``atomic_directory``), the scenario as
+    run (``scenario.yaml``), then ``run()`` -> (generated model, result) whose MJCF goes to
+    ``model.xml``, then ``write_products(folder, result, scenario_text, t0)`` -> the summary
+    (its product files and logs written), then ``summary.json``."""
+    from satsim.outputs.frf.summary import write_summary
     from satsim.outputs.run_folder import atomic_directory
-    from satsim.outputs.summary import build_summary, write_summary
-    from satsim.outputs.tables import write_frf_csv
-    from satsim.outputs.uff_frf import write_frf_uff
-    from satsim.pipeline import run_case
 
+    t0 = time.perf_counter()
+    with atomic_directory(out) as tmp:
+        scenario_text = yaml.safe_dump(raw, sort_keys=False)
+        (tmp / "scenario.yaml").write_text(scenario_text)
+        generated, result = run()
+        (tmp / "model.xml").write_text(generated.xml)
+        summary = write_products(tmp, result, scenario_text, t0)
+        write_summary(tmp / "summary.json", summary)
+    print(f"wrote {out}/ ({summary['wall_time_s']:.1f} s)")
+    return 0
+
+
+def _logs_on(scenario) -> bool:
+    return scenario.outputs.log.mcap or scenario.outputs.log.rerun
+
+
+def cmd_run(args) -> int:
     raw, scenario, cases = _load(args)
     prepared = _checked(cases)  # every case, before any runs
     out = args.out or Path("runs") / scenario.name
     if scenario.analysis.method is Method.RUN_UP:
-        return _run_runup(args, raw, scenario, cases, out)
-    t0 = time.perf_counter()
-    with atomic_directory(out) as tmp, StageBars(disable=args.quiet) as bars:
+        return _write_run(out, raw, lambda: _run_runup(args, scenario), _write_runup)
+    return _write_run(out, raw, lambda: _run_frf(args, scenario, cases, prepared),
+                      lambda tmp, results, text, t0: _write_frf(tmp, scenario, results, text, t0))
+
+
+def _run_frf(args, scenario, cases, prepared):
+    from satsim.pipeline.frf import run_case
+
+    with StageBars(disable=args.quiet) as bars:
         results = []
         for k, (value, case) in enumerate(cases):  # a bar per stage, named after the case
             bars.prefix = scenario.name + (f" case {k + 1}/{len(cases)} "
@@ -203,50 +227,47 @@ def cmd_run(args) -> int:
                                            if scenario.study else "")
             results.append(run_case(case, study_value=value, progress=bars,
                                     built=prepared[k].built, plant=prepared[k].plant))
-        bars.close()
-        (tmp / "model.xml").write_text(results[0].generated.xml)
-        (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
-        sweeps = [(r.study_value, r.frf) for r in results]
-        study_col = scenario.study.parameter if scenario.study else None
-        write_frf_csv(tmp / "frf.csv", sweeps, study_col)
-        write_frf_uff(tmp, results, study_parameter=study_col)
-        if scenario.outputs.plot:
-            label = (scenario.study.label or scenario.study.parameter) if scenario.study else None
-            plot_frf(tmp / "frf.png", sweeps, title=scenario.name, study_label=label)
-        if scenario.outputs.log.mcap or scenario.outputs.log.rerun:
-            from satsim.outputs.logs import write_logs
-
-            write_logs(tmp, scenario_text=(tmp / "scenario.yaml").read_text(),
-                       scenario=scenario, results=results)
-        summary = build_summary(scenario, results, wall_time_s=time.perf_counter() - t0)
-        write_summary(tmp / "summary.json", summary)
-    print(f"wrote {out}/ ({summary['wall_time_s']:.1f} s)")
-    return 0
+    return results[0].generated, results
 
 
-def _run_runup(args, raw, scenario, cases, out: Path) -> int:
-    """satsim run for analysis.method: run_up (one case; studies are not supported yet)."""
-    from satsim.outputs.run_folder import atomic_directory
-    from satsim.outputs.runup_files import write_runup
-    from satsim.outputs.summary import write_summary
-    from satsim.runup import run_runup
+def _write_frf(tmp: Path, scenario, results, scenario_text: str, t0: float) -> dict:
+    from satsim.outputs.frf.plots import plot_frf
+    from satsim.outputs.frf.summary import build_summary
+    from satsim.outputs.frf.tables import write_frf_csv
+    from satsim.outputs.frf.uff import write_frf_uff
 
-    t0 = time.perf_counter()
-    with atomic_directory(out) as tmp, StageBars(scenario.name, disable=args.quiet) as bars:
+    sweeps = [(r.study_value, r.frf) for r in results]
+    study_col = scenario.study.parameter if scenario.study else None
+    write_frf_csv(tmp / "frf.csv", sweeps, study_col)
+    write_frf_uff(tmp, results, study_parameter=study_col)
+    if scenario.outputs.plot:
+        label = (scenario.study.label or scenario.study.parameter) if scenario.study else None
+        plot_frf(tmp / "frf.png", sweeps, title=scenario.name, study_label=label)
+    if _logs_on(scenario):
+        from satsim.outputs.logs import write_logs
+
+        write_logs(tmp, scenario_text=scenario_text, scenario=scenario, results=results)
+    return build_summary(scenario, results, wall_time_s=time.perf_counter() - t0)
+
+
+def _run_runup(args, scenario):
+    """analysis.method: run_up (one case; studies are not supported yet)."""
+    from satsim.pipeline.runup import run_runup
+
+    with StageBars(scenario.name, disable=args.quiet) as bars:
         result = run_runup(scenario, progress=bars)
-        bars.close()
-        (tmp / "model.xml").write_text(result.generated.xml)
-        (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
-        if scenario.outputs.log.mcap or scenario.outputs.log.rerun:
-            from satsim.outputs.runup_logs import write_runup_logs
+    return result.generated, result
 
-            write_runup_logs(tmp, scenario_text=(tmp / "scenario.yaml").read_text(),
-                             result=result)
-        summary = write_runup(tmp, result, plot=scenario.outputs.plot,
-                              wall_time_s=time.perf_counter() - t0)
-        write_summary(tmp / "summary.json", summary)
-    print(f"wrote {out}/ ({summary['wall_time_s']:.1f} s)")
-    return 0
+
+def _write_runup(tmp: Path, result, scenario_text: str, t0: float) -> dict:
+    from satsim.outputs.runup.files import write_runup
+
+    if _logs_on(result.scenario):
+        from satsim.outputs.runup_logs import write_runup_logs
+
+        write_runup_logs(tmp, scenario_text=scenario_text, result=result)
+    return write_runup(tmp, result, plot=result.scenario.outputs.plot,
+                       wall_time_s=time.perf_counter() - t0)
 
 
 def _load_study(args, purpose: str):

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from satsim.modelgen import GeneratedModel, generate
-from satsim.pipeline import build
-from satsim.runup import check_runup, runup_model
+from satsim.modelgen import GeneratedModel, generate, runup_model
+from satsim.pipeline.frf import build
+from satsim.pipeline.runup import check_runup
 from satsim.scenario.schema import TIME_DOMAIN_FRF_METHODS, Method, Scenario
 from satsim.simulation.linear import LinearModel
 from satsim.simulation.plant import Plant, compile_model, compile_plant

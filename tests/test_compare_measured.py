@@ -20,7 +20,7 @@ import yaml
 
 from satsim.analysis import correlation
 from satsim.cli import main
-from satsim.outputs.uff_frf import CHANNELS_CSV
+from satsim.outputs.frf.uff import CHANNELS_CSV
 from satsim.theory.chain import chain_response
 
 ROOT = Path(__file__).resolve().parents[1]

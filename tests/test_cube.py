@@ -14,7 +14,7 @@ from satsim.modelgen.cube import add_box_faces
 from satsim.modelgen.isolator import new_parts
 from satsim.modelgen.mjcf import to_text
 from satsim.modelgen.types import GeneratedModel
-from satsim.pipeline import build, run_case
+from satsim.pipeline.frf import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import Analysis, Laminate
 from satsim.simulation import linear

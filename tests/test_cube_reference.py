@@ -17,7 +17,7 @@ from conftest import SCENARIOS
 
 from satsim.analysis.frf import band_mean
 from satsim.modelgen.laminate import equivalent_shell
-from satsim.pipeline import build, run_case
+from satsim.pipeline.frf import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.theory import cube_fe, shell_fe

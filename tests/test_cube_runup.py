@@ -17,18 +17,14 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from satsim.analysis.frf import to_db
+from satsim.analysis.frf import resultant, to_db
+from satsim.analysis.runup import resultant_groups
 from satsim.cli import main
 from satsim.errors import ScenarioError
-from satsim.outputs.runup_files import CSV_FILE, PLOTS, write_runup
-from satsim.runup import (
-    WHEEL_PHASE_STREAM,
-    resultant,
-    resultant_groups,
-    run_runup,
-    runup_model,
-    wheel_phases,
-)
+from satsim.excitation.imbalance import WHEEL_PHASE_STREAM, wheel_phases
+from satsim.modelgen import runup_model
+from satsim.outputs.runup.files import CSV_FILE, PLOTS, write_runup
+from satsim.pipeline.runup import run_runup
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant

@@ -9,7 +9,7 @@ from conftest import SCENARIOS
 
 from satsim.cli import main
 from satsim.errors import SimulationDiverged
-from satsim.pipeline import build
+from satsim.pipeline.frf import build
 from satsim.scenario import load_raw, validate
 from satsim.simulation import dwell
 

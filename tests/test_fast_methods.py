@@ -7,7 +7,7 @@ import pytest
 from conftest import SCENARIOS
 
 from satsim.analysis.frf import to_db
-from satsim.pipeline import run_case
+from satsim.pipeline.frf import run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation.multisine import design, euler_operators
 from satsim.theory.chain import chain_response
@@ -208,7 +208,7 @@ def test_split_period_check_is_the_transient_the_joins_leave(monkeypatch, name, 
 def test_split_period_log_frames_cover_the_period_in_order():
     """Logs of a split period: frames from every run, in time order, evenly spaced over
     one period, each with the state MuJoCo reached after that step."""
-    from satsim.pipeline import build
+    from satsim.pipeline.frf import build
     from satsim.simulation import multisine
     from satsim.simulation.dwell import Recording
 

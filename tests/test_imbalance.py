@@ -10,11 +10,16 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
+from satsim.excitation.imbalance import (
+    WheelDisturbance,
+    disturbance_model,
+    order_phasors,
+    wheel_loads,
+)
 from satsim.modelgen import generate, rotor
-from satsim.runup import run_runup
+from satsim.pipeline.runup import run_runup
 from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import Imbalance
-from satsim.theory.imbalance import WheelDisturbance, disturbance_model, order_phasors, wheel_loads
 
 #: Issue acceptance: rigid-mount force U_s Omega^2 and torque U_d Omega^2 (both methods).
 RIGID_AMPLITUDE_REL_TOL = 0.005

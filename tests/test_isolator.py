@@ -13,7 +13,7 @@ from satsim.analysis.frf import TRUST_THRESHOLD_DB, to_db
 from satsim.modelgen import generate
 from satsim.modelgen.isolator import isolator_geometry
 from satsim.modelgen.types import GroundReactionTerm, OutputSpec
-from satsim.pipeline import build, run_case
+from satsim.pipeline.frf import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant

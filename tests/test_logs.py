@@ -18,11 +18,11 @@ from conftest import SCENARIOS
 from mcap.reader import make_reader
 from rerun.chunk import RrdReader
 
-from satsim import pipeline
 from satsim.cli import main
 from satsim.errors import SatsimError
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm
 from satsim.outputs import logs, replay
+from satsim.pipeline import frf as pipeline
 from satsim.scenario import load_raw, study_cases, validate
 from satsim.simulation.plant import compile_plant
 
@@ -515,8 +515,8 @@ def test_cli_run_writes_both_logs_or_none(tmp_path):
 
 
 def test_physics_and_log_modules_import_without_mcap_or_rerun():
-    code = ("import sys, satsim.pipeline, satsim.outputs.logs, satsim.outputs.replay, "
-            "satsim.outputs.runup_logs, satsim.runup, satsim.cli; "
+    code = ("import sys, satsim.pipeline.frf, satsim.outputs.logs, satsim.outputs.replay, "
+            "satsim.outputs.runup_logs, satsim.pipeline.runup, satsim.cli; "
             "print(sorted(m for m in ('mcap', 'rerun') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"

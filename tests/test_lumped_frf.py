@@ -7,7 +7,7 @@ import pytest
 from conftest import SCENARIOS
 
 from satsim.analysis.frf import TRUST_THRESHOLD_DB, to_db
-from satsim.pipeline import build, run_case
+from satsim.pipeline.frf import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.theory.chain import chain_natural_frequencies, chain_response

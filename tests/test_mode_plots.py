@@ -1,11 +1,11 @@
-"""Mode-shape PNG of a plate (satsim.outputs.mode_plots)."""
+"""Mode-shape PNG of a plate (satsim.outputs.modes.plots)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from satsim.modelgen import plate as gen
-from satsim.outputs.mode_plots import plate_normal_shapes, plot_mode_shapes
+from satsim.outputs.modes.plots import plate_normal_shapes, plot_mode_shapes
 from satsim.scenario.schema import Analysis, Plate, PlateModel
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant

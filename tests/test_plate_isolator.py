@@ -11,7 +11,7 @@ from conftest import SCENARIOS
 from satsim.analysis.frf import band_mean_db, to_db
 from satsim.modelgen import generate
 from satsim.modelgen.types import GroundReactionTerm, OutputSpec
-from satsim.pipeline import run_case
+from satsim.pipeline.frf import run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant

@@ -14,17 +14,19 @@ from conftest import SCENARIOS
 from wheel_unit_geometry import documented_unit
 
 from satsim.analysis import order_tracking as ot
+from satsim.analysis.campbell import QUASI_STEADY_MIN_RATIO
 from satsim.analysis.frf import to_db
 from satsim.cli import main
 from satsim.errors import ScenarioError
-from satsim.modelgen import generate, rotor
-from satsim.outputs.runup_files import CSV_FILE, PLOTS, write_runup
-from satsim.pipeline import build
-from satsim.runup import QUASI_STEADY_MIN_RATIO, run_runup, runup_model, sweep_crossings
+from satsim.excitation.schedule import speed_schedule
+from satsim.modelgen import generate, rotor, runup_model
+from satsim.outputs.runup.files import CSV_FILE, PLOTS, write_runup
+from satsim.pipeline.frf import build
+from satsim.pipeline.runup import run_runup, sweep_crossings
 from satsim.scenario import load_raw, load_scenario, validate
 from satsim.scenario.schema import SpeedProfile
 from satsim.simulation import linear
-from satsim.simulation import runup as sim
+from satsim.simulation import spinning
 from satsim.simulation.plant import compile_plant
 from satsim.simulation.stepping import state_at
 from satsim.theory import spinning_hexapod as sh
@@ -57,7 +59,7 @@ RPM = 2 * np.pi / 60
     SpeedProfile(kind="stepped", start_rpm=1000, stop_rpm=8000, duration_s=2.0, steps=4),
 ], ids=["up", "down", "stepped"])
 def test_schedule_angle_is_the_integral_of_speed(profile):
-    sched = sim.speed_schedule(profile)
+    sched = speed_schedule(profile)
     t = np.linspace(0, profile.duration_s, 200_001)
     phi, w, alpha = sched(t)
     integral = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))])
@@ -70,7 +72,7 @@ def test_schedule_angle_is_the_integral_of_speed(profile):
 
 def test_stepped_plateaus():
     p = SpeedProfile(kind="stepped", start_rpm=1000, stop_rpm=8000, duration_s=3.0, steps=3)
-    sched = sim.speed_schedule(p)
+    sched = speed_schedule(p)
     np.testing.assert_allclose(sched.plateaus[:, 2], np.array([1000, 4500, 8000]) * RPM)
     for t0, t1, w in sched.plateaus:
         t = np.linspace(t0, t1, 50)
@@ -149,11 +151,9 @@ def spinning_plant(scenario, prescribed: bool):
 
 
 def mujoco_modes(lin: linear.LinearModel) -> tuple[np.ndarray, np.ndarray]:
-    poles = sim.state_space_poles(lin)
+    poles = spinning.state_space_poles(lin)
     nv = lin.nv
-    A = np.block([[np.zeros((nv, nv)), np.eye(nv)],
-                  [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
-    s, V = np.linalg.eig(A)
+    s, V = np.linalg.eig(linear.state_matrix(lin))
     keep = s.imag > 1e-6 * (1 + np.abs(s))
     order = np.argsort(s[keep].imag)
     assert len(poles) == 2 * nv
@@ -172,7 +172,7 @@ def test_whirl_frequencies_match_analytic_gyroscopic_model(geometry, prescribed)
     axis = documented_unit(scenario.model.isolator, scenario.model.flywheel).spin_axis
     fw, bw = [], []
     for rpm in (2000.0, 5000.0, 8000.0):
-        plant_lin = sim.linearize_spinning(plant, rpm * RPM)
+        plant_lin = spinning.linearize_spinning(plant, rpm * RPM)
         s_mj, V = mujoco_modes(plant_lin)
         s_th, whirl_th = sh.modes(sp, rpm * RPM)
         assert len(s_mj) == len(s_th)
@@ -210,7 +210,7 @@ def test_free_whirl_in_the_time_domain():
     s_th, whirl = sh.modes(sp, rpm * RPM)
     m = plant.model
     qvel = np.zeros(m.nv)
-    qvel[sim.hinge_dof(m)] = rpm * RPM
+    qvel[spinning.hinge_dof(m)] = rpm * RPM
     e1, e2 = model.frame[:, 0], model.frame[:, 1]
     qvel[3:6] = 1e-3 * e1  # a tilt rate about a radial axis (free joint: body = world axes)
     x0 = state_at(m, np.zeros(m.nv), qvel)
@@ -411,7 +411,7 @@ def test_runup_models_step_without_warnings(mount, method):
     raw["excitation"]["imbalance"]["method"] = method
     m = mujoco.MjModel.from_xml_string(runup_model(validate(raw), mount=mount).generated.xml)
     d = mujoco.MjData(m)
-    d.qvel[sim.hinge_dof(m)] = 800.0
+    d.qvel[spinning.hinge_dof(m)] = 800.0
     d.ctrl[:] = 1.0
     mujoco.mj_step(m, d, 500)
     assert np.all(np.isfinite(d.qpos))

@@ -14,9 +14,10 @@ from conftest import SCENARIOS
 from test_logs import read_mcap, read_rrd, temporal
 
 from satsim.cli import main
+from satsim.excitation.schedule import speed_schedule
 from satsim.outputs import logs, replay
 from satsim.outputs.runup_logs import write_runup_logs
-from satsim.runup import run_runup
+from satsim.pipeline.runup import run_runup
 from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import SpeedProfile
 from satsim.simulation import runup as sim
@@ -50,7 +51,7 @@ def test_frames_follow_the_rule():
     """frames_per_period frames per period of the top order, equally spaced in wheel angle;
     above MAX_LOG_FRAMES, bursts of `periods` periods at evenly spaced start times."""
     prof = SpeedProfile(kind="linear", start_rpm=1000, stop_rpm=8000, duration_s=30.0)
-    sched = sim.speed_schedule(prof)
+    sched = speed_schedule(prof)
     h = 1e-4
     every = sim.log_steps(sched, h, top_order=1.0, frames_per_period=16, periods=2.0,
                           max_frames=10**6)
@@ -65,7 +66,7 @@ def test_frames_follow_the_rule():
     lag = every[first] * h - np.arange(62) * 30.0 / 62
     assert np.all((lag >= -h / 2) & (lag < 0.06 / 16 + h))
     short = SpeedProfile(kind="linear", start_rpm=1000, stop_rpm=8000, duration_s=0.6)
-    few = sim.log_steps(sim.speed_schedule(short), h, top_order=2.0, frames_per_period=16,
+    few = sim.log_steps(speed_schedule(short), h, top_order=2.0, frames_per_period=16,
                         periods=2.0)
     assert few[0] == 0 and len(few) == 16 * 2 * 45  # 45 turns, order 2: all kept
 
@@ -74,7 +75,7 @@ def test_runup_writes_both_logs(iso):
     scenario, result, _, summary, (msgs, channels, schemas, meta, attach) = iso
     tr = result.record.trace
     h = scenario.analysis.timestep_s
-    steps = sim.log_steps(sim.speed_schedule(scenario.analysis.run_up.profile), h,
+    steps = sim.log_steps(speed_schedule(scenario.analysis.run_up.profile), h,
                           top_order=1.0, frames_per_period=16, periods=2.0)
     np.testing.assert_allclose(tr.time_s, steps * h, rtol=0, atol=1e-12)
     # 62 bursts of 32 frames; the first ones (2 turns at ~1000 rpm: 0.12 s) overlap.
@@ -131,7 +132,7 @@ def test_mcap_frames_hold_the_simulated_state(iso):
 def test_wheel_speed_channel_follows_the_schedule(iso):
     scenario, result, _, _, (msgs, _, _, _, _) = iso
     tr = result.record.trace
-    sched = sim.speed_schedule(scenario.analysis.run_up.profile)
+    sched = speed_schedule(scenario.analysis.run_up.profile)
     speed = [x for _, x in msgs["/wheel_speed"]]
     t = np.array([x["t_s"] for x in speed])
     np.testing.assert_array_equal(t, tr.state_time_s)

@@ -13,7 +13,7 @@ from conftest import SCENARIOS
 from satsim.analysis import transient
 from satsim.analysis.frf import TRUST_THRESHOLD_DB
 from satsim.cli import main
-from satsim.pipeline import run_case
+from satsim.pipeline.frf import run_case
 from satsim.scenario import load_raw, validate
 from satsim.theory.chain import chain_response
 

@@ -32,9 +32,10 @@ from satsim.cli import main
 from satsim.errors import OutputError
 from satsim.modelgen import generate
 from satsim.modelgen.types import SensorTerm
-from satsim.outputs import mode_recording, replay
-from satsim.outputs.uff_frf import FRF_KINDS, FrfKind, dataset_58
-from satsim.pipeline import build
+from satsim.outputs import replay
+from satsim.outputs.frf.uff import FRF_KINDS, FrfKind, dataset_58
+from satsim.outputs.modes import recording as mode_recording
+from satsim.pipeline.frf import build
 from satsim.scenario import load_raw, validate
 from satsim.simulation.linear import modes as linear_modes
 from satsim.simulation.plant import compile_plant

@@ -124,3 +124,12 @@ def band_mean_db(freqs_hz: np.ndarray, h: np.ndarray, lo: float, hi: float) -> f
 def max_abs_error_db(a: np.ndarray, b: np.ndarray) -> float:
     """max |dB(a) - dB(b)| over the grid."""
     return float(np.max(np.abs(to_db(a) - to_db(b))))
+
+
+def resultant(components: np.ndarray, cols: tuple[int, ...] | None = None) -> np.ndarray:
+    """sqrt(sum_c |h_c|^2) over the last axis (only its columns ``cols`` if given): the
+    magnitude of the resultant of x, y, z components (an FRF's or an order track's)."""
+    h = np.asarray(components)
+    if cols is not None:
+        h = h[..., list(cols)]
+    return np.sqrt(np.sum(np.abs(h) ** 2, axis=-1))

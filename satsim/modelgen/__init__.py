@@ -1,12 +1,22 @@
-"""Model generation stage: a validated scenario in, MJCF plus input/output names out."""
+"""Model generation stage: a validated scenario in, MJCF plus input/output names out
+(``generate``; a run-up's driven rotors on top: ``runup_model``)."""
 
+from satsim.errors import ScenarioError
 from satsim.modelgen.cube import cube_mjcf
 from satsim.modelgen.isolator import isolator_mjcf
 from satsim.modelgen.lumped import chain_mjcf
 from satsim.modelgen.plate import plate_mjcf
 from satsim.modelgen.plate_isolator import plate_isolator_mjcf
+from satsim.modelgen.rotor import RotorModel, runup_mjcf
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm, SpringForceTerm
-from satsim.scenario.schema import CubeModel, IsolatorModel, LumpedModel, PlateModel, Scenario
+from satsim.scenario.schema import (
+    CubeModel,
+    ImbalanceMethod,
+    IsolatorModel,
+    LumpedModel,
+    PlateModel,
+    Scenario,
+)
 
 
 def generate(scenario: Scenario) -> GeneratedModel:
@@ -25,4 +35,30 @@ def generate(scenario: Scenario) -> GeneratedModel:
     raise TypeError(f"no generator for model kind {model.kind!r}")  # schema prevents this
 
 
-__all__ = ["GeneratedModel", "OutputSpec", "SensorTerm", "SpringForceTerm", "generate"]
+#: Where a run-up's wheels may be mounted (``model.mount``, or run_runup's ``mount``).
+MOUNTS = ("isolator", "rigid")
+
+
+def mount_of(scenario: Scenario) -> str:
+    """'rigid' or 'isolator': ``model.mount`` where the schema has it (default isolator)."""
+    return str(getattr(scenario.model, "mount", "isolator"))
+
+
+def runup_model(scenario: Scenario, *, mount: str | None = None,
+                balanced: bool = False) -> RotorModel:
+    """The MJCF a run-up simulates: the generated model with driven, imbalanced rotors
+    (``rotor.runup_mjcf``); ``balanced``: the same without the rotors' imbalance (the model
+    that is linearised). ``mount`` overrides ``model.mount`` (see mount_of)."""
+    mount = mount_of(scenario) if mount is None else mount
+    if mount not in MOUNTS:
+        raise ScenarioError(f"model.mount: {mount!r} is not allowed; allowed: 'isolator', 'rigid'")
+    imb = scenario.excitation.imbalance
+    physical = imb.method is ImbalanceMethod.PHYSICAL and not balanced
+    run_up = scenario.analysis.run_up
+    return runup_mjcf(generate(scenario), static=imb.static, dynamic=imb.dynamic,
+                      physical=physical, prescribed=run_up.profile.control == "prescribed",
+                      rigid=mount == "rigid", motor_reaction=run_up.motor_reaction)
+
+
+__all__ = ["MOUNTS", "GeneratedModel", "OutputSpec", "SensorTerm", "SpringForceTerm", "generate",
+           "mount_of", "runup_model"]

@@ -14,7 +14,7 @@ import numpy as np
 
 from satsim.modelgen.mjcf import fmt, new_mujoco, option, to_text
 from satsim.modelgen.types import GeneratedModel, OutputSpec, Report, SensorTerm, SpringForceTerm
-from satsim.scenario.schema import Analysis, Axis, Flywheel, Hexapod, IsolatorModel
+from satsim.scenario.schema import Analysis, Flywheel, Hexapod, IsolatorModel
 from satsim.theory.hexapod import cylinder_inertia
 
 AXES = ("x", "y", "z")
@@ -44,15 +44,8 @@ def _ring(radius: float, angles_deg: np.ndarray, y: float) -> np.ndarray:
 
 
 def spin_axis(wheel: Flywheel) -> np.ndarray:
-    """Unit spin axis: +y tilted by mount_angle_deg about mount_axis (right-hand rule)."""
-    a = np.radians(wheel.mount_angle_deg)
-    axis = np.zeros(3)
-    axis[AXES.index(wheel.mount_axis.value)] = 1.0
-    if wheel.mount_axis is Axis.Y:
-        return np.array([0.0, 1.0, 0.0])
-    y = np.array([0.0, 1.0, 0.0])
-    # Rodrigues: rotate y about `axis` by a.
-    return y * np.cos(a) + np.cross(axis, y) * np.sin(a) + axis * np.dot(axis, y) * (1 - np.cos(a))
+    """Unit spin axis (the scenario's ``Flywheel.spin_axis``)."""
+    return wheel.spin_axis()
 
 
 def isolator_geometry(iso: Hexapod, wheel: Flywheel) -> IsolatorGeometry:

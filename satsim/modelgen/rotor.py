@@ -26,9 +26,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from satsim.excitation.imbalance import CHANNELS, principal_axes
 from satsim.modelgen.mjcf import fmt, to_text
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm
-from satsim.theory.imbalance import CHANNELS, principal_axes
 
 PLATFORM, WHEEL, HINGE, SITE = "platform", "wheel", "wheel_spin", "wheel_com"
 #: Load actuators at wheel_com, one per mount-frame channel (theory.imbalance.CHANNELS).

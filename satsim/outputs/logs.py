@@ -383,7 +383,7 @@ def write_logs(folder: Path, *, scenario_text: str, scenario, results,
       folder: the run folder (being written).
       scenario_text: the scenario YAML as run (stored in both files).
       scenario: the validated Scenario; ``scenario.outputs.log`` says what to write.
-      results: list of satsim.pipeline.CaseResult, one per study case, with ``traces``
+      results: list of satsim.pipeline.frf.CaseResult, one per study case, with ``traces``
         (anything with ``generated``, ``traces``, ``frf`` (None: no FRF curves) and
         ``study_value``).
       extension: more channels and views (see LogExtension), e.g. a run-up's.

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from satsim.errors import DataFileError
-from satsim.outputs.uff_frf import CHANNELS_CSV, FRF_UFF
+from satsim.outputs.frf.uff import CHANNELS_CSV, FRF_UFF
 
 #: UFF 58 function types read as FRFs: 4 frequency response function, 5 transmissibility.
 FRF_FUNCTION_TYPES = (4, 5)

@@ -37,6 +37,7 @@ from satsim.outputs.logs import (
     write_logs,
 )
 from satsim.simulation import runup as sim
+from satsim.simulation.spinning import wheel_names
 
 #: rpm per rad/s.
 RPM_PER_RAD_S = 60.0 / (2 * np.pi)
@@ -112,7 +113,7 @@ class RunUpLogs(LogExtension):
         freq = frame_freqs(tr).tolist()
         ns_sens, ns_state = _ns(seg.timeline(tr.time_s)), _ns(seg.timeline(tr.state_time_s))
         m = info.model
-        wheels = sim.wheel_names(m)
+        wheels = wheel_names(m)
 
         hinges = [w.hinge for w in wheels]
         dofs = [int(m.jnt_dofadr[m.joint(h).id]) for h in hinges]
@@ -236,7 +237,7 @@ class RunUpLogs(LogExtension):
             rec.send_columns(path, indexes=idx,
                              columns=rr.Scalars.columns(scalars=np.asarray(values, float)))
 
-        wheels = sim.wheel_names(m)
+        wheels = wheel_names(m)
         for w in wheels:
             dof = int(m.jnt_dofadr[m.joint(w.hinge).id])
             series(_path("series/wheel_speed_rpm", w.hinge), f"{w.hinge} (rpm)",
@@ -303,7 +304,7 @@ def write_runup_logs(folder: Path, *, scenario_text: str, result) -> LogSummary:
     Args:
       folder: the run folder (being written).
       scenario_text: the scenario YAML as run.
-      result: satsim.runup.RunUpResult whose ``record.trace`` holds the frames (run_runup
+      result: satsim.pipeline.runup.RunUpResult whose ``record.trace`` holds the frames (run_runup
         keeps them when outputs.log.mcap or outputs.log.rerun is on).
     """
     if result.record.trace is None:

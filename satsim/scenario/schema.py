@@ -251,6 +251,17 @@ class Flywheel(Strict):
     mount_axis: Axis = Axis.X
     clearance: NonNegativeFloat = 0.01  # m between platform top and the wheel's lowest point
 
+    def spin_axis(self) -> np.ndarray:
+        """Unit spin axis: +y tilted by mount_angle_deg about mount_axis (right-hand rule)."""
+        y = np.array([0.0, 1.0, 0.0])
+        if self.mount_axis is Axis.Y:
+            return y
+        a = np.radians(self.mount_angle_deg)
+        axis = np.zeros(3)
+        axis["xyz".index(self.mount_axis.value)] = 1.0
+        # Rodrigues: rotate y about `axis` by a.
+        return y * np.cos(a) + np.cross(axis, y) * np.sin(a) + axis * np.dot(axis, y) * (1 - np.cos(a))
+
 
 class IsolatorModel(Strict):
     """Flywheel on a hexapod isolator, on rigid ground (``plate`` absent) or on a plate."""
@@ -436,7 +447,7 @@ class Imbalance(Strict):
 
     ``phases_deg``: each wheel's angle at t = 0 (where its imbalance starts), one per wheel
     in model order (model.wheels for a cube, one for an isolator). Default: wheel 0 at 0,
-    the others drawn uniformly in [0, 360) from ``seed`` (satsim.runup.wheel_phases).
+    the others drawn uniformly in [0, 360) from ``seed`` (satsim.pipeline.runup.wheel_phases).
     """
 
     static: NonNegativeFloat = 1.5e-6  # U_s, kg m: radial force U_s Omega^2
@@ -449,7 +460,7 @@ class Imbalance(Strict):
 
     def orders(self) -> tuple[float, ...]:
         """Orders with a non-zero load, ascending (1 if there is any imbalance); the same set
-        as ``satsim.theory.imbalance.disturbance_model(self).orders()``."""
+        as ``satsim.excitation.imbalance.disturbance_model(self).orders()``."""
         out = {1.0} if self.static > 0 or self.dynamic > 0 else set()
         out |= {float(h.harmonic) for h in self.harmonics
                 if max(h.radial_force, h.axial_force, h.radial_torque) > 0}
@@ -656,6 +667,16 @@ def method_problems(sc: Scenario) -> list[str]:
         problems.append(f"model.kind: run_up needs a flywheel model; allowed: 'isolator', "
                         f"'cube'; got {model.kind!r}")
     rpm = a.run_up.top_speed_rpm()
+    if isinstance(model, CubeModel) and a.run_up.motor_reaction == "structure":
+        speed = rpm * 2 * np.pi / 60.0  # each wheel's momentum: polar inertia m r^2 / 2 x speed
+        h = sum((0.5 * u.flywheel.mass * u.flywheel.radius**2 * speed * u.flywheel.spin_axis()
+                 for u in model.wheels), np.zeros(3))
+        problems.append(
+            f"analysis.run_up.motor_reaction: 'structure' lets the wheels' spin-up torque turn "
+            f"the free-floating cube (net wheel momentum {np.linalg.norm(h):.3g} N m s at "
+            f"{rpm:g} rpm), and the order tracks and linear "
+            f"predictions assume it at rest; allowed for model.kind 'cube': 'inertial' (an "
+            f"ideal attitude control absorbs the spin-up momentum)")
     hmax = max([*a.run_up.orders, *exc.imbalance.orders(), 1.0])
     top_hz = hmax * rpm / 60.0
     limit = 1.0 / (MIN_STEPS_PER_PERIOD * a.timestep_s)

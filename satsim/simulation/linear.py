@@ -464,12 +464,18 @@ def modes(lin: LinearModel, count: int | None = None) -> Modes:
                  effective_mass_kg=gamma**2)
 
 
+def state_matrix(lin: LinearModel) -> np.ndarray:
+    """(2 nv x 2 nv) dense first-order system matrix [[0, I], [-M^-1 K, -M^-1 C]] of the
+    state (dq, qvel): its eigenvalues are the poles s (1/s), its eigenvectors' first nv rows
+    the mode shapes in qvel space."""
+    nv = lin.nv
+    return np.block([[np.zeros((nv, nv)), np.eye(nv)],
+                     [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
+
+
 def _damping(lin: LinearModel, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Damping ratios from the state-space poles, lowest |s| first."""
-    nv = lin.nv
-    Minv = np.linalg.inv(lin.M)
-    A = np.block([[np.zeros((nv, nv)), np.eye(nv)], [-Minv @ lin.K, -Minv @ lin.C]])
-    poles = np.linalg.eigvals(A)
+    poles = np.linalg.eigvals(state_matrix(lin))
     oscill = poles[poles.imag > 1e-9 * np.max(np.abs(poles) + 1.0)]
     real = np.sort(poles[np.abs(poles.imag) <= 1e-9 * np.max(np.abs(poles) + 1.0)].real)
     pairs = [(abs(s), -s.real / abs(s), abs(s.imag)) for s in oscill]
@@ -512,10 +518,7 @@ def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:
     with modal damping, s = -zeta w + i w sqrt(1 - zeta^2).
     """
     if lin.nv <= DENSE_MODES_MAX_NV:
-        nv = lin.nv
-        A = np.block([[np.zeros((nv, nv)), np.eye(nv)],
-                      [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
-        s = np.linalg.eigvals(A)
+        s = np.linalg.eigvals(state_matrix(lin))
         return s[s.imag >= 0]
     md = lin.default_modes if count is None else modes(lin, count)
     w = 2 * np.pi * md.frequencies_hz

@@ -1,135 +1,34 @@
-"""Run-up simulation: wheel speed schedules, MuJoCo rollout of a spinning, imbalanced wheel,
-and linearisation about the spinning state.
+"""Run-up simulation: MuJoCo rollout of spinning, imbalanced wheels on a speed schedule.
 
-The wheel follows a speed schedule Omega(t) (angle phi(t) = integral of Omega), either
-prescribed (feedforward torque plus a PD servo on the hinge) or by motor torque alone
-(feedforward, no feedback). Loads applied as controls are computed from phi(t), Omega(t)
-and dOmega/dt at every step's midpoint and fed to ``mujoco.rollout`` in chunks: no Python
-work per step. Outputs are decimated as they come out of each chunk.
+The wheels follow a speed schedule Omega(t) (``satsim.excitation.schedule``; angle phi(t) =
+integral of Omega), either prescribed (feedforward torque plus a PD servo on the hinge) or by
+motor torque alone (feedforward, no feedback). Loads applied as controls are computed from
+phi(t), Omega(t) and dOmega/dt at every step's midpoint and fed to ``mujoco.rollout`` in
+chunks by the one chunked rollout loop (``stepping.run_chunked``): no Python work per step.
+Outputs are decimated as they come out of each chunk. The linearisation about the spinning
+wheels is ``satsim.simulation.spinning``.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-from mujoco import rollout
 
-from satsim.errors import SimulationDiverged
+from satsim.excitation.imbalance import WheelDisturbance, wheel_loads
+from satsim.excitation.schedule import SpeedSchedule
 from satsim.modelgen import rotor
-from satsim.scenario.schema import SpeedProfile
-from satsim.simulation import linear
 from satsim.simulation.dwell import Trace
 from satsim.simulation.plant import Plant
-from satsim.theory.imbalance import WheelDisturbance, wheel_loads
-
-RPM = 2 * np.pi / 60.0  # rad/s per rpm
-
-#: Fraction of each plateau of a stepped profile spent changing speed (raised-cosine
-#: acceleration: speed, acceleration and torque are continuous).
-STEP_TRANSITION_FRACTION = 0.25
-
-#: Bytes of rollout buffers per chunk (state + sensordata + control).
-CHUNK_BUDGET_BYTES = 32 * 2**20
+from satsim.simulation.stepping import run_chunked
 
 #: Most frames a run-up keeps for its logs (log.mcap, recording.rrd); see ``log_steps``.
 MAX_LOG_FRAMES = 2000
 #: ``RunUpTrace.input_name``: a run-up has no single drive input.
 RUN_UP_INPUT = "run_up"
-
-
-# ------------------------------------------------------------------------------ schedules
-
-
-@dataclass(frozen=True)
-class SpeedSchedule:
-    """Piecewise wheel speed: segment j runs from starts[j] for durations[j] seconds, from
-    speed omega0[j] by delta[j] (rad/s), with constant acceleration or, where ``smooth``,
-    raised-cosine acceleration (zero at both ends).
-
-    Attributes:
-      plateaus: (n x 3) [t_steady_start, t_end, Omega] of every constant-speed part (s, rad/s).
-    """
-
-    starts: np.ndarray
-    durations: np.ndarray
-    omega0: np.ndarray
-    delta: np.ndarray
-    smooth: np.ndarray
-    phi0: np.ndarray
-    plateaus: np.ndarray
-
-    @property
-    def duration(self) -> float:
-        return float(self.starts[-1] + self.durations[-1])
-
-    def __call__(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Angle phi (rad), speed Omega (rad/s), acceleration (rad/s^2) at times t (any shape)."""
-        t = np.asarray(t, dtype=float)
-        j = np.clip(np.searchsorted(self.starts, t, side="right") - 1, 0, len(self.starts) - 1)
-        tau = self.durations[j]
-        dt = t - self.starts[j]
-        s = dt / tau
-        w0, dw, smooth = self.omega0[j], self.delta[j], self.smooth[j]
-        two_pi_s = 2 * np.pi * s
-        # Constant acceleration.
-        om_lin = w0 + dw * s
-        ph_lin = w0 * dt + 0.5 * dw * tau * s**2
-        # Raised-cosine acceleration: Omega = w0 + dw (s - sin(2 pi s) / 2 pi).
-        om_cos = w0 + dw * (s - np.sin(two_pi_s) / (2 * np.pi))
-        ph_cos = w0 * dt + dw * tau * (0.5 * s**2 + (np.cos(two_pi_s) - 1) / (4 * np.pi**2))
-        al_cos = dw / tau * (1 - np.cos(two_pi_s))
-        omega = np.where(smooth, om_cos, om_lin)
-        phi = self.phi0[j] + np.where(smooth, ph_cos, ph_lin)
-        alpha = np.where(smooth, al_cos, dw / tau)
-        return phi, omega, alpha
-
-
-def _schedule(starts, durations, omega0, delta, smooth, plateaus) -> SpeedSchedule:
-    starts, durations, omega0, delta = (np.asarray(x, dtype=float)
-                                        for x in (starts, durations, omega0, delta))
-    smooth = np.asarray(smooth, dtype=bool)
-    # Angle gained over a segment: omega0 tau + delta tau / 2 for either acceleration shape.
-    gain = omega0 * durations + 0.5 * delta * durations
-    phi0 = np.concatenate([[0.0], np.cumsum(gain)[:-1]])
-    return SpeedSchedule(starts, durations, omega0, delta, smooth, phi0,
-                         np.asarray(plateaus, dtype=float).reshape(-1, 3))
-
-
-def speed_schedule(profile: SpeedProfile) -> SpeedSchedule:
-    """The scenario's speed profile as a schedule.
-
-    linear: start_rpm to stop_rpm at constant acceleration over duration_s.
-    stepped: ``steps`` plateaus at speeds evenly spaced from start_rpm to stop_rpm, each
-    duration_s / steps long; each after the first begins with a raised-cosine speed change
-    over STEP_TRANSITION_FRACTION of it.
-    """
-    w0, w1, T = profile.start_rpm * RPM, profile.stop_rpm * RPM, profile.duration_s
-    if profile.kind == "linear":
-        return _schedule([0.0], [T], [w0], [w1 - w0], [False], np.zeros((0, 3)))
-    n = profile.steps
-    levels = np.linspace(w0, w1, n)
-    period = T / n
-    tr = STEP_TRANSITION_FRACTION * period
-    starts, durs, om0, dl, sm, plateaus = [], [], [], [], [], []
-    for k in range(n):
-        t0 = k * period
-        if k == 0:
-            starts.append(t0), durs.append(period), om0.append(levels[0]), dl.append(0.0)
-            sm.append(False)
-            plateaus.append([t0, t0 + period, levels[0]])
-            continue
-        starts += [t0, t0 + tr]
-        durs += [tr, period - tr]
-        om0 += [levels[k - 1], levels[k]]
-        dl += [levels[k] - levels[k - 1], 0.0]
-        sm += [True, False]
-        plateaus.append([t0 + tr, t0 + period, levels[k]])
-    return _schedule(starts, durs, om0, dl, sm, plateaus)
 
 
 # ------------------------------------------------------------------------- the wheel drive
@@ -315,7 +214,7 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
              keep_frames: np.ndarray | None = None,
              progress: Callable[[float], None] | None = None,
              diverged: Callable[[int, np.ndarray], str] | None = None) -> RunUpRecord:
-    """Step the model through the whole schedule with ``mujoco.rollout``, in chunks.
+    """Step the model through the whole schedule (``stepping.run_chunked``, one member).
 
     Args:
       plant: compiled run-up model (rotor.py edits applied) with its output maps.
@@ -337,66 +236,63 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
     if np.any(plant.Wu) and plant.input_names != drive.load_actuators:
         raise ValueError("outputs with direct input terms need the load actuators as the "
                          f"plant's inputs {drive.load_actuators}, got {plant.input_names}")
-    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    nstate = mujoco.mj_stateSize(m, spec)
     cspec = mujoco.mjtState.mjSTATE_CTRL.value
     if drive.load_via_xfrc and drive.applied is not None:
         cspec |= mujoco.mjtState.mjSTATE_XFRC_APPLIED.value
     D = feedthrough(plant, drive, initial_state) if drive.applied is not None else None
-    ncontrol = mujoco.mj_stateSize(m, cspec)
-    state = np.array(initial_state, dtype=float)
-    data = mujoco.MjData(m)
     n_out = len(plant.output_names)
     # The reference angle phi is the first wheel's measured angle less its starting angle.
     ref = drive.wheels[0]
     adr_angle = int(m.sensor(ref.names.angle_sensor).adr[0])
     adr_speed = int(m.sensor(ref.names.speed_sensor).adr[0])
-    per_step = (nstate + m.nsensordata + ncontrol) * 8
-    chunk_max = max(256, CHUNK_BUDGET_BYTES // per_step)
-    chunk_max -= chunk_max % decimation
     keep_t, keep_a, keep_w, keep_y, keep_r = [], [], [], [], []
     frames = []
-    done = 0
-    with rollout.Rollout(nthread=0) as pool:
-        while done < total:
-            n = int(min(chunk_max, total - done))
-            steps = done + np.arange(n)
-            t = steps * h
-            ctrl, xfrc, loads = _controls(plant, drive, schedule, t + 0.5 * h, h)
-            control = ctrl if xfrc is None else np.hstack([ctrl, xfrc])
-            out_state, sens = pool.rollout(m, data, state[None], control[None],
-                                           control_spec=cspec)
-            out_state, sens = out_state[0], sens[0]
-            _check(out_state, sens, done, h, diverged)
-            sel = np.flatnonzero(steps % decimation == 0)
-            s = sens[sel]
-            y = s @ plant.W0.T + plant.offsets
-            if loads is not None:
-                # Sensors at t_k read the load held over [t_k, t_k + h] (sampled at the
-                # midpoint, hold-compensated); the states see its fundamental, the load at
-                # t_k itself. Direct feedthrough (D, Wu) gets the same: no delay, no gain.
-                phi, om, al = schedule(t[sel])
-                fundamental = _wheel_loads(drive, phi, om, al)
-                y += (fundamental - loads[sel]) @ D.T + fundamental @ plant.Wu.T
-            keep_t.append(t[sel])
-            if drive.spinning:
-                keep_a.append(s[:, adr_angle] - ref.phase)
-                keep_w.append(s[:, adr_speed])
-            else:  # the loads' angle and speed
-                phi_ref, om_ref, _ = schedule(t[sel])
-                keep_a.append(phi_ref)
-                keep_w.append(om_ref)
-            keep_y.append(y)
-            keep_r.append(s @ plant.W1.T)
-            if keep_frames is not None:
-                lo, hi = np.searchsorted(keep_frames, [done, done + n])
-                pick = np.asarray(keep_frames[lo:hi], dtype=int) - done
-                frames.append((t[pick], ctrl[pick], None if loads is None else loads[pick],
-                               sens[pick], out_state[pick]))
-            state = out_state[-1]
-            done += n
-            if progress:
-                progress(n * h)
+    held = {}  # the chunk's controls and load values, from control() to on_chunk()
+
+    def control(_members: np.ndarray, t: np.ndarray) -> np.ndarray:
+        ctrl, xfrc, loads = _controls(plant, drive, schedule, t[0] + 0.5 * h, h)
+        held.update(ctrl=ctrl, loads=loads)
+        return (ctrl if xfrc is None else np.hstack([ctrl, xfrc]))[None]
+
+    def on_chunk(_member: int, done: int, t: np.ndarray, _control: np.ndarray,
+                 out_state: np.ndarray, sens: np.ndarray) -> None:
+        ctrl, loads = held["ctrl"], held["loads"]
+        n = len(t)
+        sel = np.flatnonzero((done + np.arange(n)) % decimation == 0)
+        s = sens[sel]
+        y = s @ plant.W0.T + plant.offsets
+        if loads is not None:
+            # Sensors at t_k read the load held over [t_k, t_k + h] (sampled at the
+            # midpoint, hold-compensated); the states see its fundamental, the load at
+            # t_k itself. Direct feedthrough (D, Wu) gets the same: no delay, no gain.
+            phi, om, al = schedule(t[sel])
+            fundamental = _wheel_loads(drive, phi, om, al)
+            y += (fundamental - loads[sel]) @ D.T + fundamental @ plant.Wu.T
+        keep_t.append(t[sel])
+        if drive.spinning:
+            keep_a.append(s[:, adr_angle] - ref.phase)
+            keep_w.append(s[:, adr_speed])
+        else:  # the loads' angle and speed
+            phi_ref, om_ref, _ = schedule(t[sel])
+            keep_a.append(phi_ref)
+            keep_w.append(om_ref)
+        keep_y.append(y)
+        keep_r.append(s @ plant.W1.T)
+        if keep_frames is not None:
+            lo, hi = np.searchsorted(keep_frames, [done, done + n])
+            pick = np.asarray(keep_frames[lo:hi], dtype=int) - done
+            frames.append((t[pick], ctrl[pick], None if loads is None else loads[pick],
+                           sens[pick], out_state[pick]))
+
+    def message(_member: int, step: int, last: np.ndarray) -> str:
+        if diverged is not None:
+            return diverged(step, last)
+        return (f"run-up simulation diverged at step {step} (t = {step * h:.6g} s): reduce "
+                f"analysis.timestep_s (now {h:g} s) or use analysis.integrator: implicitfast")
+
+    run_chunked(m, np.asarray(initial_state, dtype=float)[None], np.array([total]), control,
+                on_chunk, timestep=h, nthread=1, control_spec=cspec, diverged=message,
+                step_progress=(lambda steps: progress(steps * h)) if progress else None)
     cat = np.concatenate
     trace = _trace(m, drive, schedule, frames) if keep_frames is not None else None
     return RunUpRecord(time_s=cat(keep_t), angle=cat(keep_a), speed=cat(keep_w),
@@ -446,119 +342,3 @@ def feedthrough(plant: Plant, drive: WheelDrive, state: np.ndarray) -> np.ndarra
         else:
             out -= y[:, None]
     return out
-
-
-def _check(state: np.ndarray, sens: np.ndarray, step0: int, h: float,
-           diverged: Callable[[int, np.ndarray], str] | None = None) -> None:
-    ok = np.isfinite(state).all(axis=1) & np.isfinite(sens).all(axis=1)
-    ok &= np.diff(np.concatenate([[(step0 - 0.5) * h], state[:, 0]])) > 0
-    bad = np.flatnonzero(~ok)
-    if bad.size:
-        k = step0 + int(bad[0])
-        if diverged is not None:
-            raise SimulationDiverged(diverged(k, state[max(int(bad[0]) - 1, 0)]))
-        raise SimulationDiverged(
-            f"run-up simulation diverged at step {k} (t = {k * h:.6g} s): reduce "
-            f"analysis.timestep_s (now {h:g} s) or use analysis.integrator: implicitfast")
-
-
-# ------------------------------------------------------------ linearisation while spinning
-
-
-def wheel_names(model: mujoco.MjModel) -> tuple[rotor.WheelNames, ...]:
-    """The wheels of a compiled run-up model (hinges ``<prefix>wheel_spin``), in model order."""
-    joints = (model.joint(i).name for i in range(model.njnt))
-    return tuple(rotor.WheelNames(p) for p in rotor.wheel_prefixes(joints))
-
-
-def hinge_dof(model: mujoco.MjModel, prefix: str = "") -> int:
-    return int(model.jnt_dofadr[model.joint(prefix + rotor.HINGE).id])
-
-
-def hinge_dofs(model: mujoco.MjModel) -> np.ndarray:
-    """DOF index of every wheel's hinge, wheels in model order."""
-    return np.array([hinge_dof(model, n.prefix) for n in wheel_names(model)], dtype=int)
-
-
-def linearize_spinning(plant: Plant, speed: float) -> linear.LinearModel:
-    """MuJoCo's linearisation about every wheel spinning steadily at ``speed`` (rad/s)
-    relative to its platform, everything else at rest at qpos0 (an equilibrium for balanced
-    rotors).
-
-    C contains the gyroscopic coupling (d Coriolis / d qvel at the spinning state), K and C the
-    spin servos (actuator forces are part of the dynamics: flg_actuation), B the generalised
-    force per unit of each plant input (the load actuators). Same conventions as
-    ``linear.linearize``; use balanced rotors (with imbalance the motion is periodic).
-    """
-    m = plant.model
-    d = mujoco.MjData(m)
-    mujoco.mj_resetData(m, d)
-    qvel = np.zeros(m.nv)
-    base_ctrl = np.zeros(m.nu)
-    names = {m.actuator(i).name: i for i in range(m.nu)}
-    for w in wheel_names(m):
-        qvel[hinge_dof(m, w.prefix)] = speed
-        if w.servo_speed in names:
-            base_ctrl[names[w.servo_speed]] = speed
-            base_ctrl[names[w.servo_angle]] = d.qpos[m.jnt_qposadr[m.joint(w.hinge).id]]
-    return linear.linearize(plant, qvel=qvel, ctrl=base_ctrl)
-
-
-@dataclass(frozen=True)
-class SpinningLinearization:
-    """MuJoCo's linearisation as a function of wheel speed, from two linearisations.
-
-    The spin enters the equations of motion through Coriolis terms, quadratic in qvel: their
-    velocity Jacobian (gyroscopic matrix) is linear in the spin speed, and for an axisymmetric
-    rotor the position Jacobian does not depend on it. So every matrix is interpolated
-    linearly between speeds 0 and ``speed_ref``; ``interpolation_error`` is the largest
-    relative difference, at speed_ref / 2, between that and a direct linearisation.
-    """
-
-    rest: linear.LinearModel
-    spinning: linear.LinearModel
-    speed_ref: float
-    interpolation_error: float
-
-    def at(self, speed: float) -> linear.LinearModel:
-        return _blend(self.rest, self.spinning, speed / self.speed_ref)
-
-
-def _blend(a: linear.LinearModel, b: linear.LinearModel, x: float) -> linear.LinearModel:
-    fields = ("M", "K", "C", "B", "Sq", "Sv", "Sa")
-    return dataclasses.replace(a, **{f: getattr(a, f) + x * (getattr(b, f) - getattr(a, f))
-                                     for f in fields})
-
-
-def spinning_linearization(plant: Plant, speed_ref: float) -> SpinningLinearization:
-    """Linearise at rest and at ``speed_ref`` (rad/s, > 0); check the blend at speed_ref / 2."""
-    if speed_ref <= 0:
-        raise ValueError(f"speed_ref must be > 0, got {speed_ref:g}")
-    rest = linearize_spinning(plant, 0.0)
-    spin = linearize_spinning(plant, speed_ref)
-    mid = linearize_spinning(plant, 0.5 * speed_ref)
-    blend = _blend(rest, spin, 0.5)
-    err = 0.0
-    for f in ("M", "K", "C", "B"):
-        A, Bm = getattr(mid, f), getattr(blend, f)
-        scale = max(np.max(np.abs(A)), 1e-300)
-        err = max(err, float(np.max(np.abs(A - Bm)) / scale))
-    return SpinningLinearization(rest, spin, float(speed_ref), err)
-
-
-def state_space_poles(lin: linear.LinearModel) -> np.ndarray:
-    """(2 nv,) eigenvalues s of [[0, I], [-M^-1 K, -M^-1 C]] (1/s), any order."""
-    nv = lin.nv
-    Minv_K = np.linalg.solve(lin.M, lin.K)
-    Minv_C = np.linalg.solve(lin.M, lin.C)
-    A = np.block([[np.zeros((nv, nv)), np.eye(nv)], [-Minv_K, -Minv_C]])
-    return np.linalg.eigvals(A)
-
-
-def output_response(lin: linear.LinearModel, freq_hz: float, force: np.ndarray) -> np.ndarray:
-    """(n_outputs,) complex output amplitudes for inputs u(t) = Im(force e^{i w t}), force
-    (n_inputs,) complex; like ``linear.frf`` for a combination of inputs."""
-    w = 2 * np.pi * freq_hz
-    X = linear.steady_state(lin, freq_hz, force)
-    s = (lin.Sq + 1j * w * lin.Sv - w**2 * lin.Sa) @ X
-    return (lin.W0 + 1j * w * lin.W1) @ s + lin.Wu @ np.asarray(force, dtype=complex)

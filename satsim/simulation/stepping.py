@@ -11,14 +11,15 @@ from mujoco import rollout
 from satsim.errors import SimulationDiverged
 from satsim.simulation.threads import thread_count
 
-#: Bytes of rollout output buffers per chunk (state + sensordata over the active batch).
+#: Bytes of rollout buffers per chunk (state + sensordata + controls over the active batch).
 CHUNK_BUDGET_BYTES = 64 * 2**20
 
 ControlFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
-"""(member indices (k,), step start times (k x chunk)) -> controls (k x chunk x nu)."""
+"""(member indices (k,), step start times (k x chunk)) -> controls (k x chunk x ncontrol):
+nu controls, then whatever else ``control_spec`` names (e.g. xfrc_applied)."""
 
 ChunkFn = Callable[[int, int, np.ndarray, np.ndarray, np.ndarray, np.ndarray], None]
-"""(member, first step, times (chunk,), controls (chunk x nu), states after each step
+"""(member, first step, times (chunk,), controls (chunk x ncontrol), states after each step
 (chunk x nstate), sensordata at each step start (chunk x nsensordata)) -> None."""
 
 
@@ -37,7 +38,8 @@ def run_chunked(model: mujoco.MjModel, initial_states: np.ndarray, total_steps: 
                 control: ControlFn, on_chunk: ChunkFn, *, timestep: float, nthread: int = 0,
                 diverged: Callable[[int, int, np.ndarray], str] | None = None,
                 progress: Callable[[int], None] | None = None,
-                step_progress: Callable[[int], None] | None = None) -> None:
+                step_progress: Callable[[int], None] | None = None,
+                control_spec: int = mujoco.mjtState.mjSTATE_CTRL.value) -> None:
     """Step every member from its initial state for its number of steps.
 
     Members run together in one rollout call per chunk (threads across members); a member
@@ -45,7 +47,7 @@ def run_chunked(model: mujoco.MjModel, initial_states: np.ndarray, total_steps: 
     whose values turn non-finite, or whose time stops advancing (MuJoCo reset it after a
     divergence), raises SimulationDiverged with ``diverged(member, step, last_good_state)``.
     ``progress`` gets the number of members finished, ``step_progress`` the steps done, after
-    every chunk.
+    every chunk. ``control_spec``: the mjtState bits the controls hold (default ctrl only).
     """
     states = np.array(initial_states, dtype=float, copy=True)
     totals = np.asarray(total_steps, dtype=int)
@@ -53,8 +55,10 @@ def run_chunked(model: mujoco.MjModel, initial_states: np.ndarray, total_steps: 
     nthread = thread_count(nthread)
     datas = [mujoco.MjData(model) for _ in range(max(1, min(nthread, n)))]
     done = np.zeros(n, dtype=int)
-    bytes_per_step = (states.shape[1] + model.nsensordata) * 8
-    with rollout.Rollout(nthread=len(datas)) as pool:
+    ncontrol = mujoco.mj_stateSize(model, control_spec)
+    bytes_per_step = (states.shape[1] + model.nsensordata + ncontrol) * 8
+    # One data: no pool, the calling thread steps (as mujoco.rollout.rollout does).
+    with rollout.Rollout(nthread=len(datas) if len(datas) > 1 else 0) as pool:
         active = [i for i in range(n) if totals[i] > 0]
         while active:
             chunk = max(64, CHUNK_BUDGET_BYTES // (bytes_per_step * len(active)))
@@ -62,7 +66,8 @@ def run_chunked(model: mujoco.MjModel, initial_states: np.ndarray, total_steps: 
             idx = np.array(active)
             t = (done[idx, None] + np.arange(chunk)[None, :]) * timestep
             ctrl = control(idx, t)
-            out_state, sens = pool.rollout([model] * len(idx), datas, states[idx], ctrl)
+            out_state, sens = pool.rollout([model] * len(idx), datas, states[idx], ctrl,
+                                           control_spec=control_spec)
             for row, i in enumerate(idx):
                 _check(i, done[i], timestep, out_state[row], sens[row], diverged)
                 on_chunk(int(i), int(done[i]), t[row], ctrl[row], out_state[row], sens[row])

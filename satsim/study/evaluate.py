@@ -10,7 +10,7 @@ import numpy as np
 
 from satsim.analysis.frf import SweepFrf, band_mean, band_mean_db
 from satsim.errors import SatsimError
-from satsim.pipeline import CaseResult, run_case
+from satsim.pipeline.frf import CaseResult, run_case
 from satsim.scenario.load import set_path, validate
 from satsim.scenario.schema import LumpedModel, Scenario
 from satsim.simulation.threads import one_thread

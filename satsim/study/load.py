@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from satsim.errors import ScenarioError
-from satsim.pipeline import run_frequencies
+from satsim.pipeline.frf import run_frequencies
 from satsim.preflight import check
 from satsim.scenario.load import (
     format_path,

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from satsim.analysis.frf import SweepFrf
-from satsim.outputs.plots import plot_frf
+from satsim.outputs.frf.plots import plot_frf
 from satsim.study.evaluate import Outcome
 from satsim.study.load import Study
 from satsim.study.sampling import parameter_values

@@ -11,7 +11,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from satsim.analysis.frf import to_db
-from satsim.runup import RunUpResult, significant
+from satsim.analysis.runup import significant
+from satsim.pipeline.runup import RunUpResult
 
 #: Waterfall colour range below each panel's maximum (dB).
 WATERFALL_RANGE_DB = 80.0
@@ -42,7 +43,7 @@ def _flagged(result: RunUpResult) -> tuple[np.ndarray, str]:
 def plot_orders(path: Path, result: RunUpResult) -> None:
     """Tracked order amplitude (dB re 1 unit) against wheel speed, with the linearised and
     analytic predictions; windows near a resonance are marked hollow."""
-    sig = significant(result)
+    sig = significant(result.linear, result.output_units)
     track = result.track
     items = [(j, c) for c in range(len(result.output_names)) for j in range(len(track.orders))
              if sig[j, c]]
@@ -78,7 +79,7 @@ def plot_orders(path: Path, result: RunUpResult) -> None:
 
 def plot_waterfall(path: Path, result: RunUpResult) -> None:
     """Speed x frequency x amplitude (colour, dB) of each output, with the order lines."""
-    sig = np.any(significant(result), axis=0)
+    sig = np.any(significant(result.linear, result.output_units), axis=0)
     names = [n for c, n in enumerate(result.output_names) if sig[c] and n in result.waterfalls]
     names = names or list(result.waterfalls)[:1]
     fig, axes = _panels(max(1, len(names)), height=3.2)

@@ -10,17 +10,16 @@ import mujoco
 import numpy as np
 
 import satsim
-from satsim.analysis.frf import to_db
-from satsim.runup import (
-    QUASI_STEADY_MIN_RATIO,
+from satsim.analysis.campbell import QUASI_STEADY_MIN_RATIO
+from satsim.analysis.frf import resultant, to_db
+from satsim.analysis.runup import (
     RINGING_DECAY_TIMES,
     WINDOW_REVOLUTIONS,
-    RunUpResult,
     mean_over_speed,
-    resultant,
     resultant_groups,
     significant,
 )
+from satsim.pipeline.runup import RunUpResult
 
 CSV_FILE = "runup.csv"
 PLOTS = {"orders": "runup_orders.png", "waterfall": "waterfall.png",
@@ -140,7 +139,7 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
     prof = a.run_up.profile
     imb = sc.excitation.imbalance
     tr = result.track
-    sig = significant(result)
+    sig = significant(result.linear, result.output_units)
     far = ~(result.near_resonance | result.sweep_transient)
     steady = ~result.sweep_transient
     peaks: dict[str, Any] = {}
@@ -191,7 +190,7 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
                         "wheel_phases_source": ("excitation.imbalance.phases_deg"
                                                 if imb.phases_deg is not None else
                                                 "default: wheel 0 at 0, others drawn from the "
-                                                "seed (satsim.runup.wheel_phases)"),
+                                                "seed (satsim.pipeline.runup.wheel_phases)"),
                         "source": imb.source},
         "phase_convention": PHASE_CONVENTION,
         "units": column_units(result),
@@ -236,7 +235,7 @@ def write_runup(folder: Path, result: RunUpResult, *, plot: bool = True,
                 wall_time_s: float | None = None) -> dict[str, Any]:
     """Write runup.csv and (with ``plot``) runup_orders.png, waterfall.png, campbell.png into
     ``folder``; return the summary dict (for summary.json)."""
-    from satsim.outputs import runup_plots
+    from satsim.outputs.runup import plots as runup_plots
 
     folder = Path(folder)
     write_runup_csv(folder / CSV_FILE, result)

@@ -144,7 +144,7 @@ def dataset_58(freqs_hz: np.ndarray, h: np.ndarray, *, kind: FrfKind, response: 
 
 def frf_datasets(results, *, study_parameter: str | None = None
                  ) -> tuple[Channels, list[FrfChannel], list[dict]]:
-    """Channels and datasets 58 of a run's cases (``satsim.pipeline.CaseResult`` each).
+    """Channels and datasets 58 of a run's cases (``satsim.pipeline.frf.CaseResult`` each).
 
     Every case has the same model structure (a study varies parameters), so the node table of
     the first case serves all; positions are those of the first case.

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from satsim.analysis.frf import OutputFrf, SweepFrf, relative_change_db
+from satsim.analysis.frf import OutputFrf, SweepFrf, relative_change_db, resultant
 from satsim.modelgen import GeneratedModel, generate
 from satsim.progress import SILENT, Progress
 from satsim.scenario.schema import Boundary, IsolatorModel, LumpedModel, Method, Scenario
@@ -83,10 +83,10 @@ def exact_outputs(scenario: Scenario, freqs_hz: np.ndarray) -> dict[str, np.ndar
 
 
 def _resultant(h: np.ndarray) -> np.ndarray:
-    """(n_freqs x n_components) -> (n_freqs,) magnitude sqrt(sum |h_c|^2), phase of h_0."""
+    """(n_freqs x n_components) -> (n_freqs,) magnitude ``resultant(h)``, phase of h_0."""
     if h.shape[1] == 1:
         return h[:, 0]
-    return np.sqrt(np.sum(np.abs(h) ** 2, axis=1)) * np.exp(1j * np.angle(h[:, 0]))
+    return resultant(h) * np.exp(1j * np.angle(h[:, 0]))
 
 
 def run_frequencies(scenario: Scenario) -> np.ndarray:

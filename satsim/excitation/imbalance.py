@@ -14,7 +14,9 @@ housing (the structure), at the wheel's mass centre, in mount-frame components.
   axial force C_a Omega^2 sin(h phi + p_a) along a, radial torque
   C_t Omega^2 (cos, sin)(h phi + p_t).
 
-Pure numpy: the oracle that MuJoCo's physical rotor is checked against.
+Pure numpy: the loads satsim applies as controls (``method: applied``), and what MuJoCo's
+physical rotor (``method: physical``) is checked against; each wheel starts at its own
+angle (``wheel_phases``).
 """
 
 from __future__ import annotations
@@ -23,7 +25,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from satsim.scenario.schema import Imbalance
+from satsim.scenario.schema import Imbalance, Scenario, wheel_count
+
+#: Seed-sequence key of the default wheel phases (kept apart from the harmonic phases, which
+#: use the bare seed): wheel 0 at 0, the others uniform in [0, 2 pi).
+WHEEL_PHASE_STREAM = 1
 
 #: Load channels in the mount frame, in this order: force e1, e2, a; torque e1, e2, a.
 CHANNELS = ("force_r1", "force_r2", "force_axial", "torque_r1", "torque_r2", "torque_axial")
@@ -151,3 +157,24 @@ def principal_axes(J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if np.linalg.det(V) < 0:
         V[:, 0] *= -1
     return lam, V
+
+
+def wheel_phases(scenario: Scenario) -> np.ndarray:
+    """(n_wheels,) each wheel's angle at t = 0 (rad): ``excitation.imbalance.phases_deg``, or
+    by default wheel 0 at 0 and the others uniform in [0, 2 pi) from
+    ``numpy.random.default_rng([seed, WHEEL_PHASE_STREAM])`` (a single wheel: 0)."""
+    imb = scenario.excitation.imbalance
+    n = wheel_count(scenario.model)
+    if imb.phases_deg is not None:
+        return np.radians(np.asarray(imb.phases_deg, dtype=float))
+    rng = np.random.default_rng([imb.seed, WHEEL_PHASE_STREAM])
+    return np.concatenate([[0.0], rng.uniform(0.0, 2 * np.pi, size=max(n - 1, 0))])
+
+
+def load_phasors(dist: WheelDisturbance, order: float, speed: float,
+                 phases: np.ndarray) -> np.ndarray:
+    """(6 n_wheels,) complex load amplitudes of every wheel (CHANNELS order, wheels in order)
+    at constant ``speed``: wheel w's loads are Im(L_w e^{i h phi}) with phi the schedule's
+    angle, L_w = order_phasors(...) e^{i h phase_w}."""
+    L = order_phasors(dist, order, speed)
+    return np.concatenate([L * np.exp(1j * order * p) for p in np.atleast_1d(phases)])

@@ -17,8 +17,8 @@ import numpy as np
 from satsim.analysis.mode_shapes import node_displacements
 from satsim.analysis.nodes import model_nodes, vertex_node
 from satsim.analysis.traces import PEN_UP, model_traces
+from satsim.outputs.modes.uff import mode_damping
 from satsim.outputs.uff_common import atomic_file
-from satsim.outputs.uff_modes import mode_damping
 from satsim.simulation.linear import Modes
 
 #: Frames per animated period.

@@ -18,8 +18,8 @@ from satsim.analysis.frf import (
     max_abs_error_db,
     peaks,
 )
-from satsim.outputs.tables import column_units
-from satsim.pipeline import CaseResult
+from satsim.outputs.frf.tables import column_units
+from satsim.pipeline.frf import CaseResult
 from satsim.scenario.schema import Scenario
 
 
