@@ -296,6 +296,21 @@ def test_elastic_plate_modes_match_ritz_with_point_springs():
     np.testing.assert_allclose(f, r.frequencies_hz, rtol=SIX_MODES_RTOL)
 
 
+def test_generator_shear_correction_is_the_ss_mindlin_sandwich():
+    """The core-shear estimate the generator reports beside the modes (shear_corrected_hz)
+    is exact for SS modes with an isotropic core: theory's Mindlin sandwich solution."""
+    laminate = Laminate(core=Core(g13=0.09e9, g23=0.09e9))
+    a, b, mass = 1.2, 0.8, 40.0
+    model = plate_model((a, b), mass, "simply_supported", laminate=laminate)
+    shell = lam.equivalent_shell(laminate)
+    sx, sz = lam.core_shear_stiffness(laminate)
+    fk, mn = theory.navier_frequencies(a, b, shell.bending, mass / (a * b), 6)
+    mindlin = theory.ss_sandwich_frequencies(a, b, shell.bending, shell.poisson, mass / (a * b),
+                                             sx, sz, mn)
+    assert np.all(mindlin < 0.99 * fk)  # the correction matters on this plate
+    np.testing.assert_allclose(gen.shear_corrected_hz(model, fk), mindlin, rtol=1e-10)
+
+
 def test_transmissibility_is_one_at_low_frequency():
     # Static limit: all of the drive goes to the ground through the normal edge springs.
     model = plate_model((0.8, 0.6), 20.0, "elastic", cells=10)

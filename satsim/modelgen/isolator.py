@@ -15,7 +15,6 @@ import numpy as np
 from satsim.modelgen.mjcf import fmt, new_mujoco, option, to_text
 from satsim.modelgen.types import GeneratedModel, OutputSpec, Report, SensorTerm, SpringForceTerm
 from satsim.scenario.schema import Analysis, Axis, Flywheel, Hexapod, IsolatorModel
-from satsim.theory.hexapod import cylinder_inertia
 
 AXES = ("x", "y", "z")
 
@@ -36,6 +35,11 @@ class IsolatorGeometry:
     platform_com: np.ndarray
     wheel_center: np.ndarray
     spin_axis: np.ndarray
+
+
+def cylinder_inertia(mass: float, radius: float, length: float) -> tuple[float, float]:
+    """Solid cylinder: (polar about its axis, transverse about a diameter through its centre)."""
+    return 0.5 * mass * radius**2, mass * (3 * radius**2 + length**2) / 12.0
 
 
 def _ring(radius: float, angles_deg: np.ndarray, y: float) -> np.ndarray:

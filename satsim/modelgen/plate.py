@@ -25,7 +25,6 @@ from satsim.modelgen.plate_mesh import PlateMesh, perimeter_points, plate_mesh, 
 from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm, SpringForceTerm
 from satsim.scenario.schema import Analysis, Boundary, Integrator, PlateModel
-from satsim.theory import plate as theory
 
 #: Integrators under which MuJoCo 4.0.1 evaluates flex elasticity (implicit and implicitfast
 #: raise a runtime error for it).
@@ -149,7 +148,8 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
 
 
 def shear_corner_hz(model: PlateModel) -> float:
-    """f_c (Hz) of the core-shear correction f = f_K (1 + f_K / f_c)^(-1/2) for this plate.
+    """f_c = S / (2 pi sqrt(rho_h D)) (Hz) of the core-shear correction f = f_K (1 + f_K / f_c)^(-1/2)
+    for this plate.
 
     The flex is a Kirchhoff shell: it leaves out the core's transverse shear, which lowers
     every mode. The estimate uses the geometric mean of the core's S_xz, S_yz (exact for SS
@@ -160,7 +160,7 @@ def shear_corner_hz(model: PlateModel) -> float:
     shell = lam.equivalent_shell(plate.laminate)
     sx, sz = lam.core_shear_stiffness(plate.laminate)
     rho_h = plate.mass / (plate.size[0] * plate.size[1])
-    return float(theory.shear_corner_frequency(shell.bending, rho_h, np.sqrt(sx * sz)))
+    return float(np.sqrt(sx * sz) / (2 * np.pi * np.sqrt(rho_h * shell.bending)))
 
 
 def shear_corrected_hz(model: PlateModel, frequencies_hz: np.ndarray) -> np.ndarray:

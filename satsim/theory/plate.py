@@ -235,12 +235,6 @@ def ss_shear_corrected_frequencies(a: float, b: float, bending: float, rho_h: fl
     return fk, shear_corrected(fk, fs), mn
 
 
-def shear_corner_frequency(bending: float, rho_h: float, shear: float) -> float:
-    """f_c = S / (2 pi sqrt(rho_h D)) (Hz): a Kirchhoff mode at f_K has, with core shear,
-    f = f_K (1 + f_K / f_c)^(-1/2) (:func:`shear_frequency_estimate` in closed form)."""
-    return shear / (2 * np.pi * np.sqrt(rho_h * bending))
-
-
 def shear_frequency_estimate(f_kirchhoff_hz: np.ndarray, bending: float, rho_h: float,
                              shear: float) -> np.ndarray:
     """Pure-shear frequency of any Kirchhoff mode from its wavenumber (Hz).
