@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 from conftest import SCENARIOS
+from wheel_unit_geometry import documented_mount_frame, documented_unit
 
 from satsim.modelgen import generate, rotor
 from satsim.runup import run_runup
@@ -93,15 +94,20 @@ def test_defaults_are_the_hr12_table():
     assert "HR12" in imb.source
 
 
-def isolator_xml() -> str:
-    return generate(validate(load_raw(SCENARIOS / "isolator_rigid.yaml"))).xml
+def documented_frame(scenario) -> np.ndarray:
+    """docs/runup.md's mount frame of the scenario's wheel (not read from the generated XML)."""
+    model = scenario.model
+    return documented_mount_frame(documented_unit(model.isolator, model.flywheel).spin_axis)
 
 
 @pytest.mark.parametrize("dynamic", [2.2e-7, 0.0])
 def test_physical_rotor_mass_properties(dynamic):
-    """The compiled rotor: com at U_s / m on its x, tensor about the com with J_xz = -U_d."""
-    root = ET.fromstring(isolator_xml())
-    before = rotor.rotor_inertia(root)
+    """The compiled rotor: com at U_s / m on its x, tensor about the com with J_xz = -U_d
+    (the balanced wheel's mass and solid-cylinder inertia as docs/wheel_unit.md gives them)."""
+    scenario = validate(load_raw(SCENARIOS / "isolator_rigid.yaml"))
+    wheel = scenario.model.flywheel
+    geo = documented_unit(scenario.model.isolator, wheel)
+    root = ET.fromstring(generate(scenario).xml)
     rotor.set_rotor_imbalance(root, 1.5e-6, dynamic)
     m = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
     b = m.body(rotor.WHEEL).id
@@ -109,9 +115,10 @@ def test_physical_rotor_mass_properties(dynamic):
     mujoco.mju_quat2Mat(R, m.body_iquat[b])
     R = R.reshape(3, 3)
     J = R @ np.diag(m.body_inertia[b]) @ R.T
-    want = before.inertia.copy()
+    want = np.diag([geo.wheel_transverse, geo.wheel_transverse, geo.wheel_polar])
     want[0, 2] = want[2, 0] = -dynamic
-    np.testing.assert_allclose(m.body_ipos[b], [1.5e-6 / before.mass, 0, 0], rtol=EXACT_REL_TOL)
+    assert m.body_mass[b] == pytest.approx(wheel.mass, rel=EXACT_REL_TOL)
+    np.testing.assert_allclose(m.body_ipos[b], [1.5e-6 / wheel.mass, 0, 0], rtol=EXACT_REL_TOL)
     np.testing.assert_allclose(J, want, rtol=0, atol=1e-9 * dynamic + 1e-16)
 
 
@@ -143,7 +150,7 @@ def test_rigid_mount_loads_are_imbalance_times_speed_squared(method, control, fl
     U_d Omega^2 turning with the wheel (order 1), in phase with the rotor's offset mass."""
     scenario = rigid_scenario(method, control=control, flywheel=flywheel)
     result = run_runup(scenario, mount="rigid")
-    frame = rotor.mount_frame(ET.fromstring(result.generated.xml))
+    frame = documented_frame(scenario)
     imb = scenario.excitation.imbalance
     track = result.track
     np.testing.assert_allclose(track.rpm, [1000, 4500, 8000], rtol=1e-6)
@@ -180,7 +187,7 @@ def test_harmonic_table_reaches_the_mount():
     C = 4e-7
     scenario = rigid_scenario("physical", harmonics=[{"harmonic": 2.0, "radial_force": C}])
     result = run_runup(scenario, mount="rigid")
-    frame = rotor.mount_frame(ET.fromstring(result.generated.xml))
+    frame = documented_frame(scenario)
     for k, w in enumerate(result.track.speed):
         force = frame.T @ result.track.amplitude[k, 1, :3]
         np.testing.assert_allclose(np.abs(force[:2]), C * w**2, rtol=RIGID_AMPLITUDE_REL_TOL)

@@ -5,13 +5,12 @@ from __future__ import annotations
 
 import copy
 import json
-import xml.etree.ElementTree as ET
 
 import mujoco
 import numpy as np
 import pytest
 from conftest import SCENARIOS
-from wheel_unit_geometry import documented_unit
+from wheel_unit_geometry import documented_mount_frame, documented_unit
 
 from satsim.analysis import order_tracking as ot
 from satsim.analysis.frf import to_db
@@ -261,7 +260,8 @@ def test_runup_at_rest_matches_unit_force_frf_times_imbalance():
     result = run_runup(scenario, spin=False)
     tr = result.track
     _, plant, lin = build(scenario)
-    frame = rotor.mount_frame(ET.fromstring(result.generated.xml))
+    frame = documented_mount_frame(  # docs/runup.md's frame, not read from the generated XML
+        documented_unit(scenario.model.isolator, scenario.model.flywheel).spin_axis)
     e1, e2 = frame[:, 0], frame[:, 1]
     us = scenario.excitation.imbalance.static
     rows = [plant.output_index(n) for n in LEG]

@@ -1,8 +1,8 @@
 """The wheel unit's points and inertias as docs/wheel_unit.md states them, for the oracle tests.
 
-Written here from that page, not taken from ``satsim.modelgen.isolator`` (nor the inertia from
-``satsim.theory.hexapod``, which the generator also uses): a mistake in the generator's
-geometry then shows up as a difference instead of cancelling out of the checks.
+Written here from that page (and docs/runup.md's mount frame), not taken from
+``satsim.modelgen.isolator`` or ``satsim.modelgen.rotor``: a mistake in the generator's geometry
+then shows up as a difference instead of cancelling out of the checks.
 """
 
 from __future__ import annotations
@@ -57,3 +57,14 @@ def documented_unit(iso, wheel) -> UnitGeometry:
         platform_inertia=np.diag([across, 0.5 * m * r**2, across]),
         wheel_polar=0.5 * wheel.mass * wheel.radius**2,
         wheel_transverse=wheel.mass * (3 * wheel.radius**2 + wheel.thickness**2) / 12.0)
+
+
+def documented_mount_frame(spin_axis: np.ndarray) -> np.ndarray:
+    """(3 x 3) columns e1, e2, a of docs/runup.md's mount frame: e1 is +x carried by the
+    shortest rotation from +z onto the spin axis a (+x itself when a = -z), e2 = a x e1."""
+    a = np.asarray(spin_axis, float)
+    if a[2] < -1 + 1e-12:
+        e1 = np.array([1.0, 0.0, 0.0])  # a half turn about x
+    else:
+        e1 = np.array([1.0 - a[0] ** 2 / (1 + a[2]), -a[0] * a[1] / (1 + a[2]), -a[0]])
+    return np.column_stack([e1, np.cross(a, e1), a])
