@@ -15,6 +15,7 @@ from satsim.errors import SatsimError, ScenarioError, Terminated
 from satsim.outputs.progress import StageBars
 from satsim.scenario import load_raw, study_cases, validate
 from satsim.scenario.schema import Method
+from satsim.study.spec import Backend
 
 
 def _add_common(p: argparse.ArgumentParser) -> None:
@@ -257,7 +258,7 @@ def _load_study(args, purpose: str):
         execution.update(backend="dask", address=args.address)
     if args.backend is not None:
         execution["backend"] = args.backend
-        if args.backend == "local":
+        if args.backend == Backend.LOCAL:
             execution["address"] = None
     if args.workers is not None:
         execution["workers"] = args.workers

@@ -26,7 +26,7 @@ from satsim.modelgen.mjcf import fmt, to_text
 from satsim.modelgen.plate import damping_coefficient
 from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
 from satsim.modelgen.types import GeneratedModel, OutputSpec, Report, SensorTerm
-from satsim.scenario.schema import Analysis, CubeModel
+from satsim.scenario.schema import Analysis, BottomJoint, CubeModel
 
 SENSOR_FACES = {"top": "top", "side": "side_x1"}
 _AXIS_VEC = {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1"}
@@ -117,7 +117,7 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedMo
         lam.nonstructural_mass_per_area(cube.laminate, cube.plate_mass, L * L)
     except ValueError as err:
         raise ScenarioError(f"model.cube: {err}") from None
-    elastic = cube.bottom_joint == "elastic"
+    elastic = cube.bottom_joint == BottomJoint.ELASTIC
     rho_h = cube.plate_mass / L**2
     mesh = box_mesh(L, n, rho_h, separate=("bottom",) if elastic else ())
     parts = new_parts(name, analysis)

@@ -117,13 +117,13 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
     rho_h = plate.mass / (a * b)
     if plate.mesh is None:
         try:
-            nx, ny = recommended_mesh(a, b, plate.boundary.value, cells=plate.cells)
+            nx, ny = recommended_mesh(a, b, plate.boundary, cells=plate.cells)
         except ValueError as err:
             raise ScenarioError(f"model.plate.cells: {err}") from None
     else:
         nx, ny = plate.mesh
     try:
-        mesh = plate_mesh(a, b, nx, ny, plate.boundary.value, rho_h)
+        mesh = plate_mesh(a, b, nx, ny, plate.boundary, rho_h)
     except ValueError as err:
         raise ScenarioError(f"model.plate.mesh: {err}") from None
     point = (a / 2, b / 2) if model.drive_point is None else tuple(model.drive_point)

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from satsim.scenario.schema import Plate
+from satsim.scenario.schema import Boundary, Plate
 
 #: Default density (``model.plate.cells``): triangle bases across sqrt(a b). 24 on the paper
 #: plate gives [24, 28]: first six modes within 0.3 % (SS), 0.6 % (clamped) of Kirchhoff
@@ -101,13 +101,13 @@ def mesh_aspect(a: float, b: float, nx: int, ny: int) -> float:
     return (b / ny) / ((a / nx) * _SQRT3_2)
 
 
-def center_row_parity(boundary: str) -> int:
+def center_row_parity(boundary: Boundary) -> int:
     """Parity ny must have for a vertex row at z = b/2: 0 (even) for every boundary."""
     del boundary  # every boundary lays its rows on [0, b]
     return 0
 
 
-def recommended_mesh(a: float, b: float, boundary: str, *, cells: int) -> tuple[int, int]:
+def recommended_mesh(a: float, b: float, boundary: Boundary, *, cells: int) -> tuple[int, int]:
     """[nx, ny] with about ``cells`` triangle bases across sqrt(a b) (the side of the square of
     equal area, so the mesh resolves the same number of modes whatever the aspect ratio), the
     parity of ny the boundary needs (see :func:`center_row_parity`) and near-equilateral rows.
@@ -120,6 +120,7 @@ def recommended_mesh(a: float, b: float, boundary: str, *, cells: int) -> tuple[
     Raises:
       ValueError: no nx up to 4x the target gives a near-equilateral mesh.
     """
+    boundary = Boundary(boundary)
     target = cells * np.sqrt(a / b)
     parity = center_row_parity(boundary)
     candidates = []
@@ -139,27 +140,29 @@ def recommended_mesh(a: float, b: float, boundary: str, *, cells: int) -> tuple[
     return best[3], best[4]
 
 
-def _first_row_shifted(nx: int, ny: int, boundary: str) -> bool:
+def _first_row_shifted(nx: int, ny: int, boundary: Boundary) -> bool:
     """Row 0 is shifted when that is what puts a vertex at the centre (see :func:`plate_mesh`)."""
     del boundary  # every boundary lays its rows on [0, b]
     center_row, center_unshifted = ny // 2, nx % 2 == 0
     return (center_row % 2 == 1) == center_unshifted
 
 
-def light_corners(nx: int, ny: int, boundary: str) -> bool:
+def light_corners(nx: int, ny: int, boundary: Boundary) -> bool:
     """True when a free or elastic plate's corners end shifted rows (see PlateMesh)."""
-    return boundary in ("free", "elastic") and _first_row_shifted(nx, ny, boundary)
+    return (boundary in (Boundary.FREE, Boundary.ELASTIC)
+            and _first_row_shifted(nx, ny, boundary))
 
 
-def mesh_problems(a: float, b: float, nx: int, ny: int, boundary: str) -> list[str]:
+def mesh_problems(a: float, b: float, nx: int, ny: int, boundary: Boundary) -> list[str]:
     """Reasons the mesh [nx, ny] is unusable for this plate (empty list when it is fine)."""
+    boundary = Boundary(boundary)
     problems = []
     parity = center_row_parity(boundary)
     if ny % 2 != parity:
         kind = "odd" if parity else "even"
         problems.append(
-            f"ny = {ny} puts no vertex row at the plate centre for a {boundary} plate: ny must "
-            f"be {kind} (e.g. {ny - 1} or {ny + 1})")
+            f"ny = {ny} puts no vertex row at the plate centre for a {boundary.value} plate: "
+            f"ny must be {kind} (e.g. {ny - 1} or {ny + 1})")
     asp = mesh_aspect(a, b, nx, ny)
     if abs(asp - 1) > ASPECT_TOLERANCE:
         ideal = b / ((a / nx) * _SQRT3_2)
@@ -278,25 +281,27 @@ def _perimeter(V: np.ndarray, a: float, b: float, tol: float) -> tuple[np.ndarra
     return idx[order], s[order]
 
 
-def plate_mesh(a: float, b: float, nx: int, ny: int, boundary: str, rho_h: float) -> PlateMesh:
+def plate_mesh(a: float, b: float, nx: int, ny: int, boundary: Boundary, rho_h: float
+               ) -> PlateMesh:
     """Mesh, supports and lumped masses of an a x b plate with [nx, ny] cells.
 
     Args:
       a, b: sides along x and z (m).
       nx: triangle bases across a; ny: row spacings across b.
-      boundary: "free", "simply_supported", "clamped" or "elastic".
+      boundary: the edge condition (a Boundary or its value).
       rho_h: mass per area including non-structural mass (kg/m^2).
 
     Raises:
       ValueError: the mesh cannot put a vertex at the centre, or is too far from equilateral
         (messages from :func:`mesh_problems`).
     """
+    if boundary not in tuple(Boundary):
+        raise ValueError(f"boundary {boundary!r}: allowed are free, simply_supported, clamped, "
+                         "elastic")
+    boundary = Boundary(boundary)
     problems = mesh_problems(a, b, nx, ny, boundary)
     if problems:
         raise ValueError("; ".join(problems))
-    if boundary not in ("free", "simply_supported", "clamped", "elastic"):
-        raise ValueError(f"boundary {boundary!r}: allowed are free, simply_supported, clamped, "
-                         "elastic")
     h, dz = a / nx, b / ny
     tol = _GEOM_EPS * min(h, dz)
     # Row j is shifted iff (j odd) != first_shifted, chosen so the centre row holds x = a/2
@@ -306,9 +311,10 @@ def plate_mesh(a: float, b: float, nx: int, ny: int, boundary: str, rho_h: float
                              ends="half")
     x, z = V[:, 0], V[:, 1]
     on_edge = (np.abs(x) < tol) | (np.abs(x - a) < tol) | (np.abs(z) < tol) | (np.abs(z - b) < tol)
-    pinned = on_edge if boundary in ("simply_supported", "clamped") else np.zeros(len(V), bool)
+    pinned = (on_edge if boundary in (Boundary.SIMPLY_SUPPORTED, Boundary.CLAMPED)
+              else np.zeros(len(V), bool))
     clamped = frozenset()
-    if boundary == "clamped":
+    if boundary == Boundary.CLAMPED:
         clamped = frozenset(e for e, count in _edge_counts(T).items() if count == 1)
     center = int(np.argmin(np.linalg.norm(V - [a / 2, b / 2], axis=1)))
     if np.linalg.norm(V[center] - [a / 2, b / 2]) > tol:

@@ -28,6 +28,7 @@ import numpy as np
 
 from satsim.modelgen.mjcf import fmt, to_text
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm
+from satsim.scenario.schema import MotorReaction
 from satsim.theory.imbalance import CHANNELS, principal_axes
 
 PLATFORM, WHEEL, HINGE, SITE = "platform", "wheel", "wheel_spin", "wheel_com"
@@ -185,7 +186,7 @@ class ServoGains:
 
 
 def add_spin_drive(root: ET.Element, servo: ServoGains | None, prefix: str = "", *,
-                   reaction: str = "structure") -> None:
+                   reaction: MotorReaction = MotorReaction.STRUCTURE) -> None:
     """Motor on the wheel (ctrl = torque about the spin axis, N m); with ``servo``, PD
     actuators on the hinge whose controls are the reference angle (rad) and speed (rad/s).
 
@@ -193,11 +194,11 @@ def add_spin_drive(root: ET.Element, servo: ServoGains | None, prefix: str = "",
     "inertial": a torque on the rotor alone (site ROTOR_SITE, gear along its z), whose
     reaction goes to the world (an ideal attitude control of a free-floating satellite).
     """
-    if reaction not in ("structure", "inertial"):
+    if reaction not in tuple(MotorReaction):
         raise ValueError(f"reaction must be 'structure' or 'inertial', got {reaction!r}")
     n = WheelNames(prefix)
     act = _section(root, "actuator")
-    if reaction == "structure":
+    if reaction == MotorReaction.STRUCTURE:
         ET.SubElement(act, "motor", name=n.motor, joint=n.hinge, gear="1")
     else:
         ET.SubElement(_find(root, "body", n.wheel), "site", name=n.rotor_site, size="0.005")
@@ -327,7 +328,8 @@ class RotorModel:
 
 
 def _edit_wheel(root: ET.Element, prefix: str, *, static: float, dynamic: float,
-                physical: bool, prescribed: bool, servo_hz: float, reaction: str) -> Wheel:
+                physical: bool, prescribed: bool, servo_hz: float,
+                reaction: MotorReaction) -> Wheel:
     """Imbalance (if ``physical``), spin drive, load actuators and sensors of one wheel."""
     balanced = rotor_inertia(root, prefix)
     inertia = set_rotor_imbalance(root, static, dynamic, prefix) if physical else balanced
@@ -341,7 +343,7 @@ def _edit_wheel(root: ET.Element, prefix: str, *, static: float, dynamic: float,
 
 def runup_mjcf(base: GeneratedModel, *, static: float, dynamic: float, physical: bool,
                prescribed: bool, rigid: bool, servo_hz: float = SERVO_BANDWIDTH_HZ,
-               motor_reaction: str = "structure") -> RotorModel:
+               motor_reaction: MotorReaction = MotorReaction.STRUCTURE) -> RotorModel:
     """Edit a generated model with one or more wheel units for a run-up (every wheel alike).
 
     Args:

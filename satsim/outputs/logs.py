@@ -27,6 +27,7 @@ import numpy as np
 import satsim
 from satsim.analysis.frf import to_db
 from satsim.errors import SatsimError
+from satsim.scenario.schema import Method
 from satsim.simulation.plant import compile_plant
 
 MCAP_FILE = "log.mcap"
@@ -1077,7 +1078,7 @@ def _rrd_frf(rr, rec, results, scenario) -> None:
         for out in sweep.outputs:
             curves = {sweep.method: out.response, "linear": out.linear, "exact": out.exact}
             for kind, h in curves.items():
-                if h is None or (kind == "linear" and sweep.method == "frequency_domain"):
+                if h is None or (kind == "linear" and sweep.method == Method.FREQUENCY_DOMAIN):
                     continue
                 parts = ["frf", out.name] + ([f"case{c}"] if study is not None else []) + [kind]
                 p = _path(*parts)

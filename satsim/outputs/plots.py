@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 from satsim.analysis.frf import TRUST_THRESHOLD_DB, SweepFrf, to_db
+from satsim.scenario.schema import Method
 
 
 def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
@@ -28,7 +29,7 @@ def plot_frf(path: Path, sweeps: list[tuple[Any, SweepFrf]], *, title: str,
             f = sweep.freqs_hz
             c = colors[k % len(colors)]
             case = None if value is None else f"{study_label or 'value'} = {value:g}"
-            if sweep.method == "frequency_domain":
+            if sweep.method == Method.FREQUENCY_DOMAIN:
                 ax.semilogx(f, o.db, "-", color=c, label=case or "linearised MuJoCo")
             else:
                 ax.semilogx(f, to_db(o.linear), "-", color=c, lw=1, alpha=0.6,

@@ -78,6 +78,55 @@ class Axis(str, enum.Enum):
     Z = "z"
 
 
+class Mount(enum.StrEnum):
+    """What carries an isolator model's wheel."""
+
+    ISOLATOR = "isolator"  # the hexapod's legs
+    RIGID = "rigid"  # the platform fixed to the ground
+
+
+class BottomJoint(enum.StrEnum):
+    """How the cube's bottom plate is joined to the side plates."""
+
+    RIGID = "rigid"  # shared edge vertices
+    ELASTIC = "elastic"  # the elastic spring-dashpots only
+
+
+class Spacing(enum.StrEnum):
+    """Spacing of a grid of values between two ends."""
+
+    LINEAR = "linear"
+    LOG = "log"
+
+
+class MultisinePhases(enum.StrEnum):
+    """Phases of a multisine's lines."""
+
+    SCHROEDER = "schroeder"
+    RANDOM = "random"  # seeded
+
+
+class ProfileKind(enum.StrEnum):
+    """Shape of a run-up's speed profile."""
+
+    LINEAR = "linear"  # a constant acceleration ramp
+    STEPPED = "stepped"  # speed plateaus
+
+
+class SpeedControl(enum.StrEnum):
+    """How a run-up's wheel speed is made."""
+
+    PRESCRIBED = "prescribed"
+    TORQUE = "torque"
+
+
+class MotorReaction(enum.StrEnum):
+    """Where a run-up motor's feedforward torque reacts (RunUp)."""
+
+    STRUCTURE = "structure"
+    INERTIAL = "inertial"
+
+
 # ----------------------------------------------------------------------------------- model
 
 
@@ -262,11 +311,11 @@ class IsolatorModel(Strict):
     position: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # [x, z]
     # "rigid": the wheel on a rigid mount (platform fixed to the ground; run_up measures the
     # load into the mount); "isolator": on the legs.
-    mount: Literal["isolator", "rigid"] = "isolator"
+    mount: Mount = Mount.ISOLATOR
 
     @model_validator(mode="after")
     def _rigid_without_plate(self) -> IsolatorModel:
-        if self.mount == "rigid" and self.plate is not None:
+        if self.mount == Mount.RIGID and self.plate is not None:
             raise ValueError("@mount: 'rigid' puts the wheel on the ground; remove model.plate "
                              "or use mount: isolator")
         return self
@@ -304,7 +353,7 @@ class Cube(Strict):
     size: PositiveFloat = 1.145  # m; 1.145^3 = 1.5 m^3, the paper's "1.5 m^3" cube
     plate_mass: PositiveFloat = 50.0  # kg on every plate
     cells: Annotated[int, Field(strict=True, ge=4, le=60)] = 10  # triangle bases per edge
-    bottom_joint: Literal["rigid", "elastic"] = "rigid"
+    bottom_joint: BottomJoint = BottomJoint.RIGID
     elastic: ElasticEdges = ElasticEdges()
     laminate: Laminate = Laminate()
     damping: PlateDamping = PlateDamping()
@@ -336,7 +385,7 @@ def wheel_count(model: LumpedModel | PlateModel | IsolatorModel | CubeModel) -> 
 class FrequencyGrid(Strict):
     """A linear or logarithmic grid of drive frequencies (Hz), both ends included."""
 
-    spacing: Literal["linear", "log"]
+    spacing: Spacing
     start_hz: PositiveFloat
     stop_hz: PositiveFloat
     count: Annotated[int, Field(strict=True, ge=1, le=100_000)]
@@ -350,7 +399,7 @@ class FrequencyGrid(Strict):
         return self
 
     def values(self) -> np.ndarray:
-        if self.spacing == "linear":
+        if self.spacing == Spacing.LINEAR:
             return np.linspace(self.start_hz, self.stop_hz, self.count)
         return np.geomspace(self.start_hz, self.stop_hz, self.count)
 
@@ -409,7 +458,7 @@ class Multisine(Strict):
     periods: Annotated[int, Field(strict=True, ge=1, le=100)] = 2
     settle_periods: Annotated[int, Field(strict=True, ge=0, le=100)] = 0
     runs: Annotated[int, Field(strict=True, ge=0, le=64)] = 1
-    phases: Literal["schroeder", "random"] = "schroeder"
+    phases: MultisinePhases = MultisinePhases.SCHROEDER
     seed: Annotated[int, Field(strict=True, ge=0)] = 0
 
 
@@ -466,12 +515,12 @@ class Excitation(Strict):
 class SpeedProfile(Strict):
     """Wheel speed against time for a run-up."""
 
-    kind: Literal["linear", "stepped"] = "linear"
+    kind: ProfileKind = ProfileKind.LINEAR
     start_rpm: PositiveFloat = 1000.0
     stop_rpm: PositiveFloat = 8000.0
     duration_s: PositiveFloat = 20.0
     steps: Annotated[int, Field(strict=True, ge=1)] = 8  # plateaus, for kind: stepped
-    control: Literal["prescribed", "torque"] = "prescribed"
+    control: SpeedControl = SpeedControl.PRESCRIBED
 
 
 class RunUp(Strict):
@@ -486,7 +535,7 @@ class RunUp(Strict):
 
     profile: SpeedProfile = SpeedProfile()
     orders: Annotated[list[PositiveFloat], Field(min_length=1)] = [1.0]
-    motor_reaction: Literal["structure", "inertial"] = "structure"
+    motor_reaction: MotorReaction = MotorReaction.STRUCTURE
 
     def top_speed_rpm(self) -> float:
         return max(self.profile.start_rpm, self.profile.stop_rpm)

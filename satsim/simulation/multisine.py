@@ -24,7 +24,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 
 from satsim.analysis import transient
-from satsim.scenario.schema import Analysis, InitialState, Integrator
+from satsim.scenario.schema import Analysis, InitialState, Integrator, MultisinePhases
 from satsim.simulation import krylov, linear
 from satsim.simulation.dwell import (
     Recording,
@@ -81,7 +81,7 @@ def design(freqs_hz: np.ndarray, analysis: Analysis) -> MultisineDesign:
     n = max(2, round(1.0 / (ms.resolution_hz * h)))
     df = 1.0 / (n * h)
     k = np.unique(np.maximum(1, np.round(np.asarray(freqs_hz) / df).astype(int)))
-    if ms.phases == "schroeder":
+    if ms.phases == MultisinePhases.SCHROEDER:
         phases = -np.pi * k * (k - 1) / len(k)
     else:
         phases = np.random.default_rng(ms.seed).uniform(0, 2 * np.pi, len(k))

@@ -14,7 +14,7 @@ from satsim.pipeline import CaseResult, run_case
 from satsim.scenario.load import set_path, validate
 from satsim.scenario.schema import LumpedModel, Scenario
 from satsim.simulation.threads import one_thread
-from satsim.study.spec import OutputDef, OutputKind
+from satsim.study.spec import CombineHow, OutputDef, OutputKind
 
 #: Modes below this (rigid-body modes, a free wheel's spin) are not counted by ``mode``.
 MODE_FLOOR_HZ = 0.01
@@ -119,7 +119,8 @@ def measure(out: OutputDef, scenario: Scenario, case: CaseResult | None) -> floa
     return float(db[i]) if kind is OutputKind.PEAK_DB else float(f[sel][i])
 
 
-_COMBINE = {"mean": np.mean, "max": np.max, "min": np.min, "sum": np.sum}
+_COMBINE = {CombineHow.MEAN: np.mean, CombineHow.MAX: np.max, CombineHow.MIN: np.min,
+            CombineHow.SUM: np.sum}
 
 
 def evaluate(ev: Evaluator, values: dict[str, Any]
@@ -132,7 +133,7 @@ def evaluate(ev: Evaluator, values: dict[str, Any]
     got: dict[str, float] = {}
     for out in ev.outputs:
         if out.kind is OutputKind.COMBINE:
-            got[out.name] = float(_COMBINE[out.how or "mean"]([got[n] for n in out.of]))
+            got[out.name] = float(_COMBINE[out.how or CombineHow.MEAN]([got[n] for n in out.of]))
         else:
             scen = out.scenario or only
             got[out.name] = measure(out, scenarios[scen], results.get(scen))

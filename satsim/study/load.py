@@ -27,6 +27,7 @@ from satsim.study.spec import (
     SECTIONS,
     OutputDef,
     OutputKind,
+    SamplingKind,
     StudySpec,
 )
 
@@ -283,7 +284,7 @@ def _check_goal(spec: StudySpec, purpose: Purpose) -> list[str]:
             problems.append(f"constraints[{i}].output: {c.output!r} is not among the outputs; "
                             f"allowed: {', '.join(names)}")
     params = [p.name for p in spec.parameters]
-    if purpose == "study" and spec.sampling.kind == "grid":
+    if purpose == "study" and spec.sampling.kind == SamplingKind.GRID:
         for i, p in enumerate(spec.parameters):
             if p.range is not None and p.range.count is None:
                 problems.append(f"parameters[{i}].range.count: required field is missing "

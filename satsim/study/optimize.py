@@ -18,7 +18,7 @@ import scipy.optimize
 
 from satsim.study.evaluate import Evaluator, Outcome
 from satsim.study.load import Study
-from satsim.study.spec import Constraint, StudySpec
+from satsim.study.spec import Constraint, Sense, StudySpec
 
 #: Penalised value of a case whose outputs are not finite (a failed case).
 FAILED = 1e12
@@ -66,7 +66,7 @@ def feasible(constraints: list[Constraint], outcome: Outcome) -> bool:
 
 def penalised(spec: StudySpec, outputs: dict[str, float]) -> float:
     """sign * objective + penalty * violation; FAILED where anything is not finite."""
-    sign = 1.0 if spec.objective.sense == "minimize" else -1.0
+    sign = 1.0 if spec.objective.sense == Sense.MINIMIZE else -1.0
     value = sign * outputs[spec.objective.output]
     v = violation(spec.constraints, outputs)
     total = value + spec.optimizer.penalty * v
@@ -75,7 +75,7 @@ def penalised(spec: StudySpec, outputs: dict[str, float]) -> float:
 
 def best_outcome(spec: StudySpec, outcomes: list[Outcome] | tuple[Outcome, ...]) -> Outcome:
     """The best feasible outcome by objective, else the one of least penalised value."""
-    sign = 1.0 if spec.objective.sense == "minimize" else -1.0
+    sign = 1.0 if spec.objective.sense == Sense.MINIMIZE else -1.0
     ok = [o for o in outcomes if feasible(spec.constraints, o)
           and np.isfinite(o.outputs[spec.objective.output])]
     if ok:
@@ -122,7 +122,7 @@ class _Search:
 
 def _polish(search: _Search, u0: np.ndarray) -> str:
     spec = search.spec
-    sign = 1.0 if spec.objective.sense == "minimize" else -1.0
+    sign = 1.0 if spec.objective.sense == Sense.MINIMIZE else -1.0
 
     def objective(u):
         v = sign * search.one(u)[spec.objective.output]

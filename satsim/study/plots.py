@@ -16,7 +16,8 @@ from satsim.outputs.plots import plot_frf
 from satsim.study.evaluate import Outcome
 from satsim.study.load import Study
 from satsim.study.sampling import parameter_values
-from satsim.study.spec import Parameter
+from satsim.scenario.schema import Spacing
+from satsim.study.spec import Parameter, SamplingKind
 
 #: Most cases drawn as overlaid FRF curves (one-parameter studies).
 MAX_OVERLAY_CASES = 12
@@ -24,7 +25,7 @@ MAX_OVERLAY_CASES = 12
 
 def _log(p: Parameter) -> bool:
     if p.range is not None:
-        return p.range.spacing == "log"
+        return p.range.spacing == Spacing.LOG
     vals = [v for v in p.values if isinstance(v, (int, float))]
     return len(vals) == len(p.values) and min(vals) > 0 and max(vals) / min(vals) > 50
 
@@ -149,7 +150,7 @@ def study_plots(folder: Path, study: Study, outcomes: list[Outcome], best: Outco
     if len(params) == 1:
         names = versus(folder, study, outcomes)
         return names + overlays(folder, study, outcomes)
-    if len(params) == 2 and study.spec.sampling.kind == "grid":
+    if len(params) == 2 and study.spec.sampling.kind == SamplingKind.GRID:
         return heatmaps(folder, study, outcomes, best)
     return scatters(folder, study, outcomes, best)
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from satsim.study.spec import Parameter, Range, StudySpec
+from satsim.study.spec import Parameter, Range, SamplingKind, StudySpec
 
 
 def parameter_values(p: Parameter) -> list[Any]:
@@ -43,6 +43,6 @@ def random_cases(parameters: list[Parameter], samples: int, seed: int) -> list[d
 
 def make_cases(spec: StudySpec) -> list[dict[str, Any]]:
     """The study's cases in case-index order."""
-    if spec.sampling.kind == "random":
+    if spec.sampling.kind == SamplingKind.RANDOM:
         return random_cases(spec.parameters, spec.sampling.samples, spec.sampling.seed)
     return grid_cases(spec.parameters)

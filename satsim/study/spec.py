@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import enum
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
-from satsim.scenario.schema import NonNegativeFloat, PositiveFloat, Strict
+from satsim.scenario.schema import NonNegativeFloat, PositiveFloat, Spacing, Strict
 
 Identifier = Annotated[str, Field(strict=True, pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
@@ -16,6 +16,35 @@ Count = Annotated[int, Field(strict=True, ge=1, le=1_000_000)]
 
 #: Table columns that are not parameters or outputs.
 RESERVED_COLUMNS = ("case", "error")
+
+
+class SamplingKind(enum.StrEnum):
+    """How cases are made from the parameters."""
+
+    GRID = "grid"  # the full grid
+    RANDOM = "random"  # seeded random samples
+
+
+class CombineHow(enum.StrEnum):
+    """How a combine output reduces earlier outputs."""
+
+    MEAN = "mean"
+    MAX = "max"
+    MIN = "min"
+    SUM = "sum"
+
+
+class Sense(enum.StrEnum):
+    """Whether the optimiser minimises or maximises its objective."""
+
+    MINIMIZE = "minimize"
+    MAXIMIZE = "maximize"
+
+
+class OptimizerMethod(enum.StrEnum):
+    """The optimiser (scipy)."""
+
+    DIFFERENTIAL_EVOLUTION = "differential_evolution"
 
 
 class Range(Strict):
@@ -26,14 +55,14 @@ class Range(Strict):
     start: Number
     stop: Number
     count: Count | None = None  # needed by sampling.kind: grid
-    spacing: Literal["linear", "log"] = "linear"
+    spacing: Spacing = Spacing.LINEAR
 
     @model_validator(mode="after")
     def _non_empty(self) -> Range:
         if not self.stop > self.start:
             raise ValueError(f"@stop: empty range: stop ({self.stop:g}) must be > start "
                              f"({self.start:g})")
-        if self.spacing == "log" and self.start <= 0:
+        if self.spacing == Spacing.LOG and self.start <= 0:
             raise ValueError(f"@start: {self.start:g} is out of range; spacing: log needs "
                              "start > 0")
         return self
@@ -41,13 +70,13 @@ class Range(Strict):
     def grid(self) -> list[float]:
         """The ``count`` grid values, as Python floats."""
         n = self.count or 1
-        if self.spacing == "log":
+        if self.spacing == Spacing.LOG:
             return [float(v) for v in np.geomspace(self.start, self.stop, n)]
         return [float(v) for v in np.linspace(self.start, self.stop, n)]
 
     def to_unit(self, value: float) -> float:
         """Value -> position in [0, 1] (in log10 for spacing: log)."""
-        if self.spacing == "log":
+        if self.spacing == Spacing.LOG:
             lo, hi, v = np.log10(self.start), np.log10(self.stop), np.log10(value)
         else:
             lo, hi, v = self.start, self.stop, value
@@ -56,7 +85,7 @@ class Range(Strict):
     def from_unit(self, u: float) -> float:
         """Position in [0, 1] -> value (inverse of to_unit; u is clipped to [0, 1])."""
         u = float(np.clip(u, 0.0, 1.0))
-        if self.spacing == "log":
+        if self.spacing == Spacing.LOG:
             lo, hi = np.log10(self.start), np.log10(self.stop)
             return float(10 ** (lo + u * (hi - lo)))
         return float(self.start + u * (self.stop - self.start))
@@ -104,15 +133,15 @@ class Parameter(Strict):
 class Sampling(Strict):
     """How cases are made from the parameters: the full grid, or seeded random samples."""
 
-    kind: Literal["grid", "random"] = "grid"
+    kind: SamplingKind = SamplingKind.GRID
     samples: Count | None = None  # random: number of cases
     seed: Annotated[int, Field(strict=True, ge=0)] = 0
 
     @model_validator(mode="after")
     def _samples(self) -> Sampling:
-        if self.kind == "random" and self.samples is None:
+        if self.kind == SamplingKind.RANDOM and self.samples is None:
             raise ValueError("@samples: required field is missing (sampling.kind: random)")
-        if self.kind == "grid" and self.samples is not None:
+        if self.kind == SamplingKind.GRID and self.samples is not None:
             raise ValueError("@samples: only used with kind: random")
         return self
 
@@ -152,7 +181,7 @@ class OutputDef(Strict):
     mode: Annotated[int, Field(strict=True, ge=1)] | None = None
     stage: str | None = None  # lumped chain stage name, e.g. boundary
     of: Annotated[list[Identifier], Field(min_length=1)] | None = None
-    how: Literal["mean", "max", "min", "sum"] | None = None
+    how: CombineHow | None = None
 
     @model_validator(mode="after")
     def _fields_for_kind(self) -> OutputDef:
@@ -182,7 +211,7 @@ class Objective(Strict):
     """What the optimiser minimises (or maximises): one of the outputs."""
 
     output: Identifier
-    sense: Literal["minimize", "maximize"] = "minimize"
+    sense: Sense = Sense.MINIMIZE
 
 
 class Constraint(Strict):
@@ -217,7 +246,7 @@ class Optimizer(Strict):
     log10 for log ranges), constraints as penalties; then a COBYLA polish on the true
     constraints from the best point."""
 
-    method: Literal["differential_evolution"] = "differential_evolution"
+    method: OptimizerMethod = OptimizerMethod.DIFFERENTIAL_EVOLUTION
     seed: Annotated[int, Field(strict=True, ge=0)] = 0
     popsize: Annotated[int, Field(strict=True, ge=2, le=1000)] = 15  # x number of parameters
     maxiter: Annotated[int, Field(strict=True, ge=1, le=100_000)] = 100
