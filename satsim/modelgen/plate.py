@@ -148,8 +148,8 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
 
 
 def shear_corner_hz(model: PlateModel) -> float:
-    """f_c = S / (2 pi sqrt(rho_h D)) (Hz) of the core-shear correction f = f_K (1 + f_K / f_c)^(-1/2)
-    for this plate.
+    """f_c = S / (2 pi sqrt(rho_h D)) (Hz) of this plate's core-shear correction
+    f = f_K (1 + f_K / f_c)^(-1/2).
 
     The flex is a Kirchhoff shell: it leaves out the core's transverse shear, which lowers
     every mode. The estimate uses the geometric mean of the core's S_xz, S_yz (exact for SS
