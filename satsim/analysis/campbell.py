@@ -12,6 +12,7 @@ import numpy as np
 
 from satsim.analysis.whirl import mode_whirl
 from satsim.excitation.schedule import RPM, SpeedSchedule
+from satsim.scenario.schema import ProfileKind
 from satsim.simulation import linear
 from satsim.simulation import spinning as sp
 
@@ -153,7 +154,7 @@ def _modes(lin: linear.LinearModel) -> tuple[np.ndarray, np.ndarray]:
 
 
 def crossings(camp: Campbell | None, schedule: SpeedSchedule, orders,
-               profile_kind: str) -> tuple[Crossing, ...]:
+               profile_kind: ProfileKind) -> tuple[Crossing, ...]:
     """Order lines crossing the Campbell curves inside the run's speed range."""
     if camp is None:
         return ()
@@ -177,7 +178,7 @@ def crossings(camp: Campbell | None, schedule: SpeedSchedule, orders,
                 # against speed counts (d/dt (h Omega / 2 pi - f_mode(Omega))).
                 dfdw = (camp.freqs_hz[k + 1, j] - camp.freqs_hz[k, j]) / (speeds[k + 1] - speeds[k])
                 i = int(np.argmin(np.abs(omega - w)))
-                rate = abs((h / (2 * np.pi) - dfdw) * alpha[i]) if profile_kind == "linear" else 0.0
+                rate = abs((h / (2 * np.pi) - dfdw) * alpha[i]) if profile_kind is ProfileKind.LINEAR else 0.0
                 ratio = np.inf if rate == 0 else 4 * np.pi * zeta**2 * f**2 / rate
                 cycles = np.inf if rate == 0 else f * 2 * zeta * f / rate
                 out.append(Crossing(float(h), j, w / RPM, f, zeta, int(camp.whirl[k, j]),

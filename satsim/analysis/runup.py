@@ -10,7 +10,7 @@ from satsim.analysis import order_tracking as ot
 from satsim.analysis.campbell import Campbell, Crossing
 from satsim.errors import ScenarioError
 from satsim.excitation.schedule import RPM, SpeedSchedule, speed_schedule
-from satsim.scenario.schema import Scenario
+from satsim.scenario.schema import ProfileKind, Scenario
 from satsim.simulation.runup import RunUpRecord
 
 #: Order-tracking window on a sweep (revolutions of the wheel) and its hop. Four turns
@@ -56,7 +56,7 @@ def window_problems(scenario: Scenario) -> list[str]:
     prof = scenario.analysis.run_up.profile
     schedule = speed_schedule(prof)
     settle_t = settling_time(scenario)
-    if prof.kind == "linear":
+    if prof.kind is ProfileKind.LINEAR:
         hop, span = 2 * np.pi * WINDOW_HOP, 2 * np.pi * WINDOW_REVOLUTIONS
         phi_settle = float(schedule(min(settle_t, prof.duration_s))[0])
         phi_end = float(schedule(prof.duration_s)[0])
@@ -88,7 +88,7 @@ def windows(scenario: Scenario, record: RunUpRecord, schedule: SpeedSchedule,
             settle_t: float) -> tuple[list[tuple[int, int]], str]:
     """Order-tracking windows after the settling time, and their taper."""
     prof = scenario.analysis.run_up.profile
-    if prof.kind == "linear":
+    if prof.kind is ProfileKind.LINEAR:
         found = ot.sliding_windows(record.angle, revolutions=WINDOW_REVOLUTIONS,
                                    hop=WINDOW_HOP)
         found = [(i0, i1) for i0, i1 in found if record.time_s[i0] >= settle_t]

@@ -14,8 +14,10 @@ from satsim.scenario.schema import (
     ImbalanceMethod,
     IsolatorModel,
     LumpedModel,
+    Mount,
     PlateModel,
     Scenario,
+    SpeedControl,
 )
 
 
@@ -36,12 +38,12 @@ def generate(scenario: Scenario) -> GeneratedModel:
 
 
 #: Where a run-up's wheels may be mounted (``model.mount``, or run_runup's ``mount``).
-MOUNTS = ("isolator", "rigid")
+MOUNTS = tuple(Mount)
 
 
-def mount_of(scenario: Scenario) -> str:
-    """'rigid' or 'isolator': ``model.mount`` where the schema has it (default isolator)."""
-    return str(getattr(scenario.model, "mount", "isolator"))
+def mount_of(scenario: Scenario) -> Mount:
+    """``model.mount`` where the schema has it (isolator models), else Mount.ISOLATOR."""
+    return Mount(getattr(scenario.model, "mount", Mount.ISOLATOR))
 
 
 def runup_model(scenario: Scenario, *, mount: str | None = None,
@@ -56,8 +58,8 @@ def runup_model(scenario: Scenario, *, mount: str | None = None,
     physical = imb.method is ImbalanceMethod.PHYSICAL and not balanced
     run_up = scenario.analysis.run_up
     return runup_mjcf(generate(scenario), static=imb.static, dynamic=imb.dynamic,
-                      physical=physical, prescribed=run_up.profile.control == "prescribed",
-                      rigid=mount == "rigid", motor_reaction=run_up.motor_reaction)
+                      physical=physical, prescribed=run_up.profile.control is SpeedControl.PRESCRIBED,
+                      rigid=mount == Mount.RIGID, motor_reaction=run_up.motor_reaction)
 
 
 __all__ = ["MOUNTS", "GeneratedModel", "OutputSpec", "SensorTerm", "SpringForceTerm", "generate",

@@ -39,7 +39,9 @@ from satsim.scenario.schema import (
     InitialState,
     IsolatorModel,
     Method,
+    Mount,
     Scenario,
+    SpeedControl,
 )
 from satsim.simulation import linear
 from satsim.simulation import runup as sim
@@ -125,10 +127,10 @@ def check_runup(scenario: Scenario, *, mount: str | None = None) -> None:
                         f"'run_up'")
     if mount not in MOUNTS:
         problems.append(f"model.mount: {mount!r} is not allowed; allowed: 'isolator', 'rigid'")
-    elif mount == "rigid" and not isinstance(model, IsolatorModel):
+    elif mount == Mount.RIGID and not isinstance(model, IsolatorModel):
         problems.append("model.mount: 'rigid' mounts a single wheel on the ground; allowed "
                         "with model.kind: 'isolator' only")
-    elif mount == "rigid" and model.plate is not None:
+    elif mount == Mount.RIGID and model.plate is not None:
         problems.append("model.mount: 'rigid' mounts the wheel on the ground; remove model.plate")
     problems += ra.window_problems(scenario)
     if problems:
@@ -288,7 +290,7 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     progress.stage(clock[1])
     mount = mount_of(scenario) if mount is None else mount
     check_runup(scenario, mount=mount)
-    rigid = mount == "rigid"
+    rigid = mount == Mount.RIGID
     if not spin and scenario.excitation.imbalance.method is ImbalanceMethod.PHYSICAL:
         raise ScenarioError("excitation.imbalance.method: 'physical' imbalance needs the wheel "
                             "to spin (spin=False works with 'applied' only)")
@@ -298,7 +300,7 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     dist = disturbance_model(imb)
     phases = wheel_phases(scenario)
     physical = imb.method is ImbalanceMethod.PHYSICAL
-    prescribed = prof.control == "prescribed"
+    prescribed = prof.control is SpeedControl.PRESCRIBED
     model = runup_model(scenario, mount=mount)
     plant = compile_plant(model.generated)
     bplant = compile_plant(runup_model(scenario, mount=mount, balanced=True).generated)
