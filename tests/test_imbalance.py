@@ -9,7 +9,6 @@ import mujoco
 import numpy as np
 import pytest
 from conftest import SCENARIOS
-from wheel_unit_geometry import documented_mount_frame, documented_unit
 
 from satsim.excitation.imbalance import (
     WheelDisturbance,
@@ -21,6 +20,7 @@ from satsim.modelgen import generate, rotor
 from satsim.pipeline.runup import run_runup
 from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import Imbalance
+from satsim.theory.wheel_unit import documented_mount_frame, documented_unit
 
 #: Issue acceptance: rigid-mount force U_s Omega^2 and torque U_d Omega^2 (both methods).
 RIGID_AMPLITUDE_REL_TOL = 0.005

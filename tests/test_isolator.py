@@ -7,7 +7,6 @@ import dataclasses
 import numpy as np
 import pytest
 from conftest import SCENARIOS
-from wheel_unit_geometry import documented_unit
 
 from satsim.analysis.frf import TRUST_THRESHOLD_DB, to_db
 from satsim.modelgen import generate
@@ -18,6 +17,7 @@ from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant
 from satsim.theory import hexapod as hx
+from satsim.theory.wheel_unit import documented_unit
 
 #: Issue acceptance: MuJoCo's six modes vs the analytic 6-DOF eigenproblem.
 MODES_REL_TOL = 0.005

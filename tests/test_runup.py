@@ -10,7 +10,6 @@ import mujoco
 import numpy as np
 import pytest
 from conftest import SCENARIOS
-from wheel_unit_geometry import documented_mount_frame, documented_unit
 
 from satsim.analysis import order_tracking as ot
 from satsim.analysis.campbell import QUASI_STEADY_MIN_RATIO
@@ -28,6 +27,7 @@ from satsim.simulation import linear, spinning
 from satsim.simulation.plant import compile_plant
 from satsim.simulation.stepping import state_at
 from satsim.theory import spinning_hexapod as sh
+from satsim.theory.wheel_unit import documented_mount_frame, documented_unit
 
 #: Issue acceptance: whirl frequencies of MuJoCo's spinning model vs the analytic one.
 WHIRL_REL_TOL = 0.01
@@ -132,7 +132,7 @@ def isolator_scenario(changes: dict, **run_up):
 
 def analytic_platform(scenario, servo: rotor.ServoGains | None) -> sh.SpinningPlatform:
     """The oracle, from the scenario's numbers and docs/wheel_unit.md's geometry (written in
-    tests/wheel_unit_geometry.py, not the generator's; same construction as test_isolator)."""
+    satsim/theory/wheel_unit.py, not the generator's; same construction as test_isolator)."""
     iso, w = scenario.model.isolator, scenario.model.flywheel
     geo = documented_unit(iso, w)
     return sh.SpinningPlatform(geo.base, geo.platform, iso.leg_stiffness, iso.leg_damping,

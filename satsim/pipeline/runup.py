@@ -32,7 +32,6 @@ from satsim.excitation.imbalance import (
 )
 from satsim.excitation.schedule import RPM, speed_schedule
 from satsim.modelgen import MOUNTS, GeneratedModel, mount_of, rotor, runup_model
-from satsim.modelgen.isolator import isolator_geometry
 from satsim.progress import SILENT, Progress
 from satsim.scenario.schema import (
     ImbalanceMethod,
@@ -50,8 +49,8 @@ from satsim.simulation.dwell import divergence_message
 from satsim.simulation.plant import compile_plant
 from satsim.simulation.stepping import state_at
 from satsim.simulation.threads import one_thread
-from satsim.theory import hexapod as hx
 from satsim.theory import spinning_hexapod as sh
+from satsim.theory.wheel_unit import documented_mount_frame, documented_unit
 
 #: Fewest samples kept per period of the highest tracked or applied frequency.
 SAMPLES_PER_PERIOD = 16
@@ -137,23 +136,31 @@ def check_runup(scenario: Scenario, *, mount: str | None = None) -> None:
         raise ScenarioError(problems)
 
 
-def _oracle(scenario: Scenario, model: rotor.RotorModel) -> sh.SpinningPlatform | None:
-    """The analytic spinning platform on legs for an isolator on rigid ground."""
+@dataclass(frozen=True)
+class _Oracle:
+    """The analytic spinning platform on legs and the wheel's mount frame (columns e1, e2, a),
+    both from the documented geometry (``theory.wheel_unit``), not the generator's."""
+
+    platform: sh.SpinningPlatform
+    frame: np.ndarray
+
+
+def _oracle(scenario: Scenario, model: rotor.RotorModel) -> _Oracle | None:
+    """The reference of an isolator on rigid ground (None for other models)."""
     m = scenario.model
     if not isinstance(m, IsolatorModel) or model.rigid or m.plate is not None:
         return None
     iso, w = m.isolator, m.flywheel
-    geo = isolator_geometry(iso, w)
-    ip, it = hx.cylinder_inertia(iso.platform_mass, iso.platform_radius, iso.platform_thickness)
-    wp, wt = hx.cylinder_inertia(w.mass, w.radius, w.thickness)
+    geo = documented_unit(iso, w)
     servo = model.servo
-    return sh.SpinningPlatform(
+    platform = sh.SpinningPlatform(
         base=geo.base, platform=geo.platform, leg_stiffness=iso.leg_stiffness,
         leg_damping=iso.leg_damping, platform_mass=iso.platform_mass,
-        platform_com=geo.platform_com, platform_inertia=np.diag([it, ip, it]),
+        platform_com=geo.platform_com, platform_inertia=geo.platform_inertia,
         rotor_mass=w.mass, rotor_center=geo.wheel_center, spin_axis=geo.spin_axis,
-        rotor_polar=wp, rotor_transverse=wt,
+        rotor_polar=geo.wheel_polar, rotor_transverse=geo.wheel_transverse,
         servo_stiffness=servo.kp if servo else 0.0, servo_damping=servo.kv if servo else 0.0)
+    return _Oracle(platform, documented_mount_frame(geo.spin_axis))
 
 
 def _rigid_prediction(model: rotor.RotorModel, L: np.ndarray) -> np.ndarray:
@@ -224,7 +231,7 @@ class _Predictions:
 
 def _predict(track: ot.OrderTrack, dist: WheelDisturbance, phases: np.ndarray,
              slin: sp.SpinningLinearization | None, model: rotor.RotorModel, plant, *,
-             spin: bool, oracle: sh.SpinningPlatform | None,
+             spin: bool, oracle: _Oracle | None,
              progress: Callable[[int], None] | None = None) -> _Predictions:
     """Steady-state predictions at every tracked speed and order (the loads' dOmega/dt terms,
     <= 0.3 % of the U Omega^2 terms on the shipped sweeps, are left out): the model
@@ -247,11 +254,11 @@ def _predict(track: ot.OrderTrack, dist: WheelDisturbance, phases: np.ndarray,
                 rest_pred[k, j] = sp.output_response(slin.rest, f, L)
                 lin_pred[k, j] = (sp.output_response(lin_k, f, L) if lin_k is not None
                                   else rest_pred[k, j])
-            if oracle is not None:
-                F = model.frame @ L[:3]
-                T = model.frame @ L[3:]
-                point = oracle.platform_com + model.site_offset
-                _, g = sh.forced_response(oracle, spin_w, f, point, F, T)
+            if oracle is not None:  # the loads act at the wheel's mass centre
+                F = oracle.frame @ L[:3]
+                T = oracle.frame @ L[3:]
+                _, g = sh.forced_response(oracle.platform, spin_w, f,
+                                          oracle.platform.rotor_center, F, T)
                 exact[k, j, leg_cols] = g
         if progress:
             progress(1)

@@ -60,8 +60,3 @@ def natural_frequencies(M: np.ndarray, K: np.ndarray) -> np.ndarray:
     """Undamped natural frequencies (Hz), ascending."""
     lam = scipy.linalg.eigh(K, M, eigvals_only=True)
     return np.sqrt(np.clip(lam, 0, None)) / (2 * np.pi)
-
-
-def cylinder_inertia(mass: float, radius: float, length: float) -> tuple[float, float]:
-    """Solid cylinder: (polar about its axis, transverse about a diameter through the centre)."""
-    return 0.5 * mass * radius**2, mass * (3 * radius**2 + length**2) / 12.0

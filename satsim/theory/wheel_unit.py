@@ -1,8 +1,10 @@
-"""The wheel unit's points and inertias as docs/wheel_unit.md states them, for the oracle tests.
+"""The wheel unit's points, inertias and mount frame as docs/wheel_unit.md (and docs/runup.md's
+mount frame) state them: the geometry of the references (the run-up's analytic platform, the
+oracle tests).
 
-Written here from that page (and docs/runup.md's mount frame), not taken from
-``satsim.modelgen.isolator`` or ``satsim.modelgen.rotor``: a mistake in the generator's geometry
-then shows up as a difference instead of cancelling out of the checks.
+Written here from those pages, not taken from ``satsim.modelgen.isolator`` or
+``satsim.modelgen.rotor``: a mistake in the generator's geometry then shows up as a difference
+instead of cancelling out of the checks.
 """
 
 from __future__ import annotations
