@@ -1,0 +1,225 @@
+"""Scenario schema, ``analysis`` and ``excitation``: the method and its settings (frequency
+grid, settling, dwell, multisine, run-up speed profile) and what drives the model (unit
+forces or wheel imbalance with harmonics)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import numpy as np
+from pydantic import Discriminator, Field, Tag, model_validator
+
+from satsim.scenario.base import (
+    FRF_METHODS,
+    MIN_STEPS_PER_PERIOD,
+    TIME_DOMAIN_FRF_METHODS,
+    ExcitationKind,
+    ImbalanceMethod,
+    InitialState,
+    Integrator,
+    Method,
+    MotorReaction,
+    MultisinePhases,
+    NonNegativeFloat,
+    PositiveFloat,
+    ProfileKind,
+    Spacing,
+    SpeedControl,
+    Strict,
+)
+
+
+class FrequencyGrid(Strict):
+    """A linear or logarithmic grid of drive frequencies (Hz), both ends included."""
+
+    spacing: Spacing
+    start_hz: PositiveFloat
+    stop_hz: PositiveFloat
+    count: Annotated[int, Field(strict=True, ge=1, le=100_000)]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> FrequencyGrid:
+        if self.stop_hz < self.start_hz:
+            raise ValueError(
+                f"@stop_hz: stop_hz ({self.stop_hz:g}) must be >= start_hz ({self.start_hz:g})"
+            )
+        return self
+
+    def values(self) -> np.ndarray:
+        if self.spacing == Spacing.LINEAR:
+            return np.linspace(self.start_hz, self.stop_hz, self.count)
+        return np.geomspace(self.start_hz, self.stop_hz, self.count)
+
+
+def _frequencies_tag(value: Any) -> str | None:
+    if isinstance(value, (list, tuple)):
+        return "list"
+    if isinstance(value, dict):
+        return "grid"
+    return None
+
+
+Frequencies = Annotated[
+    Annotated[Annotated[list[PositiveFloat], Field(min_length=1)], Tag("list")] | Annotated[FrequencyGrid, Tag("grid")],
+    Discriminator(
+        _frequencies_tag,
+        custom_error_type="frequencies_type",
+        custom_error_message="expected a list of frequencies in Hz or a grid "
+        "{spacing: linear|log, start_hz, stop_hz, count}",
+    ),
+]
+
+
+class Settle(Strict):
+    """Settling before the measured window: the larger of ``cycles`` periods and ``min_time_s``."""
+
+    initial_state: InitialState = InitialState.LINEAR_STEADY_STATE
+    cycles: NonNegativeFloat = 4.0
+    min_time_s: NonNegativeFloat = 0.02
+
+
+class Dwell(Strict):
+    """Measured window: the larger of ``cycles`` periods and ``min_time_s``."""
+
+    cycles: PositiveFloat = 8.0
+    min_time_s: NonNegativeFloat = 0.02
+
+
+class Multisine(Strict):
+    """Periodic multisine: lines at multiples of ``resolution_hz`` nearest the requested
+    frequencies; ``settle_periods`` discarded, then ``periods`` measured (the last gives the
+    FRF; with two or more, the change between the last two is the residual transient).
+
+    ``runs`` simulations started from the linearised periodic steady state at evenly spaced
+    phases of the period (run r at r T / runs) step in parallel threads. Under Euler with one
+    measured period and no settling they start on the Euler step's own periodic orbit and
+    split the period between them (run r steps from r T / runs to the next run's start): the
+    joined period gives the FRF, and the state mismatch at the joins gives each line's
+    residual transient; two runs on two cores cost the wall time of half a period. Otherwise
+    each run steps every period and the FRF is their mean; with one measured period the
+    change between the first two runs is the residual transient. 0: one run per available
+    core (at least two when ``periods`` is 1 and the period is not split).
+    """
+
+    resolution_hz: PositiveFloat = 1.0
+    periods: Annotated[int, Field(strict=True, ge=1, le=100)] = 2
+    settle_periods: Annotated[int, Field(strict=True, ge=0, le=100)] = 0
+    runs: Annotated[int, Field(strict=True, ge=0, le=64)] = 1
+    phases: MultisinePhases = MultisinePhases.SCHROEDER
+    seed: Annotated[int, Field(strict=True, ge=0)] = 0
+
+
+class Harmonic(Strict):
+    """One Masterson-Miller harmonic: amplitude C * Omega^2 at h times the wheel speed."""
+
+    harmonic: PositiveFloat  # h_i (1 = imbalance)
+    radial_force: NonNegativeFloat = 0.0  # C_i, N / (rad/s)^2
+    axial_force: NonNegativeFloat = 0.0  # N / (rad/s)^2
+    radial_torque: NonNegativeFloat = 0.0  # N m / (rad/s)^2
+
+
+class Imbalance(Strict):
+    """Wheel disturbance model (the same for every wheel of the model). Defaults: Honeywell
+    HR12 (12 N m s) as tabulated in Basilisk's reaction-wheel library: U_s = 1.5e-6 kg m
+    (static), U_d = 2.2e-7 kg m^2 (dynamic).
+
+    ``phases_deg``: each wheel's angle at t = 0 (where its imbalance starts), one per wheel
+    in model order (model.wheels for a cube, one for an isolator). Default: wheel 0 at 0,
+    the others drawn uniformly in [0, 360) from ``seed`` (satsim.pipeline.runup.wheel_phases).
+    """
+
+    static: NonNegativeFloat = 1.5e-6  # U_s, kg m: radial force U_s Omega^2
+    dynamic: NonNegativeFloat = 2.2e-7  # U_d, kg m^2: radial torque U_d Omega^2
+    harmonics: list[Harmonic] = []  # noqa: RUF012 (pydantic copies defaults)
+    seed: Annotated[int, Field(strict=True, ge=0)] = 0  # phases of the harmonics and wheels
+    phases_deg: list[Annotated[float, Field(strict=True, ge=-360, le=360)]] | None = None
+    method: ImbalanceMethod = ImbalanceMethod.APPLIED
+    source: str = "Honeywell HR12, Basilisk simulation framework reaction wheel table"
+
+    def orders(self) -> tuple[float, ...]:
+        """Orders with a non-zero load, ascending (1 if there is any imbalance); the same set
+        as ``satsim.excitation.imbalance.disturbance_model(self).orders()``."""
+        out = {1.0} if self.static > 0 or self.dynamic > 0 else set()
+        out |= {float(h.harmonic) for h in self.harmonics
+                if max(h.radial_force, h.axial_force, h.radial_torque) > 0}
+        return tuple(sorted(out))
+
+
+class Excitation(Strict):
+    """What drives the model: the paper's unit forces, or wheel imbalance."""
+
+    kind: ExcitationKind = ExcitationKind.UNIT_FORCE
+    imbalance: Imbalance = Imbalance()
+
+
+class SpeedProfile(Strict):
+    """Wheel speed against time for a run-up."""
+
+    kind: ProfileKind = ProfileKind.LINEAR
+    start_rpm: PositiveFloat = 1000.0
+    stop_rpm: PositiveFloat = 8000.0
+    duration_s: PositiveFloat = 20.0
+    steps: Annotated[int, Field(strict=True, ge=1)] = 8  # plateaus, for kind: stepped
+    control: SpeedControl = SpeedControl.PRESCRIBED
+
+
+class RunUp(Strict):
+    """A run-up sweep: wheel speed profile and order tracking settings.
+
+    ``motor_reaction``: where the motor's feedforward torque I dOmega/dt reacts.
+    ``structure``: on the wheel's housing (a real motor; on a free-floating satellite the
+    run-up turns the whole satellite). ``inertial``: on inertial space (an ideal attitude
+    control absorbs the spin-up momentum; the structure sees the imbalance loads, the
+    gyroscopic coupling and the servo's drift corrections only).
+    """
+
+    profile: SpeedProfile = SpeedProfile()
+    orders: Annotated[list[PositiveFloat], Field(min_length=1)] = [1.0]  # noqa: RUF012 (pydantic)
+    motor_reaction: MotorReaction = MotorReaction.STRUCTURE
+
+    def top_speed_rpm(self) -> float:
+        return max(self.profile.start_rpm, self.profile.stop_rpm)
+
+
+class Analysis(Strict):
+    """How the response is computed. ``frequencies_hz`` belongs to the FRF methods (required
+    there); a run-up takes its frequencies from ``run_up`` (wheel speed times order)."""
+
+    method: Method = Method.SINE_DWELL
+    frequencies_hz: Frequencies | None = None
+    timestep_s: Annotated[float, Field(strict=True, gt=0, le=0.01)] = 1e-4
+    integrator: Integrator = Integrator.RK4
+    force_amplitude_n: PositiveFloat = 1.0
+    settle: Settle = Settle()
+    dwell: Dwell = Dwell()
+    multisine: Multisine = Multisine()  # used when method is multisine
+    run_up: RunUp = RunUp()  # used when method is run_up
+    threads: Annotated[int, Field(strict=True, ge=0, le=256)] = 0  # 0 = all available cores
+
+    def frequencies(self) -> np.ndarray:
+        """Drive frequencies in Hz, sorted, duplicates removed (empty for a run-up without
+        ``frequencies_hz``)."""
+        f = self.frequencies_hz
+        if f is None:
+            return np.zeros(0)
+        values = f.values() if isinstance(f, FrequencyGrid) else np.asarray(f, dtype=float)
+        return np.unique(values)
+
+    @model_validator(mode="after")
+    def _resolvable(self) -> Analysis:
+        if self.method in FRF_METHODS and self.frequencies_hz is None:
+            raise ValueError(
+                f"@frequencies_hz: required field is missing for analysis.method "
+                f"{self.method.value!r}; allowed: a list of frequencies in Hz or a grid "
+                f"{{spacing: linear|log, start_hz, stop_hz, count}}")
+        if self.method not in TIME_DOMAIN_FRF_METHODS:
+            return self
+        fmax = float(np.max(self.frequencies()))
+        limit = 1.0 / (MIN_STEPS_PER_PERIOD * self.timestep_s)
+        if fmax > limit:
+            raise ValueError(
+                f"@frequencies_hz: frequency {fmax:g} Hz cannot be resolved with timestep_s = {self.timestep_s:g}: "
+                f"allowed frequencies are <= 1/({MIN_STEPS_PER_PERIOD} * timestep_s) = "
+                f"{limit:g} Hz; lower the frequency or the timestep"
+            )
+        return self

@@ -1,0 +1,272 @@
+"""Scenario schema, ``model``: lumped chains, plates (laminate, mesh, boundaries, damping),
+the flywheel on its isolator, and the cube with its wheel units (SI units)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from satsim.scenario.base import (
+    MAX_PLATE_MESH,
+    Axis,
+    BottomJoint,
+    Boundary,
+    Mount,
+    NonNegativeFloat,
+    PositiveFloat,
+    Strict,
+)
+
+
+class Stage(Strict):
+    """One stage of a lumped chain: a mass on a spring-dashpot to the stage below."""
+
+    name: Annotated[str, Field(strict=True, pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+    mass: PositiveFloat  # kg
+    stiffness: PositiveFloat  # N/m
+    damping: NonNegativeFloat  # N s/m
+
+
+class LumpedModel(Strict):
+    """A chain of stages from the fixed base outward; the force acts on the last mass."""
+
+    kind: Literal["lumped"]
+    chain: Annotated[list[Stage], Field(min_length=1)]
+    axis: Axis = Axis.Y  # direction of motion (paper: Y = plate normal)
+
+    @model_validator(mode="after")
+    def _unique_names(self) -> LumpedModel:
+        names = [s.name for s in self.chain]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"@chain: stage names must be unique; repeated: {', '.join(dup)}")
+        return self
+
+
+class Ply(Strict):
+    """An orthotropic ply (the paper's CFRP by default; Pa, kg/m^3, m)."""
+
+    e1: PositiveFloat = 160e9
+    e2: PositiveFloat = 9.0e9
+    g12: PositiveFloat = 8.0e9
+    g13: PositiveFloat = 4.8e9
+    g23: PositiveFloat = 4.8e9
+    nu12: Annotated[float, Field(strict=True, gt=-1, lt=0.5)] = 0.36
+    density: PositiveFloat = 1600.0
+    thickness: PositiveFloat = 0.15e-3
+
+
+class Core(Strict):
+    """Honeycomb core (the paper's aluminium honeycomb by default; Pa, kg/m^3, m)."""
+
+    e1: PositiveFloat = 1.57e5
+    e2: PositiveFloat = 1.57e5
+    g12: PositiveFloat = 2.954e4
+    g13: PositiveFloat = 0.0738e9
+    g23: PositiveFloat = 0.1107e9
+    nu12: Annotated[float, Field(strict=True, gt=-1, lt=0.5)] = 0.33
+    density: PositiveFloat = 42.0
+    thickness: PositiveFloat = 28.8e-3
+
+
+class Laminate(Strict):
+    """Sandwich: ``face_layup_deg`` plies, core, then the mirror image (paper: [0/45/-45/90])."""
+
+    ply: Ply = Ply()
+    core: Core = Core()
+    face_layup_deg: Annotated[list[float], Field(min_length=1)] = [0.0, 45.0, -45.0, 90.0]  # noqa: RUF012
+
+
+class ElasticEdges(Strict):
+    """Spring-dashpots from the plate edges to the ground (paper, Sec. 5): totals over all points.
+
+    ``normal_points`` plate-normal elements (each gets total / normal_points) and
+    ``inplane_points`` support points shared by the two in-plane directions (each gets
+    total / (inplane_points / 2), as the paper's 64 elements with K/32).
+    """
+
+    normal_stiffness: PositiveFloat = 340_000.0  # N/m, total
+    normal_damping: NonNegativeFloat = 2000.0  # N s/m, total
+    inplane_stiffness: PositiveFloat = 600_000.0  # N/m, total per in-plane direction
+    inplane_damping: NonNegativeFloat = 2000.0  # N s/m, total per in-plane direction
+    normal_points: Annotated[int, Field(strict=True, ge=4)] = 60
+    inplane_points: Annotated[int, Field(strict=True, ge=4)] = 64
+
+
+class PlateDamping(Strict):
+    """Stiffness-proportional flex damping set by a modal damping ratio at a reference frequency.
+
+    zeta(f) = ratio * f / reference_hz (stiffness-proportional damping grows linearly with f).
+    """
+
+    ratio: NonNegativeFloat = 0.005
+    reference_hz: PositiveFloat = 50.0
+
+
+class Plate(Strict):
+    """A rectangular honeycomb plate in the x-z plane, normal +y (the paper's Y)."""
+
+    size: Annotated[list[PositiveFloat], Field(min_length=2, max_length=2)]  # [a (x), b (z)] m
+    mass: PositiveFloat  # kg, total (structure + uniform non-structural mass)
+    # Mesh density: triangle bases across sqrt(a b); satsim picks the near-equilateral [nx, ny]
+    # with the parities the boundary needs. An explicit ``mesh: [nx, ny]`` overrides it.
+    cells: Annotated[int, Field(strict=True, ge=4, le=120)] = 24
+    mesh: Annotated[list[Annotated[int, Field(strict=True, ge=2, le=MAX_PLATE_MESH)]],
+                    Field(min_length=2, max_length=2)] | None = None  # [nx, ny] along a, b
+    boundary: Boundary
+    elastic: ElasticEdges = ElasticEdges()
+    laminate: Laminate = Laminate()
+    damping: PlateDamping = PlateDamping()
+
+    @model_validator(mode="after")
+    def _meshable(self) -> Plate:
+        """The density must give a near-equilateral mesh inside the explicit mesh's bounds:
+        about cells sqrt(a/b) triangle bases along a and cells sqrt(b/a) / (sqrt(3)/2) rows
+        along b, each from 2 to MAX_PLATE_MESH."""
+        if self.mesh is not None:
+            return self
+        a, b = self.size
+        nx, ny = self.cells * (a / b) ** 0.5, self.cells * (b / a) ** 0.5 / (3 ** 0.5 / 2)
+        if not (2 <= nx <= MAX_PLATE_MESH and 2 <= ny <= MAX_PLATE_MESH):
+            lo = max((2 / self.cells) ** 2, (self.cells / (MAX_PLATE_MESH * 3 ** 0.5 / 2)) ** 2)
+            hi = min((MAX_PLATE_MESH / self.cells) ** 2, self.cells ** 2 / 3)
+            raise ValueError(
+                f"@size: a {a:g} x {b:g} m plate at cells {self.cells} needs about "
+                f"[{nx:.3g}, {ny:.3g}] near-equilateral cells; allowed: 2 to {MAX_PLATE_MESH} "
+                f"along each side, i.e. a / b from {lo:.3g} to {hi:.3g} at cells {self.cells} "
+                f"(or change model.plate.cells)")
+        return self
+
+
+class PlateModel(Strict):
+    """A single plate; a unit normal force at ``drive_point`` (plate coordinates, m)."""
+
+    kind: Literal["plate"]
+    plate: Plate
+    drive_point: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # centre
+
+
+class Hexapod(Strict):
+    """Six axial spring-dashpot legs between a base and a rigid platform (Gough-Stewart layout).
+
+    Base points in three pairs centred at 0, 120, 240 deg (``base_pair_angle_deg`` apart within
+    a pair), platform points in pairs centred at 60, 180, 300 deg; each leg joins a base point
+    to the nearer platform point of the neighbouring pair. Angles about the plate normal.
+    """
+
+    leg_stiffness: PositiveFloat = 50_000.0  # N/m, each leg
+    leg_damping: NonNegativeFloat = 100.0  # N s/m, each leg
+    base_radius: PositiveFloat = 0.16  # m
+    platform_radius: PositiveFloat = 0.10  # m
+    height: PositiveFloat = 0.08  # m, between base and platform attachment planes
+    base_pair_angle_deg: Annotated[float, Field(strict=True, ge=0, lt=120)] = 20.0
+    platform_pair_angle_deg: Annotated[float, Field(strict=True, ge=0, lt=120)] = 20.0
+    platform_mass: PositiveFloat = 1.5  # kg (paper: < 2 kg)
+    platform_thickness: PositiveFloat = 0.012  # m (a disk of platform_radius)
+
+
+class Flywheel(Strict):
+    """A reaction wheel as a solid cylinder on a hinge about its spin axis.
+
+    ``mount_angle_deg`` tilts the spin axis away from the plate normal, about ``mount_axis``
+    (right-hand rule): 0 = spin axis along +y (normal), 90 = in the plate plane.
+    """
+
+    mass: PositiveFloat = 8.0  # kg
+    radius: PositiveFloat = 0.12  # m
+    thickness: PositiveFloat = 0.06  # m
+    mount_angle_deg: Annotated[float, Field(strict=True, ge=-180, le=180)] = 0.0
+    mount_axis: Axis = Axis.X
+    clearance: NonNegativeFloat = 0.01  # m between platform top and the wheel's lowest point
+
+    def spin_axis(self) -> np.ndarray:
+        """Unit spin axis: +y tilted by mount_angle_deg about mount_axis (right-hand rule)."""
+        y = np.array([0.0, 1.0, 0.0])
+        if self.mount_axis is Axis.Y:
+            return y
+        a = np.radians(self.mount_angle_deg)
+        axis = np.zeros(3)
+        axis["xyz".index(self.mount_axis.value)] = 1.0
+        # Rodrigues: rotate y about `axis` by a.
+        return y * np.cos(a) + np.cross(axis, y) * np.sin(a) + axis * np.dot(axis, y) * (1 - np.cos(a))
+
+
+class IsolatorModel(Strict):
+    """Flywheel on a hexapod isolator, on rigid ground (``plate`` absent) or on a plate."""
+
+    kind: Literal["isolator"]
+    isolator: Hexapod = Hexapod()
+    flywheel: Flywheel = Flywheel()
+    plate: Plate | None = None
+    position: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # [x, z]
+    # "rigid": the wheel on a rigid mount (platform fixed to the ground; run_up measures the
+    # load into the mount); "isolator": on the legs.
+    mount: Mount = Mount.ISOLATOR
+
+    @model_validator(mode="after")
+    def _rigid_without_plate(self) -> IsolatorModel:
+        if self.mount == Mount.RIGID and self.plate is not None:
+            raise ValueError("@mount: 'rigid' puts the wheel on the ground; remove model.plate "
+                             "or use mount: isolator")
+        return self
+
+
+class WheelUnit(Strict):
+    """One flywheel + isolator on the cube's bottom plate.
+
+    ``position`` is the isolator centre as fractions [x/L, z/L] of the bottom plate.
+    """
+
+    position: Annotated[list[Annotated[float, Field(strict=True, gt=0, lt=1)]],
+                        Field(min_length=2, max_length=2)]
+    flywheel: Flywheel = Flywheel()
+
+
+def _default_wheels() -> list[WheelUnit]:
+    """Two wheels at 90 deg and four at 45 deg (tilt of the spin axis from the plate normal,
+    about x or z, signs alternating), on a 3 x 2 grid."""
+    layout = [((0.2, 0.28), 90.0, "x"), ((0.5, 0.28), 45.0, "x"), ((0.8, 0.28), -45.0, "z"),
+              ((0.2, 0.72), 45.0, "z"), ((0.5, 0.72), -45.0, "x"), ((0.8, 0.72), 90.0, "z")]
+    return [WheelUnit(position=list(p), flywheel=Flywheel(mount_angle_deg=a, mount_axis=Axis(ax)))
+            for p, a, ax in layout]
+
+
+class Cube(Strict):
+    """Six honeycomb plates of edge ``size`` forming a closed box, y up (bottom plate normal).
+
+    Edges are joined rigidly (shared edge vertices; the bending model carries the edge rotation
+    across the fold), except the bottom plate's four edges when ``bottom_joint`` is elastic:
+    then its edge
+    points are tied to the side plates by the ``elastic`` spring-dashpots only.
+    """
+
+    size: PositiveFloat = 1.145  # m; 1.145^3 = 1.5 m^3, the paper's "1.5 m^3" cube
+    plate_mass: PositiveFloat = 50.0  # kg on every plate
+    cells: Annotated[int, Field(strict=True, ge=4, le=60)] = 10  # triangle bases per edge
+    bottom_joint: BottomJoint = BottomJoint.RIGID
+    elastic: ElasticEdges = ElasticEdges()
+    laminate: Laminate = Laminate()
+    damping: PlateDamping = PlateDamping()
+
+
+class CubeModel(Strict):
+    """Cube satellite with flywheel-isolator units on its bottom plate."""
+
+    kind: Literal["cube"]
+    cube: Cube = Cube()
+    isolator: Hexapod = Hexapod()
+    wheels: Annotated[list[WheelUnit], Field(min_length=0, max_length=12)] = Field(
+        default_factory=_default_wheels)
+
+
+Model = Annotated[LumpedModel | PlateModel | IsolatorModel | CubeModel,
+                  Field(discriminator="kind")]
+
+
+def wheel_count(model: LumpedModel | PlateModel | IsolatorModel | CubeModel) -> int:
+    """Flywheels in a model: one per cube wheel unit, one on an isolator, none otherwise."""
+    if isinstance(model, CubeModel):
+        return len(model.wheels)
+    return 1 if isinstance(model, IsolatorModel) else 0
