@@ -59,7 +59,7 @@ def in_process(scenario: Path, sets: list[str], out: Path) -> dict:
     """In this process: the simulation without logs, with traces recorded, and write_logs
     (a run-up: run_runup and write_runup_logs)."""
     from satsim.outputs.logs import MCAP_FILE, RRD_FILE, write_logs
-    from satsim.outputs.runup_logs import write_runup_logs
+    from satsim.outputs.logs.runup import write_runup_logs
     from satsim.pipeline import run_case
     from satsim.runup import run_runup
     from satsim.scenario import load_raw, study_cases, validate

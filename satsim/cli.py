@@ -238,7 +238,7 @@ def _run_runup(args, raw, scenario, cases, out: Path) -> int:
         (tmp / "model.xml").write_text(result.generated.xml)
         (tmp / "scenario.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
         if scenario.outputs.log.mcap or scenario.outputs.log.rerun:
-            from satsim.outputs.runup_logs import write_runup_logs
+            from satsim.outputs.logs.runup import write_runup_logs
 
             write_runup_logs(tmp, scenario_text=(tmp / "scenario.yaml").read_text(),
                              result=result)

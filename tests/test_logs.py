@@ -516,7 +516,7 @@ def test_cli_run_writes_both_logs_or_none(tmp_path):
 
 def test_physics_and_log_modules_import_without_mcap_or_rerun():
     code = ("import sys, satsim.pipeline, satsim.outputs.logs, satsim.outputs.replay, "
-            "satsim.outputs.runup_logs, satsim.runup, satsim.cli; "
+            "satsim.outputs.logs.runup, satsim.runup, satsim.cli; "
             "print(sorted(m for m in ('mcap', 'rerun') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"

@@ -15,7 +15,7 @@ from test_logs import read_mcap, read_rrd, temporal
 
 from satsim.cli import main
 from satsim.outputs import logs, replay
-from satsim.outputs.runup_logs import write_runup_logs
+from satsim.outputs.logs.runup import write_runup_logs
 from satsim.runup import run_runup
 from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import SpeedProfile
