@@ -23,6 +23,10 @@ from satsim.cli import main
 from satsim.errors import SatsimError
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm
 from satsim.outputs import logs, replay
+from satsim.outputs.logs.common import AUTO_MAGNIFY_FRACTION, require
+from satsim.outputs.logs.kinematics import scaled_qpos
+from satsim.outputs.logs.model import model_info, value_unit
+from satsim.outputs.logs.rerun_shapes import vertex_normals
 from satsim.scenario import load_raw, study_cases, validate
 from satsim.simulation.plant import compile_plant
 
@@ -300,7 +304,7 @@ def test_rrd_bodies_magnified_by_the_factor(iso):
         true.append(d.xpos[platform].copy())
     assert summary.magnify_auto
     assert summary.magnify * largest == pytest.approx(
-        logs.AUTO_MAGNIFY_FRACTION * m.stat.extent, rel=1e-12)
+        AUTO_MAGNIFY_FRACTION * m.stat.extent, rel=1e-12)
     d.qpos[:] = m.qpos0
     mujoco.mj_kinematics(m, d)
     x0 = d.xpos[platform].copy()
@@ -416,7 +420,7 @@ def test_rrd_flex_mesh_moves_magnified(flex):
     np.testing.assert_allclose(np.array(pos), expected, rtol=FLOAT32_REL, atol=FLOAT32_REL * 0.3)
     # Automatic magnification: the largest vertex displacement is shown as 5 % of the size.
     shown = np.max(np.linalg.norm(expected - ref, axis=-1))
-    assert shown == pytest.approx(logs.AUTO_MAGNIFY_FRACTION * m.stat.extent, rel=1e-9)
+    assert shown == pytest.approx(AUTO_MAGNIFY_FRACTION * m.stat.extent, rel=1e-9)
     # The time series of the plate's acceleration output.
     t, _ = temporal(rrd, "/series/output/accel_drive", "Scalars:scalars")
     assert len(t) == summary.frames
@@ -424,10 +428,10 @@ def test_rrd_flex_mesh_moves_magnified(flex):
 
 def test_scaled_qpos_is_exact_for_slide_joints(flex):
     _, results, _, _ = flex
-    info = logs.model_info(results[0].generated)
+    info = model_info(results[0].generated)
     q = cat(results, "qpos")
     q0 = info.model.qpos0
-    np.testing.assert_allclose(logs.scaled_qpos(info, q, 7.0), q0 + 7.0 * (q - q0),
+    np.testing.assert_allclose(scaled_qpos(info, q, 7.0), q0 + 7.0 * (q - q0),
                                rtol=0, atol=LINEAR_MAGNIFY_ABS)
 
 
@@ -437,14 +441,14 @@ def test_vertex_normals_match_a_plain_loop(flex):
     m = compile_plant(results[0].generated).model
     pos = flex_vertices(m, cat(results, "qpos")[:5])
     tri = m.flex_elem.reshape(-1, 3)
-    got = logs.vertex_normals(pos, tri)
+    got = vertex_normals(pos, tri)
     for k in range(len(pos)):
         acc = np.zeros((m.nflexvert, 3))
         for a, b, c in tri:
             acc[[a, b, c]] += np.cross(pos[k, b] - pos[k, a], pos[k, c] - pos[k, a])
         expected = acc / np.linalg.norm(acc, axis=1, keepdims=True)
         np.testing.assert_allclose(got[k], expected, atol=FLOAT32_REL * 10)
-    flat = logs.vertex_normals(flex_vertices(m, m.qpos0[None, :]), tri)[0]
+    flat = vertex_normals(flex_vertices(m, m.qpos0[None, :]), tri)[0]
     np.testing.assert_allclose(np.abs(flat[:, 1]), 1.0, rtol=FLOAT32_REL)
 
 
@@ -524,16 +528,16 @@ def test_physics_and_log_modules_import_without_mcap_or_rerun():
 
 def test_missing_logger_package_message():
     with pytest.raises(SatsimError) as err:
-        logs._require("satsim_no_such_module", "rerun", "rerun-sdk")
+        require("satsim_no_such_module", "rerun", "rerun-sdk")
     assert str(err.value) == (
         "outputs.log.rerun: true needs the Python package 'rerun-sdk' (No module named "
         "'satsim_no_such_module'); install it or set outputs.log.rerun: false")
 
 
 def test_value_units():
-    assert logs.value_unit("N/N") == "N"
-    assert logs.value_unit("m/s^2/N") == "m/s^2"
-    assert logs.value_unit("m/s") == "m/s*N"
+    assert value_unit("N/N") == "N"
+    assert value_unit("m/s^2/N") == "m/s^2"
+    assert value_unit("m/s") == "m/s*N"
 
 
 # -------------------------------------------------------------------------------- replay

@@ -2,7 +2,7 @@
 
 ``write_runup_logs`` hands the frames a run-up kept (``RunUpRecord.trace``, a
 ``satsim.simulation.runup.RunUpTrace`` at the steps of ``log_steps``) to
-``satsim.outputs.logs.write_logs`` as one trace on the run-up's own time line (its
+``satsim.outputs.logs.write.write_logs`` as one trace on the run-up's own time line (its
 simulation time), so the model, poses, plates, sensors, outputs and hinges are logged as for
 a dwell, and adds through a ``LogExtension``:
 
@@ -25,17 +25,11 @@ from typing import Any
 import numpy as np
 
 from satsim.modelgen.rotor import WheelNames
-from satsim.outputs.logs import (
-    LogExtension,
-    LogSummary,
-    ModelInfo,
-    Segment,
-    _ns,
-    _path,
-    _schema,
-    frame_freqs,
-    write_logs,
-)
+from satsim.outputs.logs.common import LogExtension, entity_path
+from satsim.outputs.logs.mcap_writer import channel_schema
+from satsim.outputs.logs.model import ModelInfo
+from satsim.outputs.logs.timeline import Segment, frame_freqs, log_ns
+from satsim.outputs.logs.write import LogSummary, write_logs
 from satsim.simulation import runup as sim
 
 #: rpm per rad/s.
@@ -110,7 +104,7 @@ class RunUpLogs(LogExtension):
         tr = self.trace
         common = {"input": tr.input_name, "case": seg.case}
         freq = frame_freqs(tr).tolist()
-        ns_sens, ns_state = _ns(seg.timeline(tr.time_s)), _ns(seg.timeline(tr.state_time_s))
+        ns_sens, ns_state = log_ns(seg.timeline(tr.time_s)), log_ns(seg.timeline(tr.state_time_s))
         m = info.model
         wheels = sim.wheel_names(m)
 
@@ -118,7 +112,7 @@ class RunUpLogs(LogExtension):
         dofs = [int(m.jnt_dofadr[m.joint(h).id]) for h in hinges]
         rpm = np.asarray(tr.qvel, dtype=float)[:, dofs] * RPM_PER_RAD_S
         schedule_rpm = np.asarray(tr.schedule_speed, dtype=float) * RPM_PER_RAD_S
-        cid = ch.channel("/wheel_speed", "satsim.WheelSpeed", _schema(
+        cid = ch.channel("/wheel_speed", "satsim.WheelSpeed", channel_schema(
             "satsim.WheelSpeed", "Wheel speeds after the step, at t_s: each wheel's hinge "
             "speed relative to its housing and the speed profile's, in rpm "
             "(rad/s x 60 / 2 pi)",
@@ -173,7 +167,7 @@ class RunUpLogs(LogExtension):
                 "type": "object", "description": f"output -> {text} (output unit, channel "
                 "metadata 'units')"} for kind, text, _ in curves},
         }
-        cid = ch.channel("/orders", "satsim.OrderTrack", _schema(
+        cid = ch.channel("/orders", "satsim.OrderTrack", channel_schema(
             "satsim.OrderTrack", "Order tracks against wheel speed, one message per tracking "
             "window at its centre t_s (as runup.csv): the window's mean wheel speed (rpm) "
             "and per order the tracked amplitude and phase of every output with the "
@@ -206,7 +200,7 @@ class RunUpLogs(LogExtension):
                 "t_s": float(track.time_s[k]),
                 "freq_hz": float(track.speed[k] / (2 * np.pi)), "input": self.trace.input_name,
                 "case": seg.case}))
-        ch.add(cid, "/orders", _ns(seg.timeline(track.time_s)), messages)
+        ch.add(cid, "/orders", log_ns(seg.timeline(track.time_s)), messages)
 
     def _curves(self) -> list[tuple[str, str, np.ndarray]]:
         """(kind, what it is, n_win x n_ord x n_out complex amplitudes) of each curve."""
@@ -239,18 +233,18 @@ class RunUpLogs(LogExtension):
         wheels = sim.wheel_names(m)
         for w in wheels:
             dof = int(m.jnt_dofadr[m.joint(w.hinge).id])
-            series(_path("series/wheel_speed_rpm", w.hinge), f"{w.hinge} (rpm)",
+            series(entity_path("series/wheel_speed_rpm", w.hinge), f"{w.hinge} (rpm)",
                    np.asarray(tr.qvel)[:, dof] * RPM_PER_RAD_S, state_idx)
         series("series/wheel_speed_rpm/schedule", "speed profile (rpm)",
                np.asarray(tr.schedule_speed) * RPM_PER_RAD_S, state_idx)
         if tr.loads is not None:
             for c, name in enumerate(tr.load_names):
-                series(_path("series/loads", name), f"{name} ({load_unit(name)})",
+                series(entity_path("series/loads", name), f"{name} ({load_unit(name)})",
                        np.asarray(tr.loads)[:, c], sens_idx)
         acts = _actuators(m)
         for w in wheels:
             if w.motor in acts:
-                series(_path("series/motor", w.motor), f"{w.motor} feedforward torque (N m)",
+                series(entity_path("series/motor", w.motor), f"{w.motor} feedforward torque (N m)",
                        np.asarray(tr.ctrl)[:, acts[w.motor]], sens_idx)
 
         r = self.result
@@ -262,7 +256,7 @@ class RunUpLogs(LogExtension):
             for c in _finite_outputs(values):
                 name, unit = r.output_names[c], r.output_units[c]
                 for j, h in enumerate(track.orders):
-                    series(_path("orders", name, f"order{h:g}", kind),
+                    series(entity_path("orders", name, f"order{h:g}", kind),
                            f"{name} order {h:g} {kind} ({unit})", np.abs(values[:, j, c]), idx)
 
     def views(self, rrb) -> list:
@@ -280,7 +274,7 @@ def _held_values(ch, topic: str, title: str, description: str, key: str,
     ``units``, values (n x len(units))); stamps: (log times ns, t_s, freq_hz, common)."""
     ns, t_s, freq, common = stamps
     names = list(units)
-    cid = ch.channel(topic, title, _schema(title, description, {key: {
+    cid = ch.channel(topic, title, channel_schema(title, description, {key: {
         "type": "object", "description": "name -> value (unit: channel metadata 'units')",
         "properties": {n: {"type": "number", "description": u} for n, u in units.items()}}}),
         {"units": json.dumps(units), **metadata})

@@ -1,0 +1,75 @@
+"""``write_logs``: describe each case's model, lay the traces on one time line, write
+``log.mcap`` (``mcap_writer``) and/or ``recording.rrd`` (``rerun_writer``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from satsim.outputs.logs.common import AUTO_MAGNIFY_FRACTION, MCAP_FILE, RRD_FILE, LogExtension
+from satsim.outputs.logs.kinematics import max_displacement, poses
+from satsim.outputs.logs.mcap_writer import write_mcap
+from satsim.outputs.logs.model import model_info
+from satsim.outputs.logs.rerun_writer import write_rrd
+from satsim.outputs.logs.timeline import layout
+
+
+@dataclass(frozen=True)
+class LogSummary:
+    """What write_logs wrote: files, frames, messages per MCAP topic, the magnification."""
+
+    files: tuple[Path, ...]
+    frames: int
+    messages: dict[str, int] = field(default_factory=dict)
+    magnify: float = 1.0
+    magnify_auto: bool = True
+
+
+def write_logs(folder: Path, *, scenario_text: str, scenario, results,
+               extension: LogExtension | None = None) -> LogSummary:
+    """Write ``log.mcap`` and/or ``recording.rrd`` into ``folder``.
+
+    Args:
+      folder: the run folder (being written).
+      scenario_text: the scenario YAML as run (stored in both files).
+      scenario: the validated Scenario; ``scenario.outputs.log`` says what to write.
+      results: list of satsim.pipeline.CaseResult, one per study case, with ``traces``
+        (anything with ``generated``, ``traces``, ``frf`` (None: no FRF curves) and
+        ``study_value``).
+      extension: more channels and views (see LogExtension), e.g. a run-up's.
+    """
+    folder = Path(folder)
+    if not results:
+        raise ValueError("write_logs: results is empty; give one CaseResult per study case")
+    log = scenario.outputs.log
+    ext = extension or LogExtension()
+    infos = [model_info(r.generated, absolute_outputs=ext.absolute_outputs,
+                        plant=r.plant) for r in results]
+    segments = layout(results, infos)
+    true = [poses(infos[s.case], np.asarray(s.trace.qpos)) for s in segments]
+    files: list[Path] = []
+    messages: dict[str, int] = {}
+    if log.mcap:
+        path = folder / MCAP_FILE
+        messages = write_mcap(path, scenario_text=scenario_text, scenario=scenario,
+                               results=results, infos=infos, segments=segments, true=true,
+                               ext=ext)
+        files.append(path)
+    magnify, auto = 1.0, log.magnify is None
+    if log.rerun:
+        if auto:
+            disp = max((max_displacement(infos[s.case], np.asarray(s.trace.qpos), p)
+                        for s, p in zip(segments, true)), default=0.0)
+            size = max(i.extent for i in infos)
+            magnify = AUTO_MAGNIFY_FRACTION * size / disp if disp > 0 else 1.0
+        else:
+            magnify = float(log.magnify)
+        path = folder / RRD_FILE
+        write_rrd(path, scenario_text=scenario_text, scenario=scenario, results=results,
+                   infos=infos, segments=segments, true=true, magnify=magnify, auto=auto,
+                   ext=ext)
+        files.append(path)
+    frames = sum(len(s.trace.time_s) for s in segments)
+    return LogSummary(tuple(files), frames, messages, magnify, auto)

@@ -1,0 +1,46 @@
+"""Provenance of a run: the versions and settings that every output records.
+
+``versions`` is the common record (satsim, MuJoCo, NumPy, Python and any named packages);
+``summary_header`` opens summary.json (``summary``, ``runup_files``); ``simulation_settings``
+is the logs' settings record (MCAP metadata ``simulation``, the Rerun run info).
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+from importlib.metadata import PackageNotFoundError, version
+
+import mujoco
+import numpy as np
+
+import satsim
+
+
+def versions(*packages: str) -> dict[str, str]:
+    """satsim, mujoco, numpy and python versions, then each named distribution's version
+    ("not installed" where it is not)."""
+    out = {"satsim": satsim.__version__, "mujoco": mujoco.__version__,
+           "numpy": np.__version__, "python": platform.python_version()}
+    for pkg in packages:
+        try:
+            out[pkg] = version(pkg)
+        except PackageNotFoundError:
+            out[pkg] = "not installed"
+    return out
+
+
+def simulation_settings(scenario, model: mujoco.MjModel | None) -> dict[str, str]:
+    """The simulation settings of a logged run, as text: ``model`` (the first case's
+    compiled model, None without one) gives the timestep, integrator and gravity used."""
+    a, log = scenario.analysis, scenario.outputs.log
+    return {
+        "method": a.method.value,
+        "timestep_s": repr(float(model.opt.timestep if model else a.timestep_s)),
+        "integrator": a.integrator.value,
+        "mujoco_integrator": (mujoco.mjtIntegrator(model.opt.integrator).name if model else ""),
+        "force_amplitude_n": repr(float(a.force_amplitude_n)),
+        "frames_per_period": str(log.frames_per_period),
+        "periods": repr(float(log.periods)),
+        "gravity_m_s2": json.dumps(model.opt.gravity.tolist() if model else None),
+    }
