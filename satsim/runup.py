@@ -716,7 +716,7 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
 
     log = scenario.outputs.log
     frames = None
-    if log.mcap or log.rerun:  # frames for log.mcap / recording.rrd (outputs.runup_logs)
+    if log.mcap or log.rerun:  # frames for log.mcap / recording.rrd (outputs.logs.runup)
         frames = sim.log_steps(schedule, float(plant.model.opt.timestep),
                                top_order=max([*orders, *load_orders, 1.0]),
                                frames_per_period=log.frames_per_period, periods=log.periods)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import platform
 from importlib.metadata import PackageNotFoundError, version
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -27,6 +28,27 @@ def versions(*packages: str) -> dict[str, str]:
             out[pkg] = version(pkg)
         except PackageNotFoundError:
             out[pkg] = "not installed"
+    return out
+
+
+def summary_header(scenario, *, force_amplitude: bool = True) -> dict[str, Any]:
+    """The keys that open summary.json: scenario, description, satsim_version,
+    mujoco_version, method, integrator, timestep_s, force_amplitude_n (with
+    ``force_amplitude``; a run-up has none) and model_file."""
+    a = scenario.analysis
+    ver = versions()
+    out: dict[str, Any] = {
+        "scenario": scenario.name,
+        "description": scenario.description,
+        "satsim_version": ver["satsim"],
+        "mujoco_version": ver["mujoco"],
+        "method": a.method.value,
+        "integrator": a.integrator.value,
+        "timestep_s": a.timestep_s,
+    }
+    if force_amplitude:
+        out["force_amplitude_n"] = a.force_amplitude_n
+    out["model_file"] = "model.xml"
     return out
 
 

@@ -6,11 +6,10 @@ import csv
 from pathlib import Path
 from typing import Any
 
-import mujoco
 import numpy as np
 
-import satsim
 from satsim.analysis.frf import to_db
+from satsim.outputs.provenance import summary_header
 from satsim.runup import (
     QUASI_STEADY_MIN_RATIO,
     RINGING_DECAY_TIMES,
@@ -166,14 +165,7 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
                 err_exact[key] = _max_err(tr.amplitude[:, j, c], result.exact[:, j, c], every)
     dist = result.disturbance
     out: dict[str, Any] = {
-        "scenario": sc.name,
-        "description": sc.description,
-        "satsim_version": satsim.__version__,
-        "mujoco_version": mujoco.__version__,
-        "method": a.method.value,
-        "integrator": a.integrator.value,
-        "timestep_s": a.timestep_s,
-        "model_file": "model.xml",
+        **summary_header(sc, force_amplitude=False),
         "run_up": {
             "profile": prof.model_dump(),
             "orders": [float(h) for h in tr.orders],

@@ -6,10 +6,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-import mujoco
 import numpy as np
 
-import satsim
 from satsim.analysis.frf import (
     TRUST_THRESHOLD_DB,
     SweepFrf,
@@ -18,6 +16,7 @@ from satsim.analysis.frf import (
     max_abs_error_db,
     peaks,
 )
+from satsim.outputs.provenance import summary_header
 from satsim.outputs.tables import column_units
 from satsim.pipeline import CaseResult
 from satsim.scenario.schema import Scenario
@@ -93,15 +92,7 @@ def build_summary(scenario: Scenario, cases: list[CaseResult], *,
     first = cases[0]
     sc = scenario
     summary: dict[str, Any] = {
-        "scenario": sc.name,
-        "description": sc.description,
-        "satsim_version": satsim.__version__,
-        "mujoco_version": mujoco.__version__,
-        "method": sc.analysis.method.value,
-        "integrator": sc.analysis.integrator.value,
-        "timestep_s": sc.analysis.timestep_s,
-        "force_amplitude_n": sc.analysis.force_amplitude_n,
-        "model_file": "model.xml",
+        **summary_header(sc),
         "units": column_units(first.frf),
         "wall_time_s": round(wall_time_s, 3),
     }
