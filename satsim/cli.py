@@ -264,7 +264,7 @@ def _write_runup(tmp: Path, result, scenario_text: str, t0: float) -> dict:
     from satsim.outputs.runup.files import write_runup
 
     if _logs_on(result.scenario):
-        from satsim.outputs.runup_logs import write_runup_logs
+        from satsim.outputs.logs.runup import write_runup_logs
 
         write_runup_logs(tmp, scenario_text=scenario_text, result=result)
     return write_runup(tmp, result, plot=result.scenario.outputs.plot,
