@@ -342,7 +342,7 @@ def cmd_optimize(args) -> int:
 
 
 def cmd_compare(args) -> int:
-    from satsim.outputs.compare import compare_runs
+    from satsim.outputs.compare.runs import compare_runs
 
     if args.run_b.is_file():
         return _compare_measured(args)
@@ -357,7 +357,7 @@ def cmd_compare(args) -> int:
 
 def _compare_measured(args) -> int:
     """satsim compare RUN_DIR MEASURED: correlation with a measured FRF file."""
-    from satsim.outputs.compare_measured import compare_measured
+    from satsim.outputs.compare.measured import compare_measured
 
     # A run folder's own export (frf.uff, frf.csv) is named after its folder.
     label = args.run_b.parent.name if args.run_b.stem == "frf" else args.run_b.stem

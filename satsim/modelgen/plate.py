@@ -154,7 +154,7 @@ def shear_corner_hz(model: PlateModel) -> float:
     The flex is a Kirchhoff shell: it leaves out the core's transverse shear, which lowers
     every mode. The estimate uses the geometric mean of the core's S_xz, S_yz (exact for SS
     modes with an isotropic core; within 3.5 % of the exact Mindlin result on the paper
-    plate's first six SS modes, see tests/test_plate_theory.py).
+    plate's first six SS modes, see tests/theory/test_plate_theory.py).
     """
     plate = model.plate
     shell = lam.equivalent_shell(plate.laminate)

@@ -9,7 +9,7 @@ displacements; springlength 0) with stiffness k and damping beta k.
 Damping model: stiffness-proportional (beta) on the whole bending energy (curvature and
 dispersion terms: C = beta K_bending, so zeta = pi beta f for bending modes whatever the
 mesh); the membrane is undamped. Against MuJoCo's own flex bending with flex damping beta on
-the same mesh the explicit step limit is 1.4-2.5x larger (tests/test_plate_modes.py); leaving
+the same mesh the explicit step limit is 1.4-2.5x larger (tests/validation/test_plate_modes.py); leaving
 the dispersion terms undamped would gain another 5-35 % but lower zeta by their energy share
 (2-12 % at 10 cells).
 """

@@ -1,1 +1,3 @@
-"""Output stage: run folders, FRF tables, summaries and plots."""
+"""Output stage, one package per product: frf/, runup/, modes/, compare/, logs/ (MCAP and
+Rerun); shared: provenance (versions and settings every output records), run_folder
+(atomic folders), uff_common, progress (bars), replay."""

@@ -1,8 +1,10 @@
 """Provenance of a run: the versions and settings that every output records.
 
 ``versions`` is the common record (satsim, MuJoCo, NumPy, Python and any named packages);
-``summary_header`` opens summary.json (``summary``, ``runup_files``); ``simulation_settings``
-is the logs' settings record (MCAP metadata ``simulation``, the Rerun run info).
+``version_keys`` is how the summaries state it (run, run-up and study summaries);
+``summary_header`` opens summary.json (``outputs.frf.summary``, ``outputs.runup.files``);
+``simulation_settings`` is the logs' settings record (MCAP metadata ``simulation``, the Rerun
+run info).
 """
 
 from __future__ import annotations
@@ -31,17 +33,21 @@ def versions(*packages: str) -> dict[str, str]:
     return out
 
 
+def version_keys() -> dict[str, str]:
+    """satsim_version and mujoco_version: how every summary (run, run-up, study) states them."""
+    ver = versions()
+    return {"satsim_version": ver["satsim"], "mujoco_version": ver["mujoco"]}
+
+
 def summary_header(scenario, *, force_amplitude: bool = True) -> dict[str, Any]:
     """The keys that open summary.json: scenario, description, satsim_version,
     mujoco_version, method, integrator, timestep_s, force_amplitude_n (with
     ``force_amplitude``; a run-up has none) and model_file."""
     a = scenario.analysis
-    ver = versions()
     out: dict[str, Any] = {
         "scenario": scenario.name,
         "description": scenario.description,
-        "satsim_version": ver["satsim"],
-        "mujoco_version": ver["mujoco"],
+        **version_keys(),
         "method": a.method.value,
         "integrator": a.integrator.value,
         "timestep_s": a.timestep_s,

@@ -1,1 +1,4 @@
-"""Simulation stage: compiled plant, linearisation, and time-domain sine dwells."""
+"""Simulation stage: compiled plant, linearisation (at rest and about spinning wheels), the
+frequency-domain FRF, and time stepping (sine dwell, multisine, run-up) on one chunked
+rollout loop, with the estimators the time-domain methods measure with (harmonic,
+transient)."""

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from satsim.analysis.harmonic import fit_harmonic
 from satsim.scenario.schema import Analysis, InitialState
 from satsim.simulation import linear
+from satsim.simulation.harmonic import fit_harmonic
 from satsim.simulation.plant import Plant
 from satsim.simulation.stepping import run_chunked, state_at
 from satsim.simulation.threads import one_thread, thread_count

@@ -23,9 +23,8 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
-from satsim.analysis import transient
 from satsim.scenario.schema import Analysis, InitialState, Integrator, MultisinePhases
-from satsim.simulation import krylov, linear
+from satsim.simulation import krylov, linear, transient
 from satsim.simulation.dwell import (
     Recording,
     Trace,
@@ -41,7 +40,7 @@ from satsim.simulation.threads import thread_count
 #: Most frames kept for logs from the last period (bounds log size on large meshes).
 MAX_RECORDED_FRAMES = 1000
 #: One-period windows over the last two periods (ending a quarter period apart) from which
-#: the transient left in the last period is extrapolated (analysis.transient.residual).
+#: the transient left in the last period is extrapolated (simulation.transient.residual).
 RESIDUAL_WINDOWS = 5
 
 
@@ -133,7 +132,7 @@ class MultisineResult:
         ``response`` and ``response`` less the transient the joins leave in it (exact for
         the linearised Euler step: ``junction_states``); two or more periods: ``response``
         plus the transient its runs' last periods still hold (extrapolated from shifted
-        one-period windows over the last two periods: analysis.transient) and ``response``;
+        one-period windows over the last two periods: simulation.transient) and ``response``;
         else the first two runs' last periods; both ``response`` for a single run of one
         period (no check).
       steps: steps taken over all runs.
@@ -270,7 +269,7 @@ def _run_check(window: np.ndarray, last: list[np.ndarray], per_period, start: np
     if window.shape[1] >= 2 * N:
         # What each run's last period still holds of the decaying transient, from windows
         # RESIDUAL_WINDOWS - 1 quarter periods apart over the last two periods (see
-        # analysis.transient); check = (response + that, response).
+        # simulation.transient); check = (response + that, response).
         shift = N // (RESIDUAL_WINDOWS - 1)
         left = np.mean([transient.residual(np.array([
             per_period(window[r, N - j * shift:2 * N - j * shift],

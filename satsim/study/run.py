@@ -8,11 +8,10 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import mujoco
 import yaml
 
-import satsim
 from satsim.errors import ScenarioError
+from satsim.outputs.provenance import version_keys
 from satsim.outputs.run_folder import atomic_directory
 from satsim.study import plots
 from satsim.study.backends import open_backend
@@ -56,8 +55,7 @@ def _common(study: Study, backend, wall_time_s: float) -> dict[str, Any]:
                      "unit": study.units[o.name]} for o in spec.outputs],
         "units": dict(study.units),
         "execution": backend.description,
-        "satsim_version": satsim.__version__,
-        "mujoco_version": mujoco.__version__,
+        **version_keys(),
         "wall_time_s": round(wall_time_s, 3),
     }
 

@@ -1,0 +1,2 @@
+"""The run-up product: runup.csv and summary.json (files), the order, waterfall and
+Campbell plots (plots)."""

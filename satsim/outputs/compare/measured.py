@@ -23,7 +23,7 @@ from satsim.analysis.correlation import (
 )
 from satsim.analysis.frf import to_db
 from satsim.errors import DataFileError
-from satsim.outputs.measured import Curve, measured_curves, run_curves
+from satsim.outputs.compare.curves import Curve, measured_curves, run_curves
 
 #: At most this many matched outputs are drawn in compare.png (all are in compare.json).
 MAX_PLOTTED = 16

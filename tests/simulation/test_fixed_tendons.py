@@ -1,7 +1,7 @@
 """Exactly linear fixed tendons (satsim.simulation.fixed_tendons), against hand-computed k a a^T.
 
 The whole-model check (coloured linearisation with these tendons taken exactly, against MuJoCo's
-per-DOF differences of every element) is tests/test_sparse_linear.py::test_coloured_equals_per_dof.
+per-DOF differences of every element) is tests/simulation/test_sparse_linear.py::test_coloured_equals_per_dof.
 """
 
 from __future__ import annotations

@@ -40,7 +40,7 @@ from satsim.scenario import load_raw, validate
 from satsim.simulation.linear import modes as linear_modes
 from satsim.simulation.plant import compile_plant
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
 #: frf.uff stores the FRF as E20.12 (13 digits); frf.csv as 10 significant digits.
 FRF_RTOL = 1e-6

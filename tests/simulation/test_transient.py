@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from satsim.analysis import transient
 from satsim.analysis.frf import TRUST_THRESHOLD_DB
 from satsim.cli import main
 from satsim.pipeline.frf import run_case
 from satsim.scenario import load_raw, validate
+from satsim.simulation import transient
 from satsim.theory.chain import chain_response
 
 #: A flagged line is off by at least the threshold less this (the dwell's estimate is an

@@ -1,7 +1,7 @@
 """The MuJoCo cube at its default mesh against the independent shell FE reference (issue 13).
 
 The reference (satsim.theory.cube_fe: DKQ/QM6 flat shells, no MuJoCo, its own geometry) is
-itself checked against plate theory and the two-span L-plate in tests/test_cube_fe.py; here
+itself checked against plate theory and the two-span L-plate in tests/theory/test_cube_fe.py; here
 its converged value is the Richardson extrapolation of three of its meshes (observed order
 ~2, docs/cube_reference.md). Acceptance, issue 13: bare box, rigid and elastic bottom, first
 30 non-rigid modes within 2 %; with the six wheel units, mean_accel_1_100hz top and side

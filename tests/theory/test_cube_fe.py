@@ -29,7 +29,7 @@ HAND_RTOL = 1e-9
 #: while still catching a missing residual (4e-4 without the damping residuals).
 REDUCED_RTOL = 1e-4
 #: Clamped square, central point load (Timoshenko & Woinowsky-Krieger, series 0.005612); a
-#: 24 x 24 DKQ mesh is within ~0.5 % (tests/test_shell_fe.py at 32): 1 %.
+#: 24 x 24 DKQ mesh is within ~0.5 % (tests/theory/test_shell_fe.py at 32): 1 %.
 CLAMPED_POINT_ALPHA = 0.005612
 POINT_LOAD_RTOL = 1e-2
 

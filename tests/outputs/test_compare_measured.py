@@ -23,7 +23,7 @@ from satsim.cli import main
 from satsim.outputs.frf.uff import CHANNELS_CSV
 from satsim.theory.chain import chain_response
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENARIO = ROOT / "scenarios" / "lumped_2stage.yaml"
 #: Run grid: 1-120 Hz every 0.25 Hz (the 52 Hz mode's half-power band, 3.3 Hz, is resolved).
 RUN_GRID = "analysis.frequencies_hz={spacing: linear, start_hz: 1.0, stop_hz: 120.0, count: 477}"

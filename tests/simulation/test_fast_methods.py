@@ -123,7 +123,7 @@ def test_short_dwell_on_a_mesh_with_many_modes_near_the_drive():
 
 
 def test_separable_prefix_drops_decays_that_look_like_the_drive():
-    from satsim.analysis.harmonic import MIN_DRIVE_SEPARATION, separable_prefix
+    from satsim.simulation.harmonic import MIN_DRIVE_SEPARATION, separable_prefix
 
     t = np.linspace(0.0, 0.1, 2001)
     drive = np.column_stack([np.cos(2 * np.pi * 20 * t), np.sin(2 * np.pi * 20 * t)])

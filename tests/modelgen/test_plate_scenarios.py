@@ -16,7 +16,7 @@ from satsim.scenario.schema import Boundary
 from satsim.simulation import linear, stability
 from satsim.simulation.plant import compile_plant
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 PLATE_SCENARIOS = ["plate_modes_ss.yaml", "plate_modes_clamped.yaml", "plate_restrained.yaml",
                    "plate_elastic_modes.yaml", "nafems_fv12.yaml"]
 
