@@ -8,7 +8,7 @@ static (U_s) and dynamic (U_d) imbalance: spinning vs at rest with both imbalanc
 run-up's ``at_rest`` prediction compares), against the paper's method (at rest, static
 imbalance only: the unit-force FRF x U_s Omega^2), the gyroscopic part alone (static only,
 spinning vs at rest), and the spread of the spinning-vs-rest change over the relative phase of
-the two imbalances (satsim's loads fix it, ``theory.imbalance.order_phasors``: the static
+the two imbalances (satsim's loads fix it, ``excitation.imbalance.order_phasors``: the static
 force along the wheel angle phi, the dynamic torque along phi + 90 deg; a real wheel's
 relative phase is unknown).
 """

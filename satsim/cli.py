@@ -188,8 +188,7 @@ def _write_run(out: Path, raw: dict, run, write_products) -> int:
     run (``scenario.yaml``), then ``run()`` -> (generated model, result) whose MJCF goes to
     ``model.xml``, then ``write_products(folder, result, scenario_text, t0)`` -> the summary
     (its product files and logs written), then ``summary.json``."""
-    from satsim.outputs.frf.summary import write_summary
-    from satsim.outputs.run_folder import atomic_directory
+    from satsim.outputs.run_folder import atomic_directory, write_summary
 
     t0 = time.perf_counter()
     with atomic_directory(out) as tmp:

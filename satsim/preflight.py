@@ -34,11 +34,11 @@ def check(scenario: Scenario) -> GeneratedModel:
 @dataclass(frozen=True)
 class Prepared:
     """A checked case: the model it steps, and (time-domain FRF methods) the compiled plant and
-    linearisation the check made, for the run to reuse (``pipeline.run_case(built=...)``)."""
+    linearisation the check made, for the run to reuse (``pipeline.frf.run_case(built=...)``)."""
 
     generated: GeneratedModel
     built: tuple[GeneratedModel, Plant, LinearModel] | None = None
-    #: The frequency-domain method's compiled model (``pipeline.run_case(plant=...)``).
+    #: The frequency-domain method's compiled model (``pipeline.frf.run_case(plant=...)``).
     plant: Plant | None = None
 
 

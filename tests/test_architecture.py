@@ -75,6 +75,16 @@ def test_theory_is_imported_by_neither_generators_nor_simulation():
     assert not bad, bad
 
 
+def test_theory_takes_nothing_of_the_product():
+    """The references import only themselves and the whirl labelling convention (the sense a
+    mode turns in, applied alike to MuJoCo's modes and the oracle's): no scenario schema, no
+    generator, no simulation, so none of the product's geometry or physics can cancel out."""
+    allowed = ("satsim.theory", "satsim.analysis.whirl")
+    bad = sorted(f"{a} -> {b}" for a, targets in _graph().items() for b in targets
+                 if _stage(a) == "theory" and not b.startswith(allowed))
+    assert not bad, bad
+
+
 def test_no_import_cycles():
     graph = _graph()
     state: dict[str, int] = {}  # 1 on the current path, 2 done

@@ -117,7 +117,7 @@ def _resting_campbell(lin: linear.LinearModel, top_speed: float,
 
 
 def campbell(plant, slin: sp.SpinningLinearization, top_speed: float,
-              fmax_hz: float) -> Campbell | None:
+             fmax_hz: float) -> Campbell | None:
     """Modes against speed: the spinning model's at every speed for one wheel on a free
     platform and nv <= CAMPBELL_MAX_NV, else the modes at rest (see CAMPBELL_MAX_NV)."""
     rot_dofs, axis = _platform_rotation(plant)
@@ -154,7 +154,7 @@ def _modes(lin: linear.LinearModel) -> tuple[np.ndarray, np.ndarray]:
 
 
 def crossings(camp: Campbell | None, schedule: SpeedSchedule, orders,
-               profile_kind: ProfileKind) -> tuple[Crossing, ...]:
+              profile_kind: ProfileKind) -> tuple[Crossing, ...]:
     """Order lines crossing the Campbell curves inside the run's speed range."""
     if camp is None:
         return ()
@@ -178,7 +178,8 @@ def crossings(camp: Campbell | None, schedule: SpeedSchedule, orders,
                 # against speed counts (d/dt (h Omega / 2 pi - f_mode(Omega))).
                 dfdw = (camp.freqs_hz[k + 1, j] - camp.freqs_hz[k, j]) / (speeds[k + 1] - speeds[k])
                 i = int(np.argmin(np.abs(omega - w)))
-                rate = abs((h / (2 * np.pi) - dfdw) * alpha[i]) if profile_kind is ProfileKind.LINEAR else 0.0
+                ramp = profile_kind == ProfileKind.LINEAR
+                rate = abs((h / (2 * np.pi) - dfdw) * alpha[i]) if ramp else 0.0
                 ratio = np.inf if rate == 0 else 4 * np.pi * zeta**2 * f**2 / rate
                 cycles = np.inf if rate == 0 else f * 2 * zeta * f / rate
                 out.append(Crossing(float(h), j, w / RPM, f, zeta, int(camp.whirl[k, j]),

@@ -1,6 +1,7 @@
 """Run-up order-tracking analysis: the tracking windows a speed schedule leaves after
 settling, which windows sit near a resonance or in a sweep transient, waterfalls, the x/y/z
-output groups of resultants and means over the speed range (``order_tracking`` does the tracking)."""
+output groups of resultants and means over the speed range (``order_tracking`` does the
+tracking)."""
 
 from __future__ import annotations
 
@@ -56,7 +57,7 @@ def window_problems(scenario: Scenario) -> list[str]:
     prof = scenario.analysis.run_up.profile
     schedule = speed_schedule(prof)
     settle_t = settling_time(scenario)
-    if prof.kind is ProfileKind.LINEAR:
+    if prof.kind == ProfileKind.LINEAR:
         hop, span = 2 * np.pi * WINDOW_HOP, 2 * np.pi * WINDOW_REVOLUTIONS
         phi_settle = float(schedule(min(settle_t, prof.duration_s))[0])
         phi_end = float(schedule(prof.duration_s)[0])
@@ -88,7 +89,7 @@ def windows(scenario: Scenario, record: RunUpRecord, schedule: SpeedSchedule,
             settle_t: float) -> tuple[list[tuple[int, int]], str]:
     """Order-tracking windows after the settling time, and their taper."""
     prof = scenario.analysis.run_up.profile
-    if prof.kind is ProfileKind.LINEAR:
+    if prof.kind == ProfileKind.LINEAR:
         found = ot.sliding_windows(record.angle, revolutions=WINDOW_REVOLUTIONS,
                                    hop=WINDOW_HOP)
         found = [(i0, i1) for i0, i1 in found if record.time_s[i0] >= settle_t]

@@ -83,7 +83,7 @@ def speed_schedule(profile: SpeedProfile) -> SpeedSchedule:
     over STEP_TRANSITION_FRACTION of it.
     """
     w0, w1, T = profile.start_rpm * RPM, profile.stop_rpm * RPM, profile.duration_s
-    if profile.kind is ProfileKind.LINEAR:
+    if profile.kind == ProfileKind.LINEAR:
         return _schedule([0.0], [T], [w0], [w1 - w0], [False], np.zeros((0, 3)))
     n = profile.steps
     levels = np.linspace(w0, w1, n)

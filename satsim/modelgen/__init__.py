@@ -57,9 +57,10 @@ def runup_model(scenario: Scenario, *, mount: str | None = None,
     imb = scenario.excitation.imbalance
     physical = imb.method is ImbalanceMethod.PHYSICAL and not balanced
     run_up = scenario.analysis.run_up
+    prescribed = run_up.profile.control == SpeedControl.PRESCRIBED
     return runup_mjcf(generate(scenario), static=imb.static, dynamic=imb.dynamic,
-                      physical=physical, prescribed=run_up.profile.control is SpeedControl.PRESCRIBED,
-                      rigid=mount == Mount.RIGID, motor_reaction=run_up.motor_reaction)
+                      physical=physical, prescribed=prescribed, rigid=mount == Mount.RIGID,
+                      motor_reaction=run_up.motor_reaction)
 
 
 __all__ = ["MOUNTS", "GeneratedModel", "OutputSpec", "SensorTerm", "SpringForceTerm", "generate",

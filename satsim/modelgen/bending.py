@@ -86,16 +86,6 @@ def triangle_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     return nrm / np.linalg.norm(nrm, axis=1, keepdims=True)
 
 
-def _edge_map(triangles: np.ndarray) -> dict[tuple[int, int], list[int]]:
-    """{(i, j), i < j: triangles on that edge}."""
-    edges: dict[tuple[int, int], list[int]] = {}
-    for t, tri in enumerate(triangles):
-        for a in range(3):
-            i, j = int(tri[a]), int(tri[(a + 1) % 3])
-            edges.setdefault((min(i, j), max(i, j)), []).append(t)
-    return edges
-
-
 def _neighbours(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(t x 3) triangle across local edge a = (tri[a], tri[a+1]) (-1 on the boundary) and
     (t x 3) that edge's local index in the neighbour."""

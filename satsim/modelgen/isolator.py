@@ -47,11 +47,6 @@ def _ring(radius: float, angles_deg: np.ndarray, y: float) -> np.ndarray:
     return np.column_stack([radius * np.cos(a), np.full_like(a, y), radius * np.sin(a)])
 
 
-def spin_axis(wheel: Flywheel) -> np.ndarray:
-    """Unit spin axis (the scenario's ``Flywheel.spin_axis``)."""
-    return wheel.spin_axis()
-
-
 def isolator_geometry(iso: Hexapod, wheel: Flywheel) -> IsolatorGeometry:
     """Leg attachment points and mass centres of the hexapod and its wheel."""
     half_b, half_p = iso.base_pair_angle_deg / 2, iso.platform_pair_angle_deg / 2
@@ -64,7 +59,7 @@ def isolator_geometry(iso: Hexapod, wheel: Flywheel) -> IsolatorGeometry:
     base = _ring(iso.base_radius, base_angles, 0.0)
     platform = _ring(iso.platform_radius, plat_angles, iso.height)
     top = iso.height + iso.platform_thickness
-    a = spin_axis(wheel)
+    a = wheel.spin_axis()
     # Lowest point of a tilted cylinder below its centre, along y.
     sin_t = np.sqrt(max(0.0, 1.0 - a[1] ** 2))
     drop = wheel.radius * sin_t + 0.5 * wheel.thickness * abs(a[1])

@@ -9,7 +9,7 @@ import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
-from satsim.outputs.logs import RRD_FILE
+from satsim.outputs.logs.common import RRD_FILE
 
 #: Exit status when there is nothing to replay (as for an invalid scenario).
 NO_RECORDING = 2

@@ -1,14 +1,17 @@
-"""Write a run folder atomically: everything goes to a temporary sibling, renamed at the end."""
+"""Write a run folder atomically (everything goes to a temporary sibling, renamed at the end),
+and the summary.json every product writes into it."""
 
 from __future__ import annotations
 
 import contextlib
+import json
 import shutil
 import signal
 import tempfile
 import threading
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 from satsim.errors import Terminated
 
@@ -54,3 +57,8 @@ def atomic_directory(target: Path) -> Iterator[Path]:
         if target.exists():
             shutil.rmtree(target)
         scratch.rename(target)
+
+
+def write_summary(path: Path, summary: dict[str, Any]) -> None:
+    """summary.json of any product (FRF, run-up): indented JSON, a newline at the end."""
+    path.write_text(json.dumps(summary, indent=2) + "\n")

@@ -209,8 +209,8 @@ def sweep_crossings(scenario: Scenario, *, mount: str | None = None) -> tuple[cb
     if bplant.model.nv < 2:
         return ()
     top = max(prof.start_rpm, prof.stop_rpm) * RPM
-    fmax = cb.CAMPBELL_FMAX_FACTOR * _top_frequency(scenario,
-                                                 disturbance_model(scenario.excitation.imbalance))
+    dist = disturbance_model(scenario.excitation.imbalance)
+    fmax = cb.CAMPBELL_FMAX_FACTOR * _top_frequency(scenario, dist)
     camp = cb.campbell(bplant, sp.spinning_linearization(bplant, top), top, fmax)
     orders = tuple(float(h) for h in scenario.analysis.run_up.orders)
     return cb.crossings(camp, speed_schedule(prof), orders, prof.kind)
@@ -307,7 +307,7 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     dist = disturbance_model(imb)
     phases = wheel_phases(scenario)
     physical = imb.method is ImbalanceMethod.PHYSICAL
-    prescribed = prof.control is SpeedControl.PRESCRIBED
+    prescribed = prof.control == SpeedControl.PRESCRIBED
     model = runup_model(scenario, mount=mount)
     plant = compile_plant(model.generated)
     bplant = compile_plant(runup_model(scenario, mount=mount, balanced=True).generated)

@@ -125,7 +125,7 @@ class Imbalance(Strict):
 
     ``phases_deg``: each wheel's angle at t = 0 (where its imbalance starts), one per wheel
     in model order (model.wheels for a cube, one for an isolator). Default: wheel 0 at 0,
-    the others drawn uniformly in [0, 360) from ``seed`` (satsim.pipeline.runup.wheel_phases).
+    the others drawn uniformly in [0, 360) from ``seed`` (satsim.excitation.imbalance.wheel_phases).
     """
 
     static: NonNegativeFloat = 1.5e-6  # U_s, kg m: radial force U_s Omega^2

@@ -190,7 +190,8 @@ class Flywheel(Strict):
         axis = np.zeros(3)
         axis["xyz".index(self.mount_axis.value)] = 1.0
         # Rodrigues: rotate y about `axis` by a.
-        return y * np.cos(a) + np.cross(axis, y) * np.sin(a) + axis * np.dot(axis, y) * (1 - np.cos(a))
+        return (y * np.cos(a) + np.cross(axis, y) * np.sin(a)
+                + axis * np.dot(axis, y) * (1 - np.cos(a)))
 
 
 class IsolatorModel(Strict):

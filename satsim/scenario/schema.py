@@ -190,7 +190,7 @@ def method_problems(sc: Scenario) -> list[str]:
         problems.append(f"model.kind: run_up needs a flywheel model; allowed: 'isolator', "
                         f"'cube'; got {model.kind!r}")
     rpm = a.run_up.top_speed_rpm()
-    if isinstance(model, CubeModel) and a.run_up.motor_reaction is MotorReaction.STRUCTURE:
+    if isinstance(model, CubeModel) and a.run_up.motor_reaction == MotorReaction.STRUCTURE:
         speed = rpm * 2 * np.pi / 60.0  # each wheel's momentum: polar inertia m r^2 / 2 x speed
         h = sum((0.5 * u.flywheel.mass * u.flywheel.radius**2 * speed * u.flywheel.spin_axis()
                  for u in model.wheels), np.zeros(3))

@@ -95,11 +95,6 @@ def spinning_linearization(plant: Plant, speed_ref: float) -> SpinningLinearizat
     return SpinningLinearization(rest, spin, float(speed_ref), err)
 
 
-def state_space_poles(lin: linear.LinearModel) -> np.ndarray:
-    """(2 nv,) eigenvalues s of ``linear.state_matrix`` (1/s), any order."""
-    return np.linalg.eigvals(linear.state_matrix(lin))
-
-
 def output_response(lin: linear.LinearModel, freq_hz: float, force: np.ndarray) -> np.ndarray:
     """(n_outputs,) complex output amplitudes for inputs u(t) = Im(force e^{i w t}), force
     (n_inputs,) complex; like ``linear.frf`` for a combination of inputs."""

@@ -51,11 +51,6 @@ def frequency_from_parameter(omega_a2: float, a: float, bending: float, rho_h: f
     return omega_a2 / a**2 * np.sqrt(bending / rho_h) / (2 * np.pi)
 
 
-def leissa_clamped_square(a: float, bending: float, rho_h: float) -> np.ndarray:
-    """(6,) clamped square plate frequencies (Hz) from Leissa's table."""
-    return np.array([frequency_from_parameter(v, a, bending, rho_h) for v in LEISSA_CLAMPED_SQUARE])
-
-
 def ss11_effective_mass(mass: float) -> float:
     """Effective mass (kg) of the SS (1,1) mode for base motion along the normal: 64/pi^4 M."""
     return SS11_EFFECTIVE_MASS_FRACTION * mass
@@ -194,11 +189,6 @@ def ss_shear_frequencies(a: float, b: float, modes: list[tuple[int, int]], shear
     out = [np.sqrt((shear_xz * (m * np.pi / a) ** 2 + shear_yz * (n * np.pi / b) ** 2) / rho_h)
            for m, n in modes]
     return np.array(out) / (2 * np.pi)
-
-
-def shear_correction_ratio(f_kirchhoff_hz: np.ndarray, f_shear_hz: np.ndarray) -> np.ndarray:
-    """f_corrected / f_Kirchhoff per mode (< 1): the known error of a Kirchhoff plate model."""
-    return shear_corrected(f_kirchhoff_hz, f_shear_hz) / np.asarray(f_kirchhoff_hz, float)
 
 
 def ss_sandwich_frequencies(a: float, b: float, bending: float, nu: float, rho_h: float,

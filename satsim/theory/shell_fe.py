@@ -465,11 +465,6 @@ def merge(meshes: list[ShellMesh], groups: list[int] | None = None, tol: float =
     return ShellMesh(nodes, quads, part, names)
 
 
-def nodes_where(mesh: ShellMesh, mask_fn) -> np.ndarray:
-    """Indices of the nodes whose coordinates (N, 3) satisfy mask_fn(nodes) -> (N,) bool."""
-    return np.flatnonzero(mask_fn(mesh.nodes))
-
-
 def node_dofs(nodes: np.ndarray, components=range(DOF_PER_NODE)) -> np.ndarray:
     """Global DOF indices of ``components`` (0-5: u, v, w, rx, ry, rz in world axes) of nodes."""
     return (DOF_PER_NODE * np.asarray(nodes)[:, None] + np.asarray(list(components))).ravel()

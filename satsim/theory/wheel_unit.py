@@ -32,30 +32,52 @@ def _on_ring(radius: float, degrees: list[float], y: float) -> np.ndarray:
                      for d in degrees])
 
 
-def documented_unit(iso, wheel) -> UnitGeometry:
-    """From the scenario's ``model.isolator`` and flywheel records."""
+def leg_points(iso) -> tuple[np.ndarray, np.ndarray]:
+    """(6 x 3) base and (6 x 3) platform points of the legs; leg i joins base[i] to
+    platform[i]. ``iso``: anything with the isolator's radii, height and pair angles."""
     half_b, half_p = iso.base_pair_angle_deg / 2, iso.platform_pair_angle_deg / 2
     base_deg, platform_deg = [], []
     for centre in (0.0, 120.0, 240.0):  # base pairs; each leg goes to the neighbouring pair
         base_deg += [centre - half_b, centre + half_b]
         platform_deg += [(centre - 60.0) + half_p, (centre + 60.0) - half_p]  # its nearer point
+    return (_on_ring(iso.base_radius, base_deg, 0.0),
+            _on_ring(iso.platform_radius, platform_deg, iso.height))
+
+
+def _axis_name(wheel) -> str:
+    return str(getattr(wheel.mount_axis, "value", wheel.mount_axis))
+
+
+def spin_axis(wheel) -> np.ndarray:
+    """(3,) unit spin axis: +y turned by mount_angle_deg about mount_axis (x, y or z)."""
     tilt = np.radians(wheel.mount_angle_deg)
     c, s = np.cos(tilt), np.sin(tilt)
-    axis = {"x": np.array([0.0, c, s]),  # R_x(tilt) applied to +y
+    return {"x": np.array([0.0, c, s]),  # R_x(tilt) applied to +y
             "z": np.array([-s, c, 0.0]),  # R_z(tilt) applied to +y
-            "y": np.array([0.0, 1.0, 0.0])}[wheel.mount_axis.value]
-    sin_t = 0.0 if wheel.mount_axis.value == "y" else abs(s)
-    cos_t = 1.0 if wheel.mount_axis.value == "y" else abs(c)
+            "y": np.array([0.0, 1.0, 0.0])}[_axis_name(wheel)]
+
+
+def wheel_center(iso, wheel) -> np.ndarray:
+    """(3,) the wheel's centre: clearance above the platform top to its lowest point."""
+    tilt = np.radians(wheel.mount_angle_deg)
+    y_axis = _axis_name(wheel) == "y"
+    sin_t = 0.0 if y_axis else abs(np.sin(tilt))
+    cos_t = 1.0 if y_axis else abs(np.cos(tilt))
     top = iso.height + iso.platform_thickness
-    centre_y = top + wheel.clearance + wheel.radius * sin_t + 0.5 * wheel.thickness * cos_t
+    return np.array([0.0, top + wheel.clearance + wheel.radius * sin_t
+                     + 0.5 * wheel.thickness * cos_t, 0.0])
+
+
+def documented_unit(iso, wheel) -> UnitGeometry:
+    """From the scenario's ``model.isolator`` and flywheel records (or any with their fields)."""
+    base, platform = leg_points(iso)
     m, r, t = iso.platform_mass, iso.platform_radius, iso.platform_thickness
     across = m * (3 * r**2 + t**2) / 12.0
     return UnitGeometry(
-        base=_on_ring(iso.base_radius, base_deg, 0.0),
-        platform=_on_ring(iso.platform_radius, platform_deg, iso.height),
+        base=base, platform=platform,
         platform_com=np.array([0.0, iso.height + 0.5 * t, 0.0]),
-        wheel_center=np.array([0.0, centre_y, 0.0]),
-        spin_axis=axis,
+        wheel_center=wheel_center(iso, wheel),
+        spin_axis=spin_axis(wheel),
         platform_inertia=np.diag([across, 0.5 * m * r**2, across]),
         wheel_polar=0.5 * wheel.mass * wheel.radius**2,
         wheel_transverse=wheel.mass * (3 * wheel.radius**2 + wheel.thickness**2) / 12.0)

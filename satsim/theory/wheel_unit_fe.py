@@ -11,6 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from satsim.theory.hexapod import skew
+from satsim.theory.wheel_unit import leg_points, spin_axis, wheel_center
+
 
 @dataclass(frozen=True)
 class Hexapod:
@@ -31,7 +34,7 @@ class Hexapod:
 class Flywheel:
     """Solid-cylinder wheel on a free hinge about its spin axis (SI units, degrees).
 
-    The spin axis is +y turned by ``mount_angle_deg`` about ``mount_axis`` ('x' or 'z',
+    The spin axis is +y turned by ``mount_angle_deg`` about ``mount_axis`` ('x', 'y' or 'z',
     right-hand rule).
     """
 
@@ -43,47 +46,20 @@ class Flywheel:
     clearance: float = 0.01  # m, platform top to the wheel's lowest point
 
 
-def _polar(radius: float, angles_deg: np.ndarray, height: float) -> np.ndarray:
-    a = np.radians(angles_deg)
-    return np.column_stack([radius * np.cos(a), np.full(len(a), height), radius * np.sin(a)])
-
-
 def base_points(iso: Hexapod) -> np.ndarray:
-    """(6, 3) leg base points (m): angles 120 k -/+ base_pair / 2, y = 0."""
-    half = iso.base_pair_angle_deg / 2
-    angles = np.array([120.0 * k + s * half for k in range(3) for s in (-1, 1)])
-    return _polar(iso.base_radius, angles, 0.0)
+    """(6, 3) leg base points (m): angles 120 k -/+ base_pair / 2, y = 0 (theory.wheel_unit)."""
+    return leg_points(iso)[0]
 
 
 def platform_points(iso: Hexapod) -> np.ndarray:
     """(6, 3) leg platform points (m): angles 120 k -/+ (60 - platform_pair / 2), y = height;
-    leg i joins base point i to platform point i."""
-    off = 60.0 - iso.platform_pair_angle_deg / 2
-    angles = np.array([120.0 * k + s * off for k in range(3) for s in (-1, 1)])
-    return _polar(iso.platform_radius, angles, iso.height)
-
-
-def spin_axis(wheel: Flywheel) -> np.ndarray:
-    """(3,) unit spin axis: +y rotated by the mount angle about x or z."""
-    t = np.radians(wheel.mount_angle_deg)
-    if wheel.mount_axis == "x":
-        return np.array([0.0, np.cos(t), np.sin(t)])
-    if wheel.mount_axis == "z":
-        return np.array([-np.sin(t), np.cos(t), 0.0])
-    raise ValueError(f"mount_axis must be 'x' or 'z', not {wheel.mount_axis!r}")
+    leg i joins base point i to platform point i (theory.wheel_unit)."""
+    return leg_points(iso)[1]
 
 
 def wheel_centre(iso: Hexapod, wheel: Flywheel) -> np.ndarray:
     """(3,) wheel centre (m): y = H + t_p + clearance + r sin|theta| + (t/2) |cos theta|."""
-    t = abs(np.radians(wheel.mount_angle_deg))
-    y = (iso.height + iso.platform_thickness + wheel.clearance + wheel.radius * np.sin(t)
-         + 0.5 * wheel.thickness * abs(np.cos(t)))
-    return np.array([0.0, y, 0.0])
-
-
-def skew(r: np.ndarray) -> np.ndarray:
-    """(3, 3) cross-product matrix: skew(r) @ v = r x v."""
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+    return wheel_center(iso, wheel)
 
 
 def _cylinder_inertia(mass: float, radius: float, length: float, axis: np.ndarray,

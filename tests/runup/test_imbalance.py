@@ -38,7 +38,7 @@ RPM = 2 * np.pi / 60
 
 def point_mass_loads(phi, w, alpha, static, dynamic, radius=0.1, height=0.05):
     """Loads on the housing from point masses on a massless rotor (Newton, no formulas shared
-    with theory.imbalance): mass m0 at radius r on +x (m0 r = U_s), and two masses m1 at
+    with excitation.imbalance): mass m0 at radius r on +x (m0 r = U_s), and two masses m1 at
     (r, 0, h) and (-r, 0, -h) (2 m1 r h = U_d), each loading the housing with -m a."""
     pts = [(static / radius, np.array([radius, 0.0, 0.0]))]
     m1 = dynamic / (2 * radius * height)

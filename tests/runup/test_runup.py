@@ -14,6 +14,7 @@ from conftest import SCENARIOS
 from satsim.analysis import order_tracking as ot
 from satsim.analysis.campbell import QUASI_STEADY_MIN_RATIO
 from satsim.analysis.frf import to_db
+from satsim.analysis.whirl import mode_whirl
 from satsim.cli import main
 from satsim.errors import ScenarioError
 from satsim.excitation.schedule import speed_schedule
@@ -149,12 +150,11 @@ def spinning_plant(scenario, prescribed: bool):
 
 
 def mujoco_modes(lin: linear.LinearModel) -> tuple[np.ndarray, np.ndarray]:
-    poles = spinning.state_space_poles(lin)
     nv = lin.nv
     s, V = np.linalg.eig(linear.state_matrix(lin))
     keep = s.imag > 1e-6 * (1 + np.abs(s))
     order = np.argsort(s[keep].imag)
-    assert len(poles) == 2 * nv
+    assert len(s) == 2 * nv
     return s[keep][order], V[:nv, keep][:, order]
 
 
@@ -176,7 +176,7 @@ def test_whirl_frequencies_match_analytic_gyroscopic_model(geometry, prescribed)
         assert len(s_mj) == len(s_th)
         np.testing.assert_allclose(s_mj.imag, s_th.imag, rtol=WHIRL_REL_TOL)
         np.testing.assert_allclose(s_mj.real, s_th.real, rtol=WHIRL_REL_TOL)
-        whirl_mj = sh.mode_whirl(V, plant_lin.M, slice(3, 6), axis)
+        whirl_mj = mode_whirl(V, plant_lin.M, slice(3, 6), axis)
         tilted = whirl_th != 0
         np.testing.assert_array_equal(whirl_mj[tilted], whirl_th[tilted])
         fw.append(np.max(s_th.imag[whirl_th > 0]))

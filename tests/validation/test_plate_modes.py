@@ -449,7 +449,7 @@ def test_scenario_errors():
         gen.design(plate_model((1.0, 1.0), 50.0, "free", mesh=(19, 22),
                                drive_point=[1.5, 0.5]), analysis())
     # the time step is not the generator's business (modes and the frequency domain never
-    # step): a time-domain run checks it against the compiled model (tests/test_stability.py)
+    # step): a time-domain run checks it against the compiled model (tests/simulation/test_divergence.py)
     gen.design(ok, analysis("Euler", timestep=1e-4, method="sine_dwell"))
 
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -110,7 +108,3 @@ def build_summary(scenario: Scenario, cases: list[CaseResult], *,
         if worst:
             summary["max_abs_error_db_vs_exact"] = worst
     return summary
-
-
-def write_summary(path: Path, summary: dict[str, Any]) -> None:
-    path.write_text(json.dumps(summary, indent=2) + "\n")

@@ -12,13 +12,12 @@ docs/logging.md.
 Modules: ``model`` (what the logs draw of a compiled model), ``kinematics`` (poses of the
 frames), ``timeline`` (the traces on one time line), ``common`` (file names, the extension
 interface, shared helpers), ``mcap_writer``, ``rerun_shapes`` and ``rerun_writer`` (the two
-files), ``write`` (``write_logs``, which drives them) and ``runup`` (a run-up's channels).
+files), ``write`` (``write_logs``, which drives them) and ``runup`` (a run-up's channels and
+``write_runup_logs``; imported from there, so the FRF logs do not load the run-up model).
 """
 
 from satsim.outputs.logs.common import MCAP_FILE, RRD_FILE, LogExtension
 from satsim.outputs.logs.mcap_writer import read_flex_points
-from satsim.outputs.logs.runup import write_runup_logs
 from satsim.outputs.logs.write import LogSummary, write_logs
 
-__all__ = ["MCAP_FILE", "RRD_FILE", "LogExtension", "LogSummary", "read_flex_points",
-           "write_logs", "write_runup_logs"]
+__all__ = ["MCAP_FILE", "RRD_FILE", "LogExtension", "LogSummary", "read_flex_points", "write_logs"]

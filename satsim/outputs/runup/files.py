@@ -182,7 +182,7 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
                         "wheel_phases_source": ("excitation.imbalance.phases_deg"
                                                 if imb.phases_deg is not None else
                                                 "default: wheel 0 at 0, others drawn from the "
-                                                "seed (satsim.pipeline.runup.wheel_phases)"),
+                                                "seed (satsim.excitation.imbalance.wheel_phases)"),
                         "source": imb.source},
         "phase_convention": PHASE_CONVENTION,
         "units": column_units(result),
