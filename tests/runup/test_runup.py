@@ -1,5 +1,6 @@
-"""Run-up: speed schedules, order tracking, whirl of the spinning isolator, order-1 curves
-against the unit-force FRF (wheel at rest) and the analytic gyroscopic model (spinning)."""
+"""Run-up of the isolator: whirl of the spinning isolator, order-1 curves against the
+unit-force FRF (wheel at rest) and the analytic gyroscopic model (spinning), the run-up's
+scenario checks (speed schedules: tests/excitation; order tracking: tests/analysis)."""
 
 from __future__ import annotations
 
@@ -11,19 +12,16 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from satsim.analysis import order_tracking as ot
 from satsim.analysis.campbell import QUASI_STEADY_MIN_RATIO
 from satsim.analysis.frf import to_db
 from satsim.analysis.whirl import mode_whirl
 from satsim.cli import main
 from satsim.errors import ScenarioError
-from satsim.excitation.schedule import speed_schedule
 from satsim.modelgen import generate, rotor, runup_model
 from satsim.outputs.runup.files import CSV_FILE, PLOTS, write_runup
 from satsim.pipeline.frf import build
 from satsim.pipeline.runup import run_runup, sweep_crossings
 from satsim.scenario import load_raw, load_scenario, validate
-from satsim.scenario.schema import SpeedProfile
 from satsim.simulation import linear, spinning
 from satsim.simulation.plant import compile_plant
 from satsim.simulation.stepping import state_at
@@ -43,71 +41,8 @@ GYROSCOPIC_EFFECT_MIN_DB = 10.0
 #: (a) applied vs (b) physical imbalance on the isolator: same run, two load paths.
 APPLIED_VS_PHYSICAL_DB = 0.05
 APPLIED_VS_PHYSICAL_DEG = 0.5
-#: Order tracking of synthetic signals (slowly varying amplitude within a window).
-TRACKING_REL_TOL = 2e-3
 
 RPM = 2 * np.pi / 60
-
-
-# ------------------------------------------------------------------------------ schedules
-
-
-@pytest.mark.parametrize("profile", [
-    SpeedProfile(kind="linear", start_rpm=1000, stop_rpm=8000, duration_s=2.0),
-    SpeedProfile(kind="linear", start_rpm=6000, stop_rpm=1500, duration_s=1.0),
-    SpeedProfile(kind="stepped", start_rpm=1000, stop_rpm=8000, duration_s=2.0, steps=4),
-], ids=["up", "down", "stepped"])
-def test_schedule_angle_is_the_integral_of_speed(profile):
-    sched = speed_schedule(profile)
-    t = np.linspace(0, profile.duration_s, 200_001)
-    phi, w, alpha = sched(t)
-    integral = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))])
-    np.testing.assert_allclose(phi, integral, rtol=1e-8, atol=1e-8)
-    np.testing.assert_allclose(np.gradient(w, t)[2:-2], alpha[2:-2], rtol=2e-3,
-                               atol=2e-3 * np.abs(alpha).max())
-    assert np.max(np.abs(np.diff(w))) < 1e-3 * np.max(w)  # speed is continuous
-    np.testing.assert_allclose(w[[0, -1]], [profile.start_rpm * RPM, profile.stop_rpm * RPM])
-
-
-def test_stepped_plateaus():
-    p = SpeedProfile(kind="stepped", start_rpm=1000, stop_rpm=8000, duration_s=3.0, steps=3)
-    sched = speed_schedule(p)
-    np.testing.assert_allclose(sched.plateaus[:, 2], np.array([1000, 4500, 8000]) * RPM)
-    for t0, t1, w in sched.plateaus:
-        t = np.linspace(t0, t1, 50)
-        np.testing.assert_allclose(sched(t)[1], w)
-        np.testing.assert_allclose(sched(t)[2], 0.0, atol=1e-12)
-
-
-# ------------------------------------------------------------------------- order tracking
-
-
-def test_order_tracking_recovers_amplitude_and_phase_on_a_sweep():
-    t = np.arange(0, 4.0, 2e-4)
-    w = 100 + 150 * t  # rad/s
-    phi = 100 * t + 75 * t**2
-    A1 = (1 + 0.2 * t) * np.exp(1j * (0.3 + 0.1 * t))  # slowly varying order 1
-    A2 = 0.3 * np.exp(1j * 2.0)
-    y = np.imag(A1 * np.exp(1j * phi)) + np.imag(A2 * np.exp(2j * phi)) + 0.7
-    y += 0.2 * np.exp(-5 * t) * np.sin(2 * np.pi * 33.3 * t)  # a decaying transient
-    windows = ot.sliding_windows(phi, revolutions=4, hop=2)
-    tr = ot.track_orders(t, phi, w, y[:, None], [1.0, 2.0], windows)
-    late = tr.time_s > 1.5  # transient gone (< 1e-4)
-    A1c = (1 + 0.2 * tr.time_s) * np.exp(1j * (0.3 + 0.1 * tr.time_s))
-    np.testing.assert_allclose(tr.amplitude[late, 0, 0], A1c[late], rtol=TRACKING_REL_TOL)
-    np.testing.assert_allclose(tr.amplitude[late, 1, 0], A2, rtol=TRACKING_REL_TOL)
-    np.testing.assert_allclose(tr.offset[late, 0], 0.7, atol=TRACKING_REL_TOL)
-    np.testing.assert_allclose(tr.revolutions, 4, atol=0.05)  # to a sample
-
-
-def test_order_tracking_rejects_bad_input():
-    t = np.linspace(0, 1, 100)
-    with pytest.raises(ValueError, match="order tracking needs a wheel angle that increases"):
-        ot.sliding_windows(-t, revolutions=4, hop=2)
-    with pytest.raises(ValueError, match=r"orders must be > 0, got \[0.0\]"):
-        ot.track_orders(t, t * 100, t, t[:, None], [0.0], [(0, 50)])
-    with pytest.raises(ValueError, match="no windows to track"):
-        ot.track_orders(t, t * 100, t, t[:, None], [1.0], [])
 
 
 # ---------------------------------------------------------------------- whirl of the rotor
