@@ -72,17 +72,25 @@ def _spring_terms(model: mujoco.MjModel, term: SpringForceTerm) -> tuple[list[Se
     return terms, -w * k * ref
 
 
+def site_force_directions(model: mujoco.MjModel) -> np.ndarray:
+    """(nu x 3) world force per unit ctrl of each site actuator at qpos0; NaN for the others."""
+    d = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, d)
+    out = np.full((model.nu, 3), np.nan)
+    for a in range(model.nu):
+        if model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_SITE:
+            site = model.actuator_trnid[a, 0]
+            out[a] = d.site_xmat[site].reshape(3, 3) @ model.actuator_gear[a, :3]
+    return out
+
+
 def drive_directions(model: mujoco.MjModel, G: np.ndarray) -> np.ndarray:
     """(n_inputs x 3) total world force per unit of each input (site force actuators), at qpos0."""
-    d = mujoco.MjData(model)
-    mujoco.mj_forward(model, d)
-    per_actuator = np.zeros((model.nu, 3))
-    for act in np.flatnonzero(np.any(G != 0, axis=0)):
-        if model.actuator_trntype[act] != mujoco.mjtTrn.mjTRN_SITE:
-            raise ValueError("ground reaction outputs need site force actuators as drives")
-        site = model.actuator_trnid[act, 0]
-        per_actuator[act] = d.site_xmat[site].reshape(3, 3) @ model.actuator_gear[act, :3]
-    return G @ per_actuator
+    used = np.flatnonzero(np.any(G != 0, axis=0))
+    per_actuator = site_force_directions(model)[used]
+    if np.isnan(per_actuator).any():
+        raise ValueError("ground reaction outputs need site force actuators as drives")
+    return G[:, used] @ per_actuator
 
 
 def input_matrix(model: mujoco.MjModel, generated: GeneratedModel) -> np.ndarray:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from satsim.simulation.plant import compile_plant
+from satsim.simulation.plant import compile_plant, site_force_directions
 
 
 @dataclass(frozen=True)
@@ -94,25 +94,13 @@ def _flex_cells(model: mujoco.MjModel, f: int) -> np.ndarray:
     return np.asarray(model.flex_elem[adr:adr + k * num], dtype=np.uint32).reshape(-1, k)
 
 
-def drive_directions(model: mujoco.MjModel) -> np.ndarray:
-    """(nu x 3) world force per unit ctrl of each site actuator at qpos0; NaN for others."""
-    d = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, d)
-    out = np.full((model.nu, 3), np.nan)
-    for a in range(model.nu):
-        if model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_SITE:
-            site = model.actuator_trnid[a, 0]
-            out[a] = d.site_xmat[site].reshape(3, 3) @ model.actuator_gear[a, :3]
-    return out
-
-
 def model_info(generated, *, absolute_outputs: bool = False, plant=None) -> ModelInfo:
     """Describe ``generated`` (a GeneratedModel) for the logs; ``absolute_outputs``: its
     output units are already absolute (a run-up's N, m/s^2), not per newton of drive;
     ``plant``: ``generated`` compiled already."""
     plant = plant or compile_plant(generated)
     m = plant.model
-    per_actuator = drive_directions(m)
+    per_actuator = site_force_directions(m)
     G = np.asarray(plant.G, dtype=float)
     drive_world = np.full((len(G), 3), np.nan)
     for j, row in enumerate(G):

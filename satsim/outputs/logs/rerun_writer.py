@@ -20,7 +20,7 @@ from satsim.outputs.logs.common import (
     require,
 )
 from satsim.outputs.logs.kinematics import Poses, poses, reference_vertices, scaled_qpos
-from satsim.outputs.logs.model import ModelInfo, drive_directions
+from satsim.outputs.logs.model import ModelInfo
 from satsim.outputs.logs.rerun_shapes import (
     displacement_colors,
     log_geometry,
@@ -30,6 +30,7 @@ from satsim.outputs.logs.rerun_shapes import (
 from satsim.outputs.logs.timeline import frame_freqs
 from satsim.outputs.provenance import simulation_settings, versions
 from satsim.scenario.schema import Method
+from satsim.simulation.plant import site_force_directions
 
 #: Drive arrows: the largest drive force is drawn this long, as a fraction of the model size.
 ARROW_FRACTION = 0.25
@@ -244,7 +245,7 @@ def _rrd_drive(rr, rec, info: ModelInfo, segs, bounds, drive: np.ndarray, vis: P
                t0: float, arrow: float) -> None:
     """Drive arrows: one per driven site actuator, at its (magnified) site position."""
     m = info.model
-    per_act = drive_directions(m)
+    per_act = site_force_directions(m)
     arrows_v, arrows_o, counts = [], [], []
     for (a, b), (seg, _) in zip(bounds, segs):
         acts = [i for i in np.flatnonzero(info.G[seg.input_index])
