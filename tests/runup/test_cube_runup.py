@@ -234,13 +234,14 @@ def test_cube_runup_model_steps_without_warnings(method):
 
 
 def test_structure_reaction_on_the_free_cube_is_refused():
+    """By the schema (``satsim validate`` already), before any model is built."""
     raw = copy.deepcopy(load_raw(SCENARIOS / "cube_elastic_runup.yaml"))
     raw["analysis"]["run_up"]["motor_reaction"] = "structure"
     with pytest.raises(ScenarioError, match=r"^analysis.run_up.motor_reaction: 'structure' lets "
                        r"the wheels' spin-up torque turn the free-floating cube \(net wheel "
                        r"momentum 153 N m s at 8000 rpm\).*allowed for model.kind 'cube': "
                        r"'inertial'"):
-        run_runup(validate(raw))
+        validate(raw)
 
 
 def test_phases_of_the_wrong_length_are_refused(tmp_path, capsys):
