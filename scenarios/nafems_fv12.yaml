@@ -22,5 +22,5 @@ model:
 analysis:
   method: frequency_domain
   frequencies_hz: {spacing: linear, start_hz: 0.5, stop_hz: 10.0, count: 96}
-  timestep_s: 3.0e-5       # Euler limit of this mesh 4.0e-5 s (membrane), 0.9 of it allowed
+  timestep_s: 2.9e-5       # Euler limit of this mesh 3.3e-5 s (the light end-corrected corners), 0.9 of it allowed
   integrator: Euler

@@ -15,5 +15,5 @@ model:
 analysis:
   method: sine_dwell
   frequencies_hz: [5.0, 12.4, 40.0]
-  timestep_s: 4.0e-6        # RK4 limit of this plate at 24 cells: 4.9e-6 s (0.9 of it)
+  timestep_s: 3.3e-6        # RK4 limit of this plate at 24 cells: 3.36e-6 s (0.9 of it; light end-corrected corners)
   integrator: RK4

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from satsim.modelgen.plate_mesh import lumped_masses, staggered_rows
+from satsim.modelgen.plate_mesh import end_corrected_masses, lumped_masses, staggered_rows
 
 _SQRT3_2 = np.sqrt(3.0) / 2.0
 
@@ -104,6 +104,20 @@ class BoxMesh:
     cell: float
 
 
+def free_lines(face: str, L: float, separate: tuple[str, ...], faces_used: tuple[str, ...]
+               ) -> list[tuple[int, float]]:
+    """The face's free edges as (face coordinate 0 = u or 1 = v, value) lines: every edge of a
+    ``separate`` face, and an edge shared with a separate or absent face (no fold there)."""
+    _, _, ra, ca = FACES[face]
+    lines = []
+    for coord, world in ((0, ra), (1, ca)):
+        for frac in (0.0, 1.0):
+            other = next(f for f, (fx, val, _, _) in FACES.items() if fx == world and val == frac)
+            if face in separate or other in separate or other not in faces_used:
+                lines.append((coord, frac * L))
+    return lines
+
+
 def box_mesh(L: float, cells: int, rho_h: float, *, separate: tuple[str, ...] = (),
              faces_used: tuple[str, ...] = tuple(FACES)) -> BoxMesh:
     """Mesh the faces of an L-cube with about ``cells`` triangle bases per edge.
@@ -133,7 +147,8 @@ def box_mesh(L: float, cells: int, rho_h: float, *, separate: tuple[str, ...] = 
                 index[key] = len(points)
                 points.append(p)
             ids[k] = index[key]
-        m = lumped_masses(pts2, tri, rho_h)
+        m = end_corrected_masses(pts2, lumped_masses(pts2, tri, rho_h),
+                                 free_lines(face, L, separate, faces_used))
         for k, i in enumerate(ids):
             masses[i] = masses.get(i, 0.0) + float(m[k])
         faces[face] = ids[tri]

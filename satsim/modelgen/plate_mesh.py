@@ -55,7 +55,8 @@ class PlateMesh:
       vertices: (n x 2) plate coordinates (x, z), m, in [0, a] x [0, b].
       triangles: (t x 3) vertex indices, ordered so that each triangle's normal is +y.
       pinned: (n,) True for vertices welded to the ground.
-      mass: (n,) kg, area-lumped (a third of each adjacent triangle's area times rho_h);
+      mass: (n,) kg, area-lumped (a third of each adjacent triangle's area times rho_h),
+        end-corrected along edges that move (free, elastic: :func:`end_corrected_masses`);
         masses of pinned vertices are not used by the model.
       perimeter: (p,) indices of the vertices on the true plate edges (x = 0, a or z = 0, b),
         in order around the perimeter starting at (0, 0) along z = 0.
@@ -257,6 +258,66 @@ def lumped_masses(V: np.ndarray, T: np.ndarray, rho_h: float) -> np.ndarray:
     return m
 
 
+#: End-corrected trapezoidal rule, in layer spacings: the weights of the first two vertex
+#: layers from an edge (the trapezoid's are 1/2, 1, then 1) that cancel its O(h^2) end error
+#: -(h^2 / 12) f'(0) (Euler-Maclaurin: sum (w_k - 1) = -1/2, sum k (w_k - 1) = 1/12).
+END_WEIGHTS = np.array([5.0 / 12.0, 13.0 / 12.0])
+
+
+def end_corrected_masses(V: np.ndarray, m: np.ndarray, lines: list[tuple[int, float]]
+                         ) -> np.ndarray:
+    """Lumped masses redistributed along free edges so that their error there is O(h^3).
+
+    Area-lumped masses integrate linear fields over each triangle exactly, but as a rule
+    across an edge their error on int rho |u|^2 is O(h^2) times d|u|^2/dn there: zero on a
+    pinned edge (u = 0), large on a free or spring-held one, where w and its slope are largest
+    (the free 1 m plate at 12 cells: lumped masses hold 1.03-1.06 times int rho_h w^2 of its
+    first ten modes, which come out up to 2.8 % low). Along each free edge the vertices lie on
+    layers parallel to it at a uniform spacing s (the rows, or the half-offset columns at the
+    row ends, of the staggered lattice); the mass of the first two layers is redistributed
+    between them as :data:`END_WEIGHTS` (5/12 : 13/12 of the interior layer), each layer
+    scaled uniformly. Their sum is unchanged, so the face's mass is exact; edges are treated
+    one after another (corners).
+
+    Args:
+      V: (n x 2) vertex coordinates of one flat face (m).
+      m: (n,) its lumped masses (kg).
+      lines: free edges as (coordinate index 0 or 1, value): the line V[:, axis] == value.
+    Raises:
+      ValueError: the vertices near a line do not lie on uniformly spaced layers with the
+        lumped layer masses of a consistent rule (t_0 + t_1 = 1.5 t_2, t_2 = t_3).
+    A face fewer than four layer spacings across keeps its lumped masses at that edge (the
+    strips of opposite edges would overlap).
+    """
+    m = np.asarray(m, float)
+    nk = len(END_WEIGHTS)
+    plans = []
+    for axis, value in lines:
+        d = np.abs(V[:, axis] - value)
+        span = float(np.max(d))
+        positive = d[d > _GEOM_EPS * span]
+        s = float(np.min(positive)) if len(positive) else 0.0
+        k = np.rint(d / s) if s > 0 else np.zeros_like(d)
+        if s == 0.0 or span < 2 * nk * s:
+            continue  # the strips of opposite edges would overlap: masses stay lumped
+        near = k <= nk + 1
+        layer = [near & (k == j) for j in range(nk + 2)]
+        t = np.array([m[sel].sum() for sel in layer])
+        interior_ok = span < (2 * nk + 1) * s or abs(t[nk + 1] - t[nk]) <= 1e-6 * t[nk]
+        if (np.any(near & (np.abs(d / s - k) > 1e-6)) or not interior_ok
+                or abs(t[:nk].sum() - (nk - 0.5) * t[nk]) > 1e-6 * t[nk]):
+            raise ValueError(f"vertices near the free edge (coordinate {axis}) = {value:g} are not "
+                             "on uniform layers of a consistent lumped rule")
+        plans.append(layer[:nk])
+    out = m.copy()
+    for layer in plans:
+        totals = np.array([out[sel].sum() for sel in layer])
+        target = END_WEIGHTS * totals.sum() / END_WEIGHTS.sum()
+        for sel, t, new in zip(layer, totals, target):
+            out[sel] *= new / t
+    return out
+
+
 def _perimeter(V: np.ndarray, a: float, b: float, tol: float) -> tuple[np.ndarray, np.ndarray]:
     """Vertices on the lines x = 0, a, z = 0, b (within the plate), ordered counter-clockwise
     in (x, z) from (0, 0), with their arc length."""
@@ -321,7 +382,10 @@ def plate_mesh(a: float, b: float, nx: int, ny: int, boundary: Boundary, rho_h: 
         raise AssertionError("mesh has no vertex at the plate centre")  # parity rules prevent it
     perim, s = _perimeter(V, a, b, tol)
     light = light_corners(nx, ny, boundary)
-    return PlateMesh(vertices=V, triangles=T, pinned=pinned, mass=lumped_masses(V, T, rho_h),
+    mass = lumped_masses(V, T, rho_h)
+    if boundary in (Boundary.FREE, Boundary.ELASTIC):  # edges that move: see end_corrected_masses
+        mass = end_corrected_masses(V, mass, [(0, 0.0), (0, a), (1, 0.0), (1, b)])
+    return PlateMesh(vertices=V, triangles=T, pinned=pinned, mass=mass,
                      perimeter=perim, perimeter_s=s, center=center, size=(a, b), cell=(h, dz),
                      ends="half", light_corners=light, clamped_edges=clamped)
 

@@ -23,14 +23,12 @@ from satsim.simulation import linear
 from satsim.theory import cube_fe, shell_fe
 from satsim.theory.convergence import richardson
 
-#: Issue 13: modes of the bare box within 2 % of the converged reference. Met with the rigid
-#: bottom (measured 0.91 %). Not met with the elastic bottom at the default 12 cells: two modes
-#: led by the bottom plate, whose edges are free (on springs), are 2.1-2.7 % low (27 and 28 of
-#: the shipped cube, 28 of the 0.9 m one); every other mode is within 1.6 %. The free edges
-#: along the lattice's half-triangle row ends converge fast but from far below (-1.7 ... -6.4 %
-#: at 12 cells, -0.1 ... -0.7 % at 24 on a free-clamped plate; docs/cube.md). The tolerance
-#: here is what the model achieves, with that gap stated.
-MODES_RTOL = {"rigid": 0.02, "elastic": 0.03}
+#: Issue 13: modes of the bare box within 2 % of the converged reference, rigid and elastic
+#: bottom, on the shipped cube and one of another size and plate mass (measured at 12 cells:
+#: rigid 0.91 %, elastic 1.66 %, 0.9 m elastic 1.69 %; the elastic box's free-edged bottom plate
+#: was 2.1-2.7 % low with area-lumped masses, within 0.7 % with the end-corrected ones,
+#: docs/cube.md).
+MODES_RTOL = 0.02
 #: Issue 13: mean accelerations within 5 %, reductions within 3 percentage points.
 MEAN_RTOL = 0.05
 REDUCTION_POINTS = 3.0
@@ -68,7 +66,9 @@ def reference_modes(scenario) -> np.ndarray:
         runs.append(f[f > RIGID_HZ][:MODE_COUNT])
     h = 1.0 / np.array(FE_MESHES, float)
     ref = np.array([richardson(h, [r[i] for r in runs]).value for i in range(MODE_COUNT)])
-    return np.where(np.isfinite(ref), ref, runs[-1])  # non-monotone triples: finest mesh
+    # Non-monotone triples: the finest mesh. Sorted: a pair and a single mode of the elastic
+    # box (27-29, ~161 Hz) change order between the FE's meshes.
+    return np.sort(np.where(np.isfinite(ref), ref, runs[-1]))
 
 
 def mujoco_modes(scenario) -> np.ndarray:
@@ -87,9 +87,7 @@ def test_bare_box_modes_match_the_shell_reference(joint, size, mass):
     err = got / ref - 1
     print(f"{joint} {size}: max |error| {100 * np.max(np.abs(err)):.2f} % "
           f"(mode {int(np.argmax(np.abs(err))) + 1})")
-    np.testing.assert_allclose(got, ref, rtol=MODES_RTOL[joint])
-    # all but the free-edge bottom-plate modes within the issue's 2 %
-    assert np.sum(np.abs(err) > 0.02) <= 2
+    np.testing.assert_allclose(got, ref, rtol=MODES_RTOL)
 
 
 def mujoco_means(scenario) -> dict[str, float]:

@@ -169,8 +169,9 @@ def test_rigid_mounts_are_the_limit_of_stiff_mounts(monkeypatch):
 
 def test_payload_free_cube_is_unchanged():
     """The generated MJCF of the shipped cubes without a payload, byte for byte as before the
-    payload existed (sha256 at 7a8ee87; change these only with a deliberate cube change)."""
-    want = {"cube_elastic": "53608061cbde2e76adb89d0fd8761a195bf8c387d9e092b91393bf72f138609d",
+    payload existed (sha256 at 7a8ee87; change these only with a deliberate cube change: the
+    elastic cube's since its free edges' end-corrected vertex masses)."""
+    want = {"cube_elastic": "8dea3631b7c7765c4807c1c6b788507c292b7b3889352d924b626370d3aec15c",
             "cube_rigid": "72fbf55fdf71b14be72bdd25f3e4efd0f47ba4e8a02225ede958ee3c7818ec2a"}
     for name, digest in want.items():
         xml = generate(validate(load_raw(SCENARIOS / f"{name}.yaml"))).xml
