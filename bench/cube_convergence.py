@@ -1,12 +1,15 @@
 """The MuJoCo cube against the mesh and against the converged shell FE reference (issue 13).
 
-    .venv/bin/python bench/cube_convergence.py [--cells 8 10 12 16] [--fe 16 24 32]
-        [--modes 30] [--size 1.145 --plate-mass 50]
+    .venv/bin/python bench/cube_convergence.py [--cells 8 10 12 16] [--fe 32 40 48]
+        [--fe-means 16 24 32] [--modes 30] [--size 1.145 --plate-mass 50]
 
 For the bare box (``model.wheels: []``) with a rigid and with an elastic bottom joint: the
 first N non-rigid modes of satsim's MuJoCo model at each ``--cells`` and of the FE reference
 (satsim.theory.cube_fe) at each ``--fe`` mesh, the FE's Richardson value (three finest
-meshes) as the converged reference, and the largest |error| of the sorted spectra against it.
+meshes, sorted) as the converged reference, and the largest |error| of the sorted spectra
+against it. The default FE meshes are 32/40/48: between 16 and 32 quads a pair and a single
+mode of the elastic box (27-29, ~161 Hz) change order, which spoils a Richardson value taken
+index by index over 16/24/32.
 With the scenario's six wheel units: ``mean_accel_1_100hz`` (top, side; frequency-domain FRF
 on the 1 Hz grid) against cells for both joints, its observed order and Richardson value, the
 FE's, and the elastic-vs-rigid reductions. Other sizes and masses (never tuned to the shipped
@@ -83,7 +86,8 @@ def timed(fn, *args, **kw):
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--cells", type=int, nargs="+", default=[8, 10, 12, 16])
-    ap.add_argument("--fe", type=int, nargs="+", default=[16, 24, 32])
+    ap.add_argument("--fe", type=int, nargs="+", default=[32, 40, 48])
+    ap.add_argument("--fe-means", type=int, nargs="+", default=[16, 24, 32])
     ap.add_argument("--modes", type=int, default=30)
     ap.add_argument("--size", type=float, default=1.145)
     ap.add_argument("--plate-mass", type=float, default=50.0)
@@ -102,6 +106,8 @@ def main() -> None:
         ref = np.array([richardson(h, [fe[c][i] for c in args.fe]).value for i in range(n)])
         order = np.array([richardson(h, [fe[c][i] for c in args.fe]).order for i in range(n)])
         ref = np.where(np.isnan(ref), fe[max(args.fe)], ref)  # non-monotone: finest mesh
+        order = order[np.argsort(ref)]
+        ref = np.sort(ref)
         mj = {}
         for c in args.cells:
             mj[c], t = timed(mujoco_modes, joint, c, n, **kw)
@@ -131,15 +137,16 @@ def main() -> None:
             print(f"  MuJoCo {joint} {c:>2} cells: top {means[joint][c]['top']:.6f} side "
                   f"{means[joint][c]['side']:.6f}  ({t:.1f} s)")
         fe_vals = {}
-        for c in args.fe:
+        for c in args.fe_means:
             fe_vals[c], t = timed(fe_means, joint, c, **kw)
             print(f"  FE     {joint} {c:>2} quads: top {fe_vals[c]['top']:.6f} side "
                   f"{fe_vals[c]['side']:.6f}  ({t:.1f} s)")
-        h = np.array([1.0 / c for c in args.fe])
+        h = np.array([1.0 / c for c in args.fe_means])
         ref_means[joint] = {}
         for s in ("top", "side"):
-            r = richardson(h, [fe_vals[c][s] for c in args.fe])
-            ref_means[joint][s] = r.value if np.isfinite(r.value) else fe_vals[max(args.fe)][s]
+            r = richardson(h, [fe_vals[c][s] for c in args.fe_means])
+            ref_means[joint][s] = (r.value if np.isfinite(r.value)
+                                   else fe_vals[max(args.fe_means)][s])
             mr = richardson(np.array([1.0 / c for c in args.cells]),
                             [means[joint][c][s] for c in args.cells])
             errs = ", ".join(f"{c}: {100 * (means[joint][c][s] / ref_means[joint][s] - 1):+.2f} %"

@@ -21,10 +21,11 @@ import scipy.sparse.linalg
 
 from satsim.simulation.threads import single_threaded
 
-#: Relative residual at which a frequency is converged. The states come out far closer than
+#: Relative residual at which a frequency is converged. The states come out closer than
 #: this, because the last pass re-solves every frequency in the final (larger) basis: on the
 #: 12-cell cube, 1-200 Hz, they agree with direct sparse solves to 4e-7 (8 shifts) at 1e-4 and
-#: to 3e-7 (12 shifts, 1.7x the time) at 1e-6; tests/simulation/test_sparse_linear.py holds them to 1e-5.
+#: to 3e-7 (12 shifts, 1.7x the time) at 1e-6 (the 5-cell elastic cube: 1.5e-5 at 1e-4);
+#: tests/simulation/test_sparse_linear.py holds them to RTOL.
 RTOL = 1e-4
 #: Taylor moments taken at each shift.
 MOMENTS = 12

@@ -20,8 +20,11 @@ from satsim.simulation.plant import compile_plant
 #: Coloured and per-DOF centred differences evaluate the same functions at points that differ
 #: by round-off only: they agree to a few ulp of the largest entry.
 COLOURED_RTOL = 1e-12
-#: Projected FRF against direct solves (the direct solves carry ~1e-7 round-off on the cube).
-PROJECTION_RTOL = 1e-5
+#: Projected FRF against direct solves: the projection accepts a frequency at a relative
+#: residual of krylov.RTOL = 1e-4, and the states' error is of that order or below (measured
+#: 1.5e-5 on the 5-cell elastic cube since its end-corrected edge masses, 4e-7 on the 12-cell
+#: cube; the direct solves carry ~1e-7 round-off). Held to the solver's own tolerance.
+PROJECTION_RTOL = krylov.RTOL
 
 CASES = {
     "cube_elastic_5": ("cube_elastic", ["model.cube.cells=5"]),

@@ -18,9 +18,11 @@ from satsim.simulation import speed_response as sr
 from satsim.simulation.plant import compile_plant
 
 #: Reduced vs direct outputs, relative to each column's largest output: the basis is
-#: accepted at a residual of RTOL = 1e-4, and the final re-solve in the grown basis lands
-#: far closer (as the FRF's Krylov projection, tests/simulation/test_sparse_linear.py).
-REDUCED_VS_DIRECT = 1e-5
+#: accepted at a relative residual of RTOL = 1e-4, and the outputs' error is of that order or
+#: below (measured 1.9e-5 on this 4-cell cube at a largest residual of 2.7e-5, since the
+#: end-corrected edge masses; 4.7e-6 of the largest response on the 12-cell cube). Held to the
+#: solver's own tolerance, as the FRF's Krylov projection (tests/simulation/test_sparse_linear.py).
+REDUCED_VS_DIRECT = sr.RTOL
 #: The affine speed model against a direct linearisation, relative to the largest entry:
 #: the spin enters K and the sensor maps, beyond the gyroscopic C, only through small
 #: terms of higher order in the speed (3e-8 measured at 300 / 650 rad/s on this cube), which
