@@ -10,7 +10,7 @@ rows end in half triangles, so all four edges are straight lines of vertices.
 Why "half" row ends (``staggered_rows`` also builds "tall" ones, kept for comparisons): with
 satsim's bending model, measured on the 1 m plate at 20 cells, half ends give simply supported
 modes within 0.35 %, clamped within 0.8 % and free (NAFEMS FV12) within 1.2 % of Kirchhoff
-theory; tall ends (a triangle spanning two rows at each shifted row's end) leave free-edge
+theory (lumped masses; 0.5 % with the end-corrected ones); tall ends (a triangle spanning two rows at each shifted row's end) leave free-edge
 modes up to 2 % high that do not converge (docs/plate.md §2).
 
 Boundary constructions (``pinned`` vertices are welded to the ground):
@@ -32,8 +32,8 @@ from satsim.scenario.schema import Boundary, Plate
 
 #: Default density (``model.plate.cells``): triangle bases across sqrt(a b). 24 on the paper
 #: plate gives [24, 28]: first six modes within 0.3 % (SS), 0.6 % (clamped) of Kirchhoff
-#: theory, and NAFEMS FV12 (free) within 0.7 % of Kirchhoff, 1.5 % of the benchmark's values
-#: (bench/plate_bending.py; 20 cells: 0.4 / 0.8 / 1.2 / 2.0 %).
+#: theory, and NAFEMS FV12 (free) within 0.4 % of Kirchhoff, 0.9 % of the benchmark's values
+#: (bench/plate_bending.py, end-corrected edge masses; 20 cells: 0.4 / 0.8 / 0.5 / 1.0 %).
 DEFAULT_CELLS = Plate.model_fields["cells"].default
 
 #: Row height over the equilateral row height, |dz / (h sqrt(3)/2) - 1|, above which a mesh is

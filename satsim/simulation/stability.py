@@ -141,7 +141,8 @@ def step_limit(lin: LinearModel, integrator: Integrator) -> StepLimit:
     """
     K, M, C = lin.sparse
     lam_k = max(_largest(K, M, lin.nv), 0.0)
-    c_max = max(_largest(C, M, lin.nv), 0.0) if C.nnz else 0.0
+    damped = C.nnz and np.any(C.data)  # stored zeros (undamped tendons) are no damping
+    c_max = max(_largest(C, M, lin.nv), 0.0) if damped else 0.0
     w_max = float(np.sqrt(lam_k))
     if w_max == 0.0:
         return StepLimit(0.0, c_max, None)

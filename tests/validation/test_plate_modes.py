@@ -393,6 +393,21 @@ def test_explicit_step_limit_is_where_mujoco_goes_unstable():
     assert grows(1.03 * limit)
 
 
+def test_undamped_plate_limit_is_the_undamped_bound():
+    """MuJoCo's flex bending without damping stores zeros in C: the limit is then 2 / w_max
+    (Euler, undamped), not a Lanczos failure on a zero matrix (bench/plate_bending.py)."""
+    model = plate_model((0.9, 0.6), 20.0, "free", cells=10,
+                        damping=PlateDamping(ratio=0.0, reference_hz=1.0))
+    plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="test", flex_bending=True))
+    lin = linear.linearize(plant)
+    K, M, C = lin.sparse
+    assert C.nnz and not np.any(C.data)
+    lim = stability.step_limit(lin, Integrator.EULER)
+    w_max = np.sqrt(scipy.linalg.eigh(0.5 * (lin.K + lin.K.T), lin.M, eigvals_only=True)[-1])
+    assert lim.damping_rate_max == 0.0
+    assert lim.limit_s == pytest.approx(2.0 / w_max, rel=1e-4)
+
+
 def test_rk4_limit_undamped_and_overdamped():
     limit = stability.explicit_step_limit
     assert limit(1.0, 0.0, Integrator.RK4) == pytest.approx(2 * np.sqrt(2), rel=1e-9)
