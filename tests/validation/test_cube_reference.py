@@ -98,10 +98,14 @@ def mujoco_means(scenario) -> dict[str, float]:
 
 
 @pytest.mark.slow
-def test_mean_accelerations_and_elastic_reduction_match_the_shell_reference():
+@pytest.mark.parametrize("size,mass", [(None, None), (1.3, 70.0)])
+def test_mean_accelerations_and_elastic_reduction_match_the_shell_reference(size, mass):
+    """The shipped cube and one of another size and plate mass (1.3 m, 70 kg per plate; the
+    wheel grid's fractions of the edge do not fit a 0.9 m box): measured within 2.3 % and
+    2.0 %, reductions within 0.5 points."""
     got, ref = {}, {}
     for joint in ("rigid", "elastic"):
-        sc = cube(joint, wheels=True)
+        sc = cube(joint, wheels=True, size=size, mass=mass)
         got[joint] = mujoco_means(sc)
         ref[joint] = cube_fe.mean_accel_1_100hz(fe_spec(sc, FE_MEAN_MESH, wheels=True),
                                                 method="reduced")
