@@ -51,12 +51,29 @@ def perimeter_vertices(mesh: BoxMesh, face: str, L: float) -> tuple[np.ndarray, 
     return ids[order], s[order]
 
 
-def spread(ids: np.ndarray, s: np.ndarray, count: int, perimeter: float) -> np.ndarray:
-    """``count`` points evenly by arc length around the perimeter, snapped to vertices."""
+def spread(ids: np.ndarray, s: np.ndarray, count: int, perimeter: float
+           ) -> list[tuple[tuple[int, float], ...]]:
+    """``count`` points evenly by arc length around the perimeter (point k at (k + 1/2) P /
+    count), each as the perimeter vertices bracketing it with linear interpolation weights,
+    ((vertex, weight), ...): the point itself, not the nearest vertex (snapping moves a
+    point by up to half a cell and doubles some vertices' springs: the elastic cube's
+    spring-led modes 1-9 were up to 1.3 % off at 12 cells with snapped points, 0.4 % with
+    interpolated ones, docs/cube.md).
+
+    Args:
+      ids: (n,) perimeter vertices in order of ``s``; s: (n,) their arc length from 0 (m);
+      count: points; perimeter: P (m).
+    """
     targets = (np.arange(count) + 0.5) * perimeter / count
-    gap = np.abs(s[None, :] - targets[:, None])
-    gap = np.minimum(gap, perimeter - gap)
-    return ids[np.argmin(gap, axis=1)]
+    s_ext = np.append(s, perimeter)  # close the loop: after the last vertex comes the first
+    ids_ext = np.append(ids, ids[0])
+    out = []
+    for t in targets:
+        j = int(np.clip(np.searchsorted(s_ext, t, side="right") - 1, 0, len(s) - 1))
+        w = (t - s_ext[j]) / (s_ext[j + 1] - s_ext[j])
+        pair = ((int(ids_ext[j]), 1.0 - w), (int(ids_ext[j + 1]), w))
+        out.append(tuple((v, c) for v, c in pair if c > 1e-9))
+    return out
 
 
 def face_normal(face: str) -> np.ndarray:
@@ -281,21 +298,18 @@ def _elastic_bottom(parts, model: CubeModel, mesh: BoxMesh, L: float) -> None:
         if d[k] > 1e-9 * L:
             raise AssertionError("bottom edge vertex without a side vertex")  # mesh invariant
         side_of[int(b)] = int(sides[k])
-    springs: dict[tuple[int, str], list[float]] = {}
-
-    def add(b: int, axis: str, k: float, c: float) -> None:
-        acc = springs.setdefault((b, axis), [0.0, 0.0])
-        acc[0] += k
-        acc[1] += c
-
-    for b in spread(ids, s, e.normal_points, 4 * L):
-        add(int(b), "y", e.normal_stiffness / e.normal_points, e.normal_damping / e.normal_points)
+    plan = [(point, "y", e.normal_stiffness / e.normal_points,
+             e.normal_damping / e.normal_points)
+            for point in spread(ids, s, e.normal_points, 4 * L)]
     half = e.inplane_points / 2
-    for j, b in enumerate(spread(ids, s, e.inplane_points, 4 * L)):
-        add(int(b), "x" if j % 2 == 0 else "z", e.inplane_stiffness / half,
-            e.inplane_damping / half)
-    for (b, axis), (k, c) in sorted(springs.items()):
-        t = ET.SubElement(parts.tendon, "fixed", name=f"edge_v{b}_{axis}", stiffness=fmt(k),
+    plan += [(point, "x" if j % 2 == 0 else "z", e.inplane_stiffness / half,
+              e.inplane_damping / half)
+             for j, point in enumerate(spread(ids, s, e.inplane_points, 4 * L))]
+    for n, (point, axis, k, c) in enumerate(plan):
+        # length: the bottom plate's displacement at the point minus the side plate's there
+        t = ET.SubElement(parts.tendon, "fixed", name=f"edge_{n}_{axis}", stiffness=fmt(k),
                           damping=fmt(c), springlength="0")
-        ET.SubElement(t, "joint", joint=f"v{b}_{axis}", coef="1")
-        ET.SubElement(t, "joint", joint=f"v{side_of[b]}_{axis}", coef="-1")
+        for b, w in point:
+            ET.SubElement(t, "joint", joint=f"v{b}_{axis}", coef=fmt(w))
+        for b, w in point:
+            ET.SubElement(t, "joint", joint=f"v{side_of[b]}_{axis}", coef=fmt(-w))

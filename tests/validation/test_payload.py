@@ -170,8 +170,9 @@ def test_rigid_mounts_are_the_limit_of_stiff_mounts(monkeypatch):
 def test_payload_free_cube_is_unchanged():
     """The generated MJCF of the shipped cubes without a payload, byte for byte as before the
     payload existed (sha256 at 7a8ee87; change these only with a deliberate cube change: the
-    elastic cube's since its free edges' end-corrected vertex masses)."""
-    want = {"cube_elastic": "8dea3631b7c7765c4807c1c6b788507c292b7b3889352d924b626370d3aec15c",
+    elastic cube's since its free edges' end-corrected vertex masses and its joint springs at
+    their points, interpolated between vertices)."""
+    want = {"cube_elastic": "9218e9ebbfe32a12ae2cdc58c740f8a17ca819975998881fc9a8a48648c205fb",
             "cube_rigid": "72fbf55fdf71b14be72bdd25f3e4efd0f47ba4e8a02225ede958ee3c7818ec2a"}
     for name, digest in want.items():
         xml = generate(validate(load_raw(SCENARIOS / f"{name}.yaml"))).xml
