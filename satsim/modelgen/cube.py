@@ -8,7 +8,8 @@ plates (translations shared), and the bending model carries the edge rotation ac
 (the slope of the triangle beyond the fold, mapped through the common rotation about the
 edge): the joint carries moment. An elastic bottom keeps its own edge vertices (free edges on
 both sides); only the paper's spring-dashpots (fixed tendons along world axes between the
-bottom's edge vertex and the coincident side-plate vertex) connect it.
+bottom plate's and the side plate's displacement at evenly spaced perimeter points,
+interpolated between the edge vertices around each) connect it.
 """
 
 from __future__ import annotations
@@ -287,7 +288,8 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedMo
 
 def _elastic_bottom(parts, model: CubeModel, mesh: BoxMesh, L: float) -> None:
     """The paper's 60 vertical + 64 transverse spring-dashpots between the bottom plate's
-    edge and the side plates (fixed tendons: bottom slide joint minus side slide joint)."""
+    edge and the side plates (fixed tendons: the bottom's slide joints minus the side's, at
+    each point interpolated between the two edge vertices around it: :func:`spread`)."""
     e = model.cube.elastic
     ids, s = perimeter_vertices(mesh, "bottom", L)
     sides = np.concatenate([mesh.face_edge[f] for f in FACES if f.startswith("side")])
