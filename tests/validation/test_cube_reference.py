@@ -102,7 +102,7 @@ def mujoco_means(scenario) -> dict[str, float]:
 def test_mean_accelerations_and_elastic_reduction_match_the_shell_reference(size, mass):
     """The shipped cube and one of another size and plate mass (1.3 m, 70 kg per plate; the
     wheel grid's fractions of the edge do not fit a 0.9 m box): measured within 2.3 % and
-    2.0 %, reductions within 0.5 points."""
+    1.7 %, reductions within 0.6 points."""
     got, ref = {}, {}
     for joint in ("rigid", "elastic"):
         sc = cube(joint, wheels=True, size=size, mass=mass)
