@@ -20,6 +20,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
 
 from satsim.analysis.runup import mean_over_speed
 from satsim.pipeline.speed_map import run_speed_map
@@ -53,6 +54,17 @@ def main() -> None:
         peak = 100 * (elastic.max() / rigid.max() - 1)
         mean = 100 * (mean_over_speed(rpm, elastic) / mean_over_speed(rpm, rigid) - 1)
         print(f"{'':<14} elastic vs rigid: worst {peak:+.0f} %, mean {mean:+.0f} %")
+    rigid, elastic = (maps[j].tables["los_payload"].worst for j in JOINTS)
+    rpm = maps["rigid"].speeds_rpm[:, 0]
+    high = rpm > 4000.0
+    ratio = rigid / elastic
+    print(f"los_payload worst case, rigid / elastic above 4000 rpm: {ratio[high].min():.2g} to "
+          f"{ratio[high].max():.2g}")
+    worse = elastic > rigid
+    edges = np.flatnonzero(np.diff(np.r_[0, worse.astype(int), 0]))
+    for lo, hi in zip(edges[::2], edges[1::2]):
+        print(f"  elastic above rigid at {rpm[lo]:.0f}-{rpm[hi - 1]:.0f} rpm, up to "
+              f"{(elastic[lo:hi] / rigid[lo:hi]).max():.2g} times")
     fig, ax = plt.subplots(figsize=(8, 4.2))
     for j, colour in zip(JOINTS, ("tab:red", "tab:blue")):
         r = maps[j]
