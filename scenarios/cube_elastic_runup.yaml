@@ -1,8 +1,8 @@
 name: cube_elastic_runup
 description: >
   Run-up of all six flywheels of the cube satellite with the elastically joined bottom plate
-  (cube_elastic.yaml, but 8 cells: within 1.7 % of the FE reference on the mean accelerations,
-  2.2 % (rigid) / 5.3 % (elastic bottom) on the bare box modes; Euler 2e-5 s). Every wheel follows the same speed
+  (cube_elastic.yaml, but 8 cells: within 2.0 % of the FE reference on the mean accelerations,
+  2.2 % (rigid) / 2.6 % (elastic bottom) on the bare box modes; Euler 2e-5 s). Every wheel follows the same speed
   schedule, 1000 -> 8000 rpm at constant acceleration, prescribed (feedforward torque plus a
   1 Hz PD servo on each hinge), the motors reacting on inertial space (an ideal attitude
   control absorbs the spin-up momentum of the free-floating cube). Honeywell HR12 static and
