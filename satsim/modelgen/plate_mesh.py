@@ -10,8 +10,9 @@ rows end in half triangles, so all four edges are straight lines of vertices.
 Why "half" row ends (``staggered_rows`` also builds "tall" ones, kept for comparisons): with
 satsim's bending model, measured on the 1 m plate at 20 cells, half ends give simply supported
 modes within 0.35 %, clamped within 0.8 % and free (NAFEMS FV12) within 1.2 % of Kirchhoff
-theory (lumped masses; 0.5 % with the end-corrected ones); tall ends (a triangle spanning two rows at each shifted row's end) leave free-edge
-modes up to 2 % high that do not converge (docs/plate.md §2).
+theory (lumped masses; 0.5 % with the end-corrected ones); tall ends (a triangle spanning two
+rows at each shifted row's end) leave free-edge modes up to 2 % high that do not converge
+(docs/plate.md §2).
 
 Boundary constructions (``pinned`` vertices are welded to the ground):
 
@@ -266,18 +267,21 @@ END_WEIGHTS = np.array([5.0 / 12.0, 13.0 / 12.0])
 
 def end_corrected_masses(V: np.ndarray, m: np.ndarray, lines: list[tuple[int, float]]
                          ) -> np.ndarray:
-    """Lumped masses redistributed along free edges so that their error there is O(h^3).
+    """Lumped masses redistributed along free edges to cancel their O(h^2) end error there.
 
     Area-lumped masses integrate linear fields over each triangle exactly, but as a rule
     across an edge their error on int rho |u|^2 is O(h^2) times d|u|^2/dn there: zero on a
     pinned edge (u = 0), large on a free or spring-held one, where w and its slope are largest
-    (the free 1 m plate at 12 cells: lumped masses hold 1.03-1.06 times int rho_h w^2 of its
-    first ten modes, which come out up to 2.8 % low). Along each free edge the vertices lie on
-    layers parallel to it at a uniform spacing s (the rows, or the half-offset columns at the
-    row ends, of the staggered lattice); the mass of the first two layers is redistributed
-    between them as :data:`END_WEIGHTS` (5/12 : 13/12 of the interior layer), each layer
-    scaled uniformly. Their sum is unchanged, so the face's mass is exact; edges are treated
-    one after another (corners).
+    (the free 1 m plate at 12 cells: lumped masses hold 1.015-1.064 times int rho_h w^2 of its
+    first ten modes, which come out up to 2.8 % low). Across the rows the corrected rule's end
+    error is O(h^3); across the row ends (layers that alternate between the rows) an O(h^2)
+    term remains with a constant about 9 times smaller (tests/modelgen/test_end_masses.py).
+
+    Along each free edge the vertices lie on layers parallel to it at a uniform spacing s
+    (the rows, or the half-offset columns at the row ends, of the staggered lattice); the
+    mass of the first two layers is redistributed between them as :data:`END_WEIGHTS` (5/12 :
+    13/12 of the interior layer), each layer scaled uniformly. Their sum is unchanged, so the
+    face's mass is exact; edges are treated one after another (corners).
 
     Args:
       V: (n x 2) vertex coordinates of one flat face (m).
@@ -306,8 +310,8 @@ def end_corrected_masses(V: np.ndarray, m: np.ndarray, lines: list[tuple[int, fl
         interior_ok = span < (2 * nk + 1) * s or abs(t[nk + 1] - t[nk]) <= 1e-6 * t[nk]
         if (np.any(near & (np.abs(d / s - k) > 1e-6)) or not interior_ok
                 or abs(t[:nk].sum() - (nk - 0.5) * t[nk]) > 1e-6 * t[nk]):
-            raise ValueError(f"vertices near the free edge (coordinate {axis}) = {value:g} are not "
-                             "on uniform layers of a consistent lumped rule")
+            raise ValueError(f"vertices near the free edge (coordinate {axis}) = {value:g} "
+                             "are not on uniform layers of a consistent lumped rule")
         plans.append(layer[:nk])
     out = m.copy()
     for layer in plans:
