@@ -301,9 +301,9 @@ def end_corrected_masses(V: np.ndarray, m: np.ndarray, lines: list[tuple[int, fl
         span = float(np.max(d))
         positive = d[d > _GEOM_EPS * span]
         s = float(np.min(positive)) if len(positive) else 0.0
-        k = np.rint(d / s) if s > 0 else np.zeros_like(d)
         if s == 0.0 or span < 2 * nk * s:
             continue  # the strips of opposite edges would overlap: masses stay lumped
+        k = np.rint(d / s)
         near = k <= nk + 1
         layer = [near & (k == j) for j in range(nk + 2)]
         t = np.array([m[sel].sum() for sel in layer])
