@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 import satsim.pipeline.runup as ru
+from satsim.analysis.imbalance_phase import PHASE_SHIFTS_DEG, PHASE_STEP_DEG
 from satsim.excitation.imbalance import disturbance_model, dynamic_phases, split_load_phasors
 from satsim.modelgen import runup_model
 from satsim.scenario import load_scenario
@@ -66,8 +67,8 @@ def main() -> None:
     for label, a, b in rows:
         print(f"{label:<52}{db(a, b):+6.2f} dB")
     change = [db(leg(w, L_s + np.exp(1j * p) * L_d), leg(0, L_s + np.exp(1j * p) * L_d))
-              for p in np.radians(np.arange(0.0, 360.0, 5.0))]
-    print(f"spinning vs at rest over the relative phase (5 deg steps): "
+              for p in np.radians(PHASE_SHIFTS_DEG)]
+    print(f"spinning vs at rest over the relative phase ({PHASE_STEP_DEG:g} deg steps): "
           f"{min(change):+.1f} ... {max(change):+.1f} dB")
 
 

@@ -460,3 +460,32 @@ def test_modes_json_stays_parseable_with_exports(tmp_path, capsys):
     captured = capsys.readouterr()
     assert json.loads(captured.out)["scenario"] == "lumped_1stage"
     assert captured.err == f"wrote {tmp_path / 'm.uff'} (1 modes)\n"
+
+
+def test_payload_rotations_are_rotation_directions(tmp_path):
+    """The payload's rotations and angular rates (framequat and gyro on its site) are written
+    as rotational responses: direction codes 4-6 (about world x, y, z; the payload's axes are
+    the cube's at rest), the payload site's node, and UFF's angular units over N."""
+    run_dir = run(tmp_path, "cube_elastic_payload.yaml", "model.cube.cells=4",
+                  "analysis.method=frequency_domain",
+                  "analysis.frequencies_hz={spacing: linear, start_hz: 2.0, stop_hz: 60.0, "
+                  "count: 30}")
+    m = mujoco.MjModel.from_xml_path(str(run_dir / "model.xml"))
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    site = int(m.sensor_objid[m.sensor("payload_quat").id])  # the site both sensors sit on
+    assert site == int(m.sensor_objid[m.sensor("payload_gyro").id])
+    nodes = {int(r["node"]): r for r in read_csv(run_dir / "frf_nodes.csv")}
+    seen = set()
+    for (_, out, _), s in uff_frfs(run_dir).items():
+        kind, _, axis = out.partition("_payload_")
+        if kind not in ("rot", "rate"):
+            continue
+        seen.add(out)
+        assert s["rsp_dir"] == 3 + AXIS_CODE[axis], out
+        assert s["rsp_node"] == SITE_BASE + site
+        p = [float(nodes[s["rsp_node"]][k]) for k in ("x_m", "y_m", "z_m")]
+        np.testing.assert_allclose(p, d.site_xpos[site], atol=1e-12)
+        assert (s["ordinate_axis_units_lab"], s["orddenom_axis_units_lab"]) == (
+            "rad" if kind == "rot" else "rad/s", "N"), out
+    assert seen == {f"{k}_payload_{a}" for k in ("rot", "rate") for a in "xyz"}

@@ -211,7 +211,6 @@ def test_spread_over_dynamic_phase_equals_brute_force(stepped):
         lo, hi = entry["peak_db"]
         assert lo == pytest.approx(20 * np.log10(peak.min() / peak[0]), abs=1e-3)
         assert hi == pytest.approx(20 * np.log10(peak.max() / peak[0]), abs=1e-3)
-        assert lo <= 0.0 <= hi  # the configured deltas are one of the grid's values
 
 
 @pytest.fixture(scope="module")

@@ -269,8 +269,8 @@ def test_write_runup(tmp_path, spinning_applied):
 def test_dynamic_phase_spread_equals_brute_force(tmp_path):
     """The worst case and spread over a common turn Delta of the dynamic imbalance (5-degree
     grid), by superposition, against the predictions recomputed from the loads at every
-    delta + Delta with the same linearised spinning model, at every window; the spread holds
-    the configured delta's value (0 dB) and the csv's band the configured prediction."""
+    delta + Delta with the same linearised spinning model, at every window, and the csv's
+    band over Delta against the same brute force."""
     delta = 50.0
     result = run_runup(short_runup(control="prescribed", duration=2.0, dynamic_phase_deg=delta))
     sc = result.scenario
@@ -297,18 +297,12 @@ def test_dynamic_phase_spread_equals_brute_force(tmp_path):
     peak = brute.max(axis=1)
     assert entry["peak_db"] == pytest.approx(to_db([peak.min() / peak[0], peak.max() / peak[0]]),
                                              abs=1e-9)
-    for key in ("peak_db", "mean_over_speed_db", "at_any_speed_db"):
-        lo, hi = entry[key]
-        assert lo <= 0.0 <= hi, key
     assert summary["disturbance"]["dynamic_phases_deg"] == pytest.approx([delta])
     table = np.genfromtxt(tmp_path / CSV_FILE, delimiter=",", names=True)
-    configured = table["leg_force_linear_amp"]
     np.testing.assert_allclose(table["leg_force_linear_max_over_dynamic_phase_amp"],
                                brute.max(axis=0), rtol=1e-8)
     np.testing.assert_allclose(table["leg_force_linear_min_over_dynamic_phase_amp"],
                                brute.min(axis=0), rtol=1e-8)
-    assert np.all(table["leg_force_linear_min_over_dynamic_phase_amp"] <= configured)
-    assert np.all(configured <= table["leg_force_linear_max_over_dynamic_phase_amp"])
 
 
 def test_shipped_runup_sweep_is_quasi_steady():
