@@ -20,6 +20,11 @@ import numpy as np
 import satsim
 
 
+#: Beside satsim, mujoco, numpy and python: the other packages a summary's numbers depend on
+#: (eigen solves and factorisations; the recording's format).
+RESULT_PACKAGES = ("scipy", "rerun-sdk")
+
+
 def versions(*packages: str) -> dict[str, str]:
     """satsim, mujoco, numpy and python versions, then each named distribution's version
     ("not installed" where it is not)."""
@@ -41,13 +46,15 @@ def version_keys() -> dict[str, str]:
 
 def summary_header(scenario, *, force_amplitude: bool = True) -> dict[str, Any]:
     """The keys that open summary.json: scenario, description, satsim_version,
-    mujoco_version, method, integrator, timestep_s, force_amplitude_n (with
-    ``force_amplitude``; a run-up has none) and model_file."""
+    mujoco_version, versions (every package the numbers depend on: satsim, mujoco, numpy,
+    scipy, python, and rerun-sdk for the recording), method, integrator, timestep_s,
+    force_amplitude_n (with ``force_amplitude``; a run-up has none) and model_file."""
     a = scenario.analysis
     out: dict[str, Any] = {
         "scenario": scenario.name,
         "description": scenario.description,
         **version_keys(),
+        "versions": versions(*RESULT_PACKAGES),
         "method": a.method.value,
         "integrator": a.integrator.value,
         "timestep_s": a.timestep_s,

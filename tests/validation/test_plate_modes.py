@@ -8,6 +8,7 @@ cached for the module.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import warnings
 
 import mujoco
@@ -393,15 +394,22 @@ def test_explicit_step_limit_is_where_mujoco_goes_unstable():
     assert grows(1.03 * limit)
 
 
-def test_undamped_plate_limit_is_the_undamped_bound():
-    """MuJoCo's flex bending without damping stores zeros in C: the limit is then 2 / w_max
-    (Euler, undamped), not a Lanczos failure on a zero matrix (bench/plate_bending.py)."""
+@pytest.mark.parametrize("storage", ["empty", "stored_zeros"])
+def test_undamped_plate_limit_is_the_undamped_bound(storage):
+    """An undamped model's C holds no damping, stored as no entries (MuJoCo 4.2's flex
+    bending) or as explicit zeros (4.0.1's, and undamped tendons): the Euler limit is then
+    2 / w_max, not a Lanczos failure on a zero matrix (bench/plate_bending.py)."""
     model = plate_model((0.9, 0.6), 20.0, "free", cells=10,
                         damping=PlateDamping(ratio=0.0, reference_hz=1.0))
     plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="test", flex_bending=True))
-    lin = linear.linearize(plant)
+    lin = dataclasses.replace(linear.linearize(plant))  # dense K, M, C: C converts to no entries
     K, M, C = lin.sparse
-    assert C.nnz and not np.any(C.data)
+    assert not np.any(C.data)
+    if storage == "stored_zeros":
+        zeros = scipy.sparse.csc_matrix((np.zeros(K.nnz), K.indices, K.indptr), shape=K.shape)
+        lin = dataclasses.replace(lin)  # ``sparse`` is cached: a fresh model to set it on
+        object.__setattr__(lin, "sparse_kmc", (K, M, zeros))
+        assert lin.sparse[2].nnz == K.nnz
     lim = stability.step_limit(lin, Integrator.EULER)
     w_max = np.sqrt(scipy.linalg.eigh(0.5 * (lin.K + lin.K.T), lin.M, eigvals_only=True)[-1])
     assert lim.damping_rate_max == 0.0
