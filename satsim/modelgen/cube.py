@@ -1,7 +1,7 @@
 """MJCF for the cube satellite: six flat shells joined at their edges, flywheel units inside.
 
 Frame: y up (the bottom plate's normal, the paper's Y); the box spans [0, L]^3. Each plate's
-membrane is its own flat flex (a folded flex is not at rest in MuJoCo 4.0.1); the bending
+membrane is its own flat flex (a folded flex is at rest only from MuJoCo 4.2 on); the bending
 energy of the whole box is satsim's rotation-free Kirchhoff triangle (satsim.modelgen.bending)
 as fixed tendons on the vertex slide joints. A rigid edge shares its vertices between the two
 plates (translations shared), and the bending model carries the edge rotation across the fold
@@ -99,11 +99,17 @@ def box_bending(mesh: BoxMesh, shell: lam.EquivalentShell, *,
 
 def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell, beta: float,
                   radius: float, pinned: frozenset[int] = frozenset(),
-                  carrier: Carrier | None = None) -> dict[int, ET.Element]:
+                  carrier: Carrier | None = None,
+                  native_bending: bool = False) -> dict[int, ET.Element]:
     """Vertex bodies (point masses on x/y/z slides), one membrane flex per face, the box's
     bending tendons. Vertices in ``pinned`` are held by the world; those of ``carrier``
     are child bodies of its rigid body, without joints of their own (a rigid payload's
-    mounts). Returns {vertex: body}."""
+    mounts). Returns {vertex: body}.
+
+    ``native_bending`` (comparisons only: bench/native_bending.py, docs/flex_bending.md):
+    MuJoCo's own 2D flex bending (4.2's CR1) instead of the tendons, one folded flex per set
+    of faces that share vertices (the whole box, or the bottom and the other five), at rest
+    folded (4.2 stores a rest dihedral angle per edge), flex damping beta on all of it."""
     bodies: dict[int, ET.Element] = {}
     carried = carrier.vertices if carrier is not None else frozenset()
     h = mesh.cell
@@ -122,6 +128,19 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
             ET.SubElement(body, "joint", name=f"v{i}_{axis}", type="slide", axis=vec)
         bodies[i] = body
     deformable = ET.SubElement(parts.root, "deformable")
+    if native_bending:
+        if pinned or carried:
+            raise ValueError("native_bending: no pinned or carried vertices")
+        for group, faces in enumerate(_connected_faces(mesh)):
+            tri = np.vstack([mesh.faces[f] for f in faces])
+            ids = np.unique(tri)
+            local = {int(g): k for k, g in enumerate(ids)}
+            add_membrane_flex(deformable, f"shell{group}",
+                              bodies=[vertex_body(int(i)) for i in ids],
+                              vertex=["0 0 0"] * len(ids),
+                              triangles=np.vectorize(local.get)(tri), shell=shell,
+                              radius=radius, rgba="0.75 0.72 0.6 1", flex_bending_beta=beta)
+        return bodies
     for face, tri in mesh.faces.items():
         ids = mesh.face_vertices[face]
         local = {int(g): k for k, g in enumerate(ids)}
@@ -139,6 +158,18 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
     add_bending_tendons(parts.tendon, box_bending(mesh, shell, pinned=pinned), joint=joint,
                         beta=beta)
     return bodies
+
+
+def _connected_faces(mesh: BoxMesh) -> list[list[str]]:
+    """The faces in groups that share vertices (a rigid edge shares its vertices)."""
+    groups: list[tuple[list[str], set[int]]] = []
+    for face, ids in mesh.face_vertices.items():
+        verts = {int(i) for i in ids}
+        touching = [g for g in groups if g[1] & verts]
+        merged = ([face] + [f for g in touching for f in g[0]],
+                  verts.union(*(g[1] for g in touching)))
+        groups = [g for g in groups if g not in touching] + [merged]
+    return [g[0] for g in groups]
 
 
 def vertex_picker(mesh: BoxMesh, candidates: np.ndarray):
@@ -173,10 +204,13 @@ def vertex_anchor(mesh: BoxMesh, bodies: dict[int, ET.Element], candidates: np.n
     return anchor
 
 
-def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedModel:
+def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
+              native_bending: bool = False) -> GeneratedModel:
     """The cube with its wheel units (and a payload on the top plate, if any); input
     ``all_wheels`` (1 N in x, y and z at every wheel's mass centre at once); outputs
-    accelerations at the top and side plate centres (and the payload's motion, payload.py)."""
+    accelerations at the top and side plate centres (and the payload's motion, payload.py).
+    ``native_bending``: MuJoCo's flex bending instead of satsim's (comparisons only,
+    :func:`add_box_faces`)."""
     cube = model.cube
     L, n = cube.size, cube.cells
     try:
@@ -199,7 +233,8 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str) -> GeneratedMo
             carrier = Carrier(body, payload_geo.com,
                               frozenset(pick(p) for p in payload_geo.mounts))
     bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta,
-                           radius=0.5 * lam.thickness(cube.laminate), carrier=carrier)
+                           radius=0.5 * lam.thickness(cube.laminate), carrier=carrier,
+                           native_bending=native_bending)
     h = mesh.cell
     if elastic:
         _elastic_bottom(parts, model, mesh, L)

@@ -5,8 +5,8 @@ on three world-aligned slide joints; pinned vertices are given to the world body
 ``<flex dim="2">`` with ``elastic2d="stretch"`` spans all vertices: the membrane of an isotropic
 shell matched to the laminate's A and D (``satsim.modelgen.laminate``). The bending energy is
 satsim's rotation-free Kirchhoff triangle (``satsim.modelgen.bending``) as fixed tendons on the
-plate-normal slide joints, because MuJoCo 4.0.1's flex bending gets free edges wrong
-(docs/flex_bending.md). Elastic edges are spring-dashpot fixed tendons over the edge vertices'
+plate-normal slide joints, because MuJoCo's flex bending is less accurate, holds no clamp and
+costs more per simulated second (docs/flex_bending.md). Elastic edges are spring-dashpot fixed tendons over the edge vertices'
 slide joints. See docs/plate.md for the constructions and their accuracy.
 """
 
@@ -26,7 +26,7 @@ from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm, SpringForceTerm
 from satsim.scenario.schema import Analysis, Boundary, Integrator, PlateModel
 
-#: Integrators under which MuJoCo 4.0.1 evaluates flex elasticity (implicit and implicitfast
+#: Integrators under which MuJoCo 4.x evaluates flex elasticity (implicit and implicitfast
 #: raise a runtime error for it).
 FLEX_INTEGRATORS = (Integrator.EULER, Integrator.RK4, Integrator.DISCRETE)
 
@@ -108,7 +108,7 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
         allowed = ", ".join(i.value for i in FLEX_INTEGRATORS)
         raise ScenarioError(
             f"analysis.integrator: {analysis.integrator.value!r} does not evaluate flex "
-            f"elasticity in MuJoCo 4.0.1; allowed for plates: {allowed}")
+            f"elasticity in MuJoCo 4.x; allowed for plates: {allowed}")
     try:
         shell = lam.equivalent_shell(plate.laminate)
         lam.nonstructural_mass_per_area(plate.laminate, plate.mass, a * b)
@@ -207,8 +207,8 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
     ``drive`` and ``drive_v<i>``, one input pattern): the same load as h -> 0, but it hardly
     excites the mesh's stiff local modes, which cuts the time-integration error of the
     driving-point acceleration ~15x (docs/plate.md §8).
-    ``flex_bending`` (comparisons only: tests, bench, docs/flex_bending.md) uses MuJoCo 4.0.1's
-    own flex bending (``elastic2d="both"``, flex damping beta) instead of satsim's tendons.
+    ``flex_bending`` (comparisons only: tests, bench, docs/flex_bending.md) uses MuJoCo's
+    own flex bending (4.2: CR1) (``elastic2d="both"``, flex damping beta) instead of satsim's tendons.
     Outputs: ``accel_center`` (y acceleration of the centre vertex, m/s^2 per N), and for the
     elastic boundary ``transmissibility`` (sum of the plate-normal edge spring-dashpot forces
     into the ground per newton of drive).
@@ -257,7 +257,7 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         add_bending_tendons(tendons, list(d.bending), joint=vertex_joint, beta=d.beta,
                             prefix=f"{_PREFIX}_bend")
     if d.springs:
-        # MuJoCo 4.0.1 rejects joint damping on flex vertex bodies: each edge spring-dashpot is
+        # MuJoCo 4.x rejects joint damping on flex vertex bodies: each edge spring-dashpot is
         # a fixed tendon over one vertex slide joint (length = joint displacement).
         for (v, axis), (k, c) in sorted(d.springs.items()):
             fixed = ET.SubElement(tendons, "fixed", name=spring_tendon(v, axis), stiffness=fmt(k),

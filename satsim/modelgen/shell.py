@@ -27,7 +27,7 @@ from satsim.modelgen.mjcf import fmt
 
 #: Flex (membrane) damping, s. The membrane is undamped in satsim's damping model (plate
 #: damping is stiffness-proportional on the bending energy only); damping its top in-plane
-#: mesh modes would halve the explicit step limit. MuJoCo 4.0.1 warns that a stretch-only flex
+#: mesh modes would halve the explicit step limit. MuJoCo (4.0.1, 4.2.0) warns that a stretch-only flex
 #: without damping "has no passive forces" (it has), so the flex gets this nil value:
 #: zeta = pi f 1e-12 is below 1e-8 at the highest in-plane mode.
 MEMBRANE_DAMPING_S = 1e-12

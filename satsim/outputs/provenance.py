@@ -19,7 +19,6 @@ import numpy as np
 
 import satsim
 
-
 #: Beside satsim, mujoco, numpy and python: the other packages a summary's numbers depend on
 #: (eigen solves and factorisations; the recording's format).
 RESULT_PACKAGES = ("scipy", "rerun-sdk")

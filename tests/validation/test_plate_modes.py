@@ -137,11 +137,13 @@ def y_dofs(m: mujoco.MjModel) -> np.ndarray:
     return np.array([m.jnt_dofadr[j] for j in range(m.njnt) if m.jnt_axis[j][1] > 0.5])
 
 
-def bending_modes(model: PlateModel, count: int = 12):
-    """(frequencies Hz, y effective masses kg) of the plate-normal modes, y DOFs only."""
-    key = ("bending", model.model_dump_json())
+def bending_modes(model: PlateModel, count: int = 12, *, flex_bending: bool = False):
+    """(frequencies Hz, y effective masses kg) of the plate-normal modes, y DOFs only
+    (``flex_bending``: MuJoCo's own bending instead of satsim's tendons)."""
+    key = ("bending", model.model_dump_json(), flex_bending)
     if key not in _CACHE:
-        plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="test"))
+        plant = compile_quietly(gen.plate_mjcf(model, analysis(), name="test",
+                                               flex_bending=flex_bending))
         m = plant.model
         dofs = y_dofs(m)
         K = passive_stiffness(m, dofs)
@@ -260,6 +262,26 @@ def test_nafems_fv12_free_square_plate():
     np.testing.assert_allclose(f, FV12_HZ, rtol=NAFEMS_RTOL)
     leissa = FV12_LEISSA_LAMBDA / (2 * np.pi * 10.0**2) * np.sqrt(shell.bending / 400.0)
     np.testing.assert_allclose(f, leissa, rtol=SIX_MODES_RTOL)
+
+
+#: MuJoCo 4.2's CR1 flex bending on FV12 at the default mesh (docs/flex_bending.md), against
+#: Kirchhoff theory: measured +0.99 % on the twisting mode (4.0.1's Cubic Shells: +31.8 %,
+#: its twisting term acting as nu = -1/3) and 1.9 % at most over the six.
+CR1_FV12_RTOL = 0.025
+CR1_TWIST_RTOL = 0.015
+
+
+def test_mujoco_flex_bending_twists_with_its_own_poisson_ratio():
+    """The comparison docs/flex_bending.md rests on: 4.2's flex bending gets the free plate's
+    twisting mode right, and satsim's tendons stay closer to Kirchhoff on every mode."""
+    model = fv12_model()
+    shell = lam.equivalent_shell(model.plate.laminate)
+    leissa = FV12_LEISSA_LAMBDA / (2 * np.pi * 10.0**2) * np.sqrt(shell.bending / 400.0)
+    cr1 = bending_modes(model, flex_bending=True)[0][3:9]
+    assert cr1[0] == pytest.approx(leissa[0], rel=CR1_TWIST_RTOL)
+    np.testing.assert_allclose(cr1, leissa, rtol=CR1_FV12_RTOL)
+    tendons = bending_modes(model)[0][3:9]
+    assert np.max(np.abs(tendons / leissa - 1)) < np.max(np.abs(cr1 / leissa - 1))
 
 
 def test_rigid_plate_on_edge_springs():
@@ -452,7 +474,7 @@ def test_models_compile_and_step_without_warnings(boundary):
 def test_scenario_errors():
     ok = plate_model((1.0, 1.0), 50.0, "simply_supported", mesh=(19, 22))
     with pytest.raises(ScenarioError, match=r"^analysis\.integrator: 'implicitfast' does not "
-                                            r"evaluate flex elasticity in MuJoCo 4\.0\.1; allowed "
+                                            r"evaluate flex elasticity in MuJoCo 4\.x; allowed "
                                             r"for plates: Euler, RK4, discrete$"):
         gen.design(ok, analysis("implicitfast"))
     with pytest.raises(ScenarioError, match=r"^model\.plate\.mesh: ny = 23 puts no vertex row at "
