@@ -203,11 +203,63 @@ def face_centroid_distance(laminate: Laminate) -> float:
 def core_shear_stiffness(laminate: Laminate) -> tuple[float, float]:
     """Transverse shear stiffness of the sandwich, S = G_c d^2 / t_c (N/m), for x-z and y-z.
 
-    Returns (S_xz, S_yz) from the core's G13 and G23 (the core's ribbon axis 1 along plate x).
-    Faces are taken as thin (their own shear stiffness neglected), the standard sandwich result.
+    Returns (S along plate x, S along plate z) from the core's G13 and G23 (its axis 1, the
+    ribbon, along plate ``core.ribbon``). Faces are taken as thin (their own shear stiffness
+    neglected), the standard sandwich result; :func:`transverse_shear_stiffness` is the
+    general one.
     """
     d, tc = face_centroid_distance(laminate), laminate.core.thickness
-    return (laminate.core.g13 * d**2 / tc, laminate.core.g23 * d**2 / tc)
+    s1, s2 = laminate.core.g13 * d**2 / tc, laminate.core.g23 * d**2 / tc
+    return (s1, s2) if laminate.core.ribbon == "x" else (s2, s1)
+
+
+def _transverse_moduli(laminate: Laminate) -> list[tuple[float, float]]:
+    """(G_x, G_z) transverse shear moduli (Pa) of each layer of :func:`layers`, in plate axes:
+    a ply at angle t has G_x = G13 cos^2 t + G23 sin^2 t, G_z = G13 sin^2 t + G23 cos^2 t; the
+    core's axis 1 (G13) runs along plate ``core.ribbon``."""
+    ply, core = laminate.ply, laminate.core
+
+    def rotated(g13: float, g23: float, angle_deg: float) -> tuple[float, float]:
+        c2, s2 = np.cos(np.radians(angle_deg)) ** 2, np.sin(np.radians(angle_deg)) ** 2
+        return g13 * c2 + g23 * s2, g13 * s2 + g23 * c2
+
+    faces = [rotated(ply.g13, ply.g23, ang) for ang in laminate.face_layup_deg]
+    g_core = (core.g13, core.g23) if core.ribbon == "x" else (core.g23, core.g13)
+    return faces + [g_core] + faces[::-1]
+
+
+def transverse_shear_stiffness(laminate: Laminate) -> tuple[float, float]:
+    """(S_x, S_z): the laminate's first-order transverse shear stiffness per plate direction
+    (N/m), energy-consistent (Whitney): S = D_dir^2 / int Q(y)^2 / G(y) dy over the thickness,
+    Q(y) = int_{-h/2}^{y} E(s) s ds, with E the layer's bending modulus along the direction
+    (Q-bar 11 for x, Q-bar 22 for z) and D_dir = int E y^2 dy.
+
+    This is 5/6 G t for a homogeneous plate and G_c d^2 / t_c for a sandwich with thin faces
+    (:func:`core_shear_stiffness`), and between them for anything else. Exact per layer (Q is
+    quadratic in y: three Gauss points integrate Q^2).
+    """
+    gauss = np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)])
+    weights = np.array([5.0, 8.0, 5.0]) / 9.0
+    out = []
+    for index, g_index in ((0, 0), (1, 1)):
+        d_dir = q_acc = energy = 0.0
+        for layer, moduli in zip(layers(laminate), _transverse_moduli(laminate)):
+            e, g = layer.qbar[index, index], moduli[g_index]
+            z0, z1 = layer.z_bottom, layer.z_top
+            y = 0.5 * (z0 + z1) + 0.5 * (z1 - z0) * gauss
+            q = q_acc + 0.5 * e * (y**2 - z0**2)
+            energy += 0.5 * (z1 - z0) * float(np.sum(weights * q**2)) / g
+            q_acc += 0.5 * e * (z1**2 - z0**2)
+            d_dir += e * (z1**3 - z0**3) / 3
+        out.append(d_dir**2 / energy)
+    return out[0], out[1]
+
+
+def rotary_inertia(laminate: Laminate) -> float:
+    """Rotary inertia per area, int rho y^2 dy (kg); the non-structural mass sits on the
+    mid-plane and adds none."""
+    return float(sum(layer.density * (layer.z_top**3 - layer.z_bottom**3) / 3
+                     for layer in layers(laminate)))
 
 
 def nonstructural_mass_per_area(laminate: Laminate, total_mass: float, area: float) -> float:

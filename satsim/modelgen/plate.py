@@ -47,6 +47,9 @@ class PlateDesign:
       springs: {(vertex, axis): (stiffness N/m, damping N s/m)} for elastic edges.
       normal_springs: vertices carrying the plate-normal springs (one entry per vertex).
       bending: rank-one terms of the bending energy (vertex indices of ``mesh``).
+      shear: rank-one terms of the transverse shear energy on the vertices' shear
+        deflections (axis 3, joint "s"); empty for ``shear: kirchhoff``.
+      shear_stiffness: (S_x, S_z) N/m, or None for ``shear: kirchhoff``.
     """
 
     shell: lam.EquivalentShell
@@ -57,6 +60,46 @@ class PlateDesign:
     springs: dict[tuple[int, str], tuple[float, float]]
     normal_springs: tuple[int, ...]
     bending: tuple[BendingTerm, ...]
+    shear: tuple[BendingTerm, ...] = ()
+    shear_stiffness: tuple[float, float] | None = None
+
+    @property
+    def shear_vertices(self) -> frozenset[int]:
+        """The vertices with a shear-deflection joint (those the shear terms act on)."""
+        return frozenset(int(v) for term in self.shear for v in term.vertices)
+
+
+#: Armature of a vertex's shear-deflection joint per unit vertex mass. The split w = w_b + w_s
+#: gives the two joints one mass (their sum moves the body), so their difference needs an
+#: inertia of its own: it adds (a / m) |w_s|^2 to the kinetic energy and an internal mode
+#: of stiffness ~ bending + shear over inertia a, which sets the explicit step
+#: (docs/plate.md, bench/plate_shear.py).
+SHEAR_ARMATURE = 0.1
+
+
+def shear_terms(vertices: np.ndarray, triangles: np.ndarray, pinned: np.ndarray,
+                shear_x: float, shear_z: float) -> list[BendingTerm]:
+    """Rank-one terms of 1/2 int S_x (dw_s/dx)^2 + S_z (dw_s/dz)^2 dA for a w_s linear on each
+    triangle (vertices (n x 2) in the plate's x, z; pinned vertices hold w_s = 0): per triangle
+    and direction the gradient row g over its moving vertices, k = A S |g|^2, c = g / |g|."""
+    out = []
+    for tri in np.asarray(triangles):
+        p = vertices[tri]
+        jac = np.array([p[1] - p[0], p[2] - p[0]])  # rows: edge vectors
+        area = 0.5 * abs(np.linalg.det(jac))
+        # grad N = inv(jac) applied to the reference gradients of N0, N1, N2
+        grads = np.linalg.solve(jac, np.array([[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]]))
+        keep = ~pinned[tri]
+        if not keep.any():
+            continue
+        for row, s in ((grads[0], shear_x), (grads[1], shear_z)):
+            g = row[keep]
+            norm = float(np.linalg.norm(g))
+            if norm < 1e-12 * float(np.max(np.abs(row))):
+                continue  # w_s of the moving vertices has no slope this way (the rest pinned)
+            out.append(BendingTerm(vertices=tri[keep].astype(int), axes=np.full(keep.sum(), 3),
+                                   coef=g / norm, stiffness=area * s * norm**2, kind="shear"))
+    return out
 
 
 def damping_coefficient(ratio: float, reference_hz: float) -> float:
@@ -143,8 +186,16 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
     terms = bending_terms(points, mesh.triangles, bending=shell.bending, poisson=shell.poisson,
                           normals=np.tile([0.0, 1.0, 0.0], (len(mesh.triangles), 1)),
                           pinned=mesh.pinned, clamped=mesh.clamped_edges)
+    shear, stiffness = (), None
+    if plate.shear == "first_order":
+        stiffness = lam.transverse_shear_stiffness(plate.laminate)
+        # Without supports w_s is defined up to a constant (w_b takes it without energy): one
+        # vertex holds w_s = 0, which removes that null mode and restricts nothing else.
+        held = mesh.pinned if mesh.pinned.any() else np.arange(len(mesh.pinned)) == mesh.center
+        shear = tuple(shear_terms(mesh.vertices, mesh.triangles, held, *stiffness))
     return PlateDesign(shell=shell, rho_h=rho_h, mesh=mesh, drive=drive, beta=beta,
-                       springs=springs, normal_springs=normal, bending=tuple(terms))
+                       springs=springs, normal_springs=normal, bending=tuple(terms),
+                       shear=shear, shear_stiffness=stiffness)
 
 
 def shear_corner_hz(model: PlateModel) -> float:
@@ -232,6 +283,9 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         ET.SubElement(body, "inertial", pos="0 0 0", mass=fmt(m), diaginertia=fmt([inertia] * 3))
         for axis, vec in _AXES.items():
             ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="slide", axis=fmt(vec))
+        if d.shear and i in d.shear_vertices:  # w = w_b (joint y, bending) + w_s (joint s)
+            ET.SubElement(body, "joint", name=vertex_joint(i, "s"), type="slide",
+                          axis=fmt(_AXES["y"]), armature=fmt(SHEAR_ARMATURE * m))
         if i == mesh.center:
             ET.SubElement(body, "site", name="center_site", size=fmt(0.01 * max(a, b)))
         if i == d.drive:
@@ -256,6 +310,11 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
     if not flex_bending:
         add_bending_tendons(tendons, list(d.bending), joint=vertex_joint, beta=d.beta,
                             prefix=f"{_PREFIX}_bend")
+    if d.shear:
+        if flex_bending:
+            raise ValueError("flex_bending compares Kirchhoff plates: shear must be kirchhoff")
+        add_bending_tendons(tendons, list(d.shear), joint=vertex_joint, beta=d.beta,
+                            prefix=f"{_PREFIX}_shear")
     if d.springs:
         # MuJoCo 4.x rejects joint damping on flex vertex bodies: each edge spring-dashpot is
         # a fixed tendon over one vertex slide joint (length = joint displacement).
@@ -263,6 +322,8 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
             fixed = ET.SubElement(tendons, "fixed", name=spring_tendon(v, axis), stiffness=fmt(k),
                                   damping=fmt(c), springlength="0")
             ET.SubElement(fixed, "joint", joint=vertex_joint(v, axis), coef="1")
+            if v in d.shear_vertices and axis == "y":  # the spring holds all of w_b + w_s
+                ET.SubElement(fixed, "joint", joint=vertex_joint(v, "s"), coef="1")
     actuators = ET.SubElement(root, "actuator")
     ET.SubElement(actuators, "general", name="drive", site="drive_site", gear="0 1 0 0 0 0",
                   gainprm="1", biasprm="0 0 0")

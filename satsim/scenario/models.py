@@ -69,6 +69,9 @@ class Core(Strict):
     nu12: Annotated[float, Field(strict=True, gt=-1, lt=0.5)] = 0.33
     density: PositiveFloat = 42.0
     thickness: PositiveFloat = 28.8e-3
+    #: Plate axis along which the core's axis 1 (the honeycomb ribbon, L: g13) runs; axis 2
+    #: (g23) is the other in-plane axis.
+    ribbon: Literal["x", "z"] = "x"
 
 
 class Laminate(Strict):
@@ -119,6 +122,10 @@ class Plate(Strict):
     elastic: ElasticEdges = ElasticEdges()
     laminate: Laminate = Laminate()
     damping: PlateDamping = PlateDamping()
+    #: Transverse shear: "kirchhoff" leaves it out (the plate is rigid in shear);
+    #: "first_order" adds the laminate's transverse shear stiffness per plate direction
+    #: (for a sandwich the core's S = G_c d^2 / t_c; docs/plate.md).
+    shear: Literal["kirchhoff", "first_order"] = "kirchhoff"
 
     @model_validator(mode="after")
     def _meshable(self) -> Plate:
