@@ -234,7 +234,7 @@ def build_system(spec: CubeSpec) -> CubeSystem:
     L = spec.size
     mesh = box_mesh(L, spec.cells, separate_bottom=elastic)
     shell = fe.Shell(spec.shell.bending, spec.shell.poisson, spec.shell.membrane, spec.rho_h,
-                     spec.shell.drill_factor)
+                     spec.shell.drill_factor, spec.shell.shear)
     mats = fe.assemble(mesh, shell)
     nshell = mesh.dof_count
     nunits = len(spec.wheels)

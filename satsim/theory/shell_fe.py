@@ -4,7 +4,9 @@ Independent of MuJoCo and of satsim.modelgen: the reference the MuJoCo plates an
 judged against. Element: 4-node flat quadrilateral, 6 DOF per node in the element's local frame
 (e1, e2, n): (u, v, w, theta_x, theta_y, theta_z), rotations right-handed about e1, e2, n.
 
-- Bending: DKQ (Batoz & Tahar 1982), Kirchhoff (no transverse shear). The normal's rotations
+- Bending: DKQ (Batoz & Tahar 1982), Kirchhoff (no transverse shear); or, with
+  ``Shell.shear``, first-order shear (Mindlin) by MITC4 (satsim.theory.mindlin_plate) on
+  rectangular elements, S along the element's e1 and e2. The normal's rotations
   beta_x = theta_y, beta_y = -theta_x are serendipity-quadratic; the midside values follow from
   the discrete Kirchhoff constraints (w cubic and beta_n linear along each edge), so
   theta_x = dw/dy and theta_y = -dw/dx at the corners. 2 x 2 Gauss.
@@ -23,6 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
+
+from satsim.theory.mindlin_plate import MindlinPlate, isotropic_d
+from satsim.theory.mindlin_plate import element_matrices as mindlin_element
 
 #: Natural coordinates of the four corners, counter-clockwise.
 CORNERS = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
@@ -46,6 +51,8 @@ class Shell:
       mass_per_area: rho_h (kg/m^2), all of the plate's mass.
       drill_factor: drilling penalty gamma / (G t); small (1e-3): it only removes zero-energy
         drill rotations, it should not stiffen anything physical.
+      shear: (S_1, S_2) transverse shear stiffness (N/m) along each element's e1 and e2, or
+        None for a Kirchhoff shell (DKQ).
     """
 
     bending: float
@@ -53,11 +60,14 @@ class Shell:
     membrane: float
     mass_per_area: float
     drill_factor: float = 1e-3
+    shear: tuple[float, float] | None = None
 
     def scaled(self, stiffness_factor: float) -> Shell:
-        """The same shell with D and A multiplied by ``stiffness_factor`` (mass unchanged)."""
+        """The same shell with D, A (and S) multiplied by ``stiffness_factor`` (mass unchanged)."""
+        shear = None if self.shear is None else tuple(stiffness_factor * s for s in self.shear)
         return Shell(self.bending * stiffness_factor, self.poisson,
-                     self.membrane * stiffness_factor, self.mass_per_area, self.drill_factor)
+                     self.membrane * stiffness_factor, self.mass_per_area, self.drill_factor,
+                     shear)
 
 
 # --------------------------------------------------------------------------- shape functions
@@ -221,8 +231,28 @@ def element_stiffness(xy: np.ndarray, shell: Shell) -> tuple[np.ndarray, np.ndar
     gamma = shell.drill_factor * 0.5 * (1 - nu) * shell.membrane
     km[np.ix_(_DRILL, _DRILL)] += drill_stiffness(xy, gamma)
     kb = np.zeros((24, 24))
-    kb[np.ix_(_BENDING, _BENDING)] = dkq_stiffness(xy, shell.bending, nu)
+    kb[np.ix_(_BENDING, _BENDING)] = (dkq_stiffness(xy, shell.bending, nu) if shell.shear is None
+                                      else mitc4_stiffness(xy, shell))
     return km, kb
+
+
+#: (w, phi_1, phi_2) of satsim.theory.mindlin_plate from (w, theta_x, theta_y): the normal's
+#: slopes are phi = -beta, beta_x = theta_y, beta_y = -theta_x (the DKQ convention above).
+_TO_MINDLIN = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+
+
+def mitc4_stiffness(xy: np.ndarray, shell: Shell) -> np.ndarray:
+    """(12, 12) Mindlin bending + transverse shear stiffness on (w, theta_x, theta_y) per
+    corner of a rectangular element (corners (0, 0), (a, 0), (a, b), (0, b) in its plane)."""
+    a, b = xy[1, 0], xy[3, 1]
+    rect = np.array([[0.0, 0.0], [a, 0.0], [a, b], [0.0, b]])
+    if not np.allclose(xy, rect, atol=1e-9 * max(a, b)):
+        raise ValueError("Mindlin shell elements must be rectangles")
+    plate = MindlinPlate(a, b, isotropic_d(shell.bending, shell.poisson), shell.shear[0],
+                         shell.shear[1], rho_h=0.0)
+    k, _ = mindlin_element(plate, a, b)
+    t = np.kron(np.eye(4), _TO_MINDLIN)
+    return t.T @ k @ t
 
 
 def quad_area(xy: np.ndarray) -> float:

@@ -276,3 +276,55 @@ def test_acm_interpolation_reproduces_nodes_and_cubics_on_edges():
     # w = x^3 on the edge y = 0 is a cubic with the right end slopes: reproduced exactly
     nodal = np.array([0, 0, 0, a**3, 0, -3 * a**2, a**3, 0, -3 * a**2, 0, 0, 0])
     assert fe.acm_deflection_row(a, b, 0.3, 0.0) @ nodal == pytest.approx(0.3**3, rel=1e-12)
+
+
+# ------------------------------------------------------- transverse shear (issue 27)
+
+#: A soft-core sandwich: S h^2 / D ~ 0.2 at 16 elements across a unit square.
+SANDWICH = fe.Shell(bending=1.8e4, poisson=0.29, membrane=2.4e8, mass_per_area=50.0,
+                    shear=(2.25e6, 3.27e6))
+#: The Mindlin box with S x 1e6 against the DKQ box on the same mesh: both converge to the
+#: Kirchhoff box at order 2 with different constants (measured: 1.7 % apart at 12 quads per
+#: edge, 0.41 % at 24, i.e. 0.24 of it).
+KIRCHHOFF_LIMIT_RTOL = 0.006
+KIRCHHOFF_LIMIT_RATIO = 0.4
+
+
+def test_mindlin_shell_on_a_flat_plate_is_the_plate_reference():
+    """The shell's MITC4 (through its own frames, DOF map and assembly) equals
+    satsim.theory.mindlin_plate on a hard simply supported plate, whose exact series
+    tests/theory/test_mindlin_plate.py checks."""
+    from satsim.theory import mindlin_plate as mp
+
+    n = 12
+    mesh = fe.grid_mesh([0, 0, 0], [1, 0, 0], [0, 1, 0], n, n, "plate")
+    mats = fe.assemble(mesh, SANDWICH)
+    p = mesh.nodes
+    on_x = np.flatnonzero(np.isclose(p[:, 0], 0) | np.isclose(p[:, 0], 1))
+    on_y = np.flatnonzero(np.isclose(p[:, 1], 0) | np.isclose(p[:, 1], 1))
+    # hard support: w and the rotation about the edge's normal (theta_x on x = const edges)
+    fixed = np.unique(np.concatenate([fe.node_dofs(np.arange(len(p)), [0, 1, 5]),
+                                      fe.node_dofs(on_x, [2, 3]), fe.node_dofs(on_y, [2, 4])]))
+    f = solve_modes(mesh, mats, fixed, 6)
+    plate = mp.MindlinPlate(1.0, 1.0, mp.isotropic_d(1.8e4, 0.29), 2.25e6, 3.27e6, 50.0)
+    np.testing.assert_allclose(f, mp.frequencies(plate, n, n, ("ss_hard",) * 4), rtol=1e-9)
+
+
+def test_mindlin_box_reaches_the_kirchhoff_box_and_shear_lowers_it():
+    """No locking on the folded box: with S x 1e6 the Mindlin box and the DKQ box approach
+    each other as the mesh refines (the Kirchhoff box is their common limit); the real core
+    lowers every mode."""
+    stiff = fe.Shell(SANDWICH.bending, SANDWICH.poisson, SANDWICH.membrane,
+                     SANDWICH.mass_per_area, shear=(2.25e12, 3.27e12))
+    kirchhoff = fe.Shell(SANDWICH.bending, SANDWICH.poisson, SANDWICH.membrane,
+                         SANDWICH.mass_per_area)
+    gaps = []
+    for n in (12, 24):
+        mesh = cube_fe.box_mesh(1.0, n, separate_bottom=False)
+        f_stiff, f_k = (solve_modes(mesh, fe.assemble(mesh, s), np.array([], int), 18)[6:]
+                        for s in (stiff, kirchhoff))
+        gaps.append(np.max(np.abs(f_stiff / f_k - 1)))
+    assert gaps[1] < KIRCHHOFF_LIMIT_RTOL
+    assert gaps[1] < KIRCHHOFF_LIMIT_RATIO * gaps[0]
+    f_shear = solve_modes(mesh, fe.assemble(mesh, SANDWICH), np.array([], int), 18)[6:]
+    assert np.all(f_shear < f_k)
