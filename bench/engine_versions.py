@@ -35,23 +35,34 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 VENVS = ROOT / ".bench"
-MUJOCO_DISTS = ("mujoco", "mujoco-core", "mujoco-studio", "mujoco-studio-wasm")
+#: Written last into a venv whose install finished (a failed install is made again).
+DONE = "satsim-bench-complete"
+
+
+def is_mujoco(requirement: str) -> bool:
+    """mujoco and its own distributions (mujoco-core, mujoco_studio, ...), any spelling."""
+    name = requirement.split("==")[0].strip().lower().replace("_", "-").replace(".", "-")
+    return name == "mujoco" or name.startswith("mujoco-")
 
 
 def venv_for(version: str) -> Path:
-    """A venv with the tested set and MuJoCo ``version`` (made on first use)."""
+    """A venv with the tested set and MuJoCo ``version`` (made on first use): every pin of
+    constraints.txt but MuJoCo's. If the new MuJoCo needs other versions of a pinned package,
+    pip says which; drop those pins in a copy and say so beside the results."""
     venv = VENVS / f"mujoco-{version}"
     python = venv / "bin" / "python"
-    if python.exists():
+    if (venv / DONE).exists():
         return python
     lines = [ln for ln in (ROOT / "constraints.txt").read_text().splitlines()
-             if ln and not ln.startswith("#") and ln.split("==")[0].lower() not in MUJOCO_DISTS]
-    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
-    with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as req:
-        req.write("\n".join(lines + [f"mujoco=={version}"]) + "\n")
-    pip = [str(python), "-m", "pip", "install", "--quiet"]
-    subprocess.run(pip + ["-r", req.name], check=True)
+             if ln and not ln.startswith("#") and not is_mujoco(ln)]
+    subprocess.run([sys.executable, "-m", "venv", "--clear", str(venv)], check=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        req = Path(tmp) / "requirements.txt"
+        req.write_text("\n".join(lines + [f"mujoco=={version}"]) + "\n")
+        pip = [str(python), "-m", "pip", "install", "--quiet"]
+        subprocess.run(pip + ["-r", str(req)], check=True)
     subprocess.run(pip + ["--no-deps", "-e", str(ROOT)], check=True)
+    (venv / DONE).write_text(version + "\n")
     return python
 
 
@@ -106,7 +117,7 @@ def main_job(python: Path) -> tuple[float, list[float]]:
         wall = time.perf_counter() - t
         summary = json.loads(Path(f"{tmp}/run/summary.json").read_text())
     means = summary["mean_accel_1_100hz"]
-    return wall, [means[k] for k in sorted(means)]
+    return wall, [means["top"], means["side"]]
 
 
 # ----------------------------------------------------------------- the comparison
@@ -170,7 +181,7 @@ def main() -> None:
     for v in args.versions:
         r = runs[v][-1]
         print(f"  MuJoCo {v}: FD means (top, side) {r['fd_means'][0]:.6g} {r['fd_means'][1]:.6g}"
-              + (f"; TD means {r['td_means'][1]:.6g} {r['td_means'][0]:.6g}"
+              + (f"; TD means {r['td_means'][0]:.6g} {r['td_means'][1]:.6g}"
                  if args.main_job else ""))
         if v != first:
             ch = largest_change(runs[first][-1]["fingerprint"], r["fingerprint"])

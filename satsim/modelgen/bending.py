@@ -2,7 +2,7 @@
 
 Pure numpy. MuJoCo's flex bending got the twisting (Gaussian-curvature) term of a Kirchhoff
 plate wrong up to 4.1 (it acted as nu = -1/3 whatever ``poisson`` says), which is invisible on
-pinned edges and up to 33 % too stiff on free ones; 4.2's CR1 element has it right but is 2-5x
+pinned edges and up to 33 % too stiff on free ones; 4.2's CR1 element has it right but is 1.6-5x
 less accurate at satsim's meshes, holds no clamp and costs 1.8x per simulated second
 (docs/flex_bending.md). satsim therefore
 switches the flex's bending off (``elastic2d="stretch"``) and builds the plate's bending

@@ -71,7 +71,7 @@ class PlateDesign:
 
 #: Armature of a vertex's shear-deflection joint per unit vertex mass. The split w = w_b + w_s
 #: gives the two joints one mass (their sum moves the body), so their difference needs an
-#: inertia of its own: it adds (a / m) |w_s|^2 to the kinetic energy and an internal mode
+#: inertia of its own: it adds 1/2 a |dw_s/dt|^2 to the kinetic energy and an internal mode
 #: of stiffness ~ bending + shear over inertia a, which sets the explicit step
 #: (docs/plate.md, bench/plate_shear.py).
 SHEAR_ARMATURE = 0.1
@@ -190,7 +190,8 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
     if plate.shear == "first_order":
         stiffness = lam.transverse_shear_stiffness(plate.laminate)
         # Without supports w_s is defined up to a constant (w_b takes it without energy): one
-        # vertex holds w_s = 0, which removes that null mode and restricts nothing else.
+        # vertex holds w_s = 0, which removes that null mode and leaves the potential energy
+        # unrestricted (the armature's kinetic term does depend on which vertex holds it).
         held = mesh.pinned if mesh.pinned.any() else np.arange(len(mesh.pinned)) == mesh.center
         shear = tuple(shear_terms(mesh.vertices, mesh.triangles, held, *stiffness))
     return PlateDesign(shell=shell, rho_h=rho_h, mesh=mesh, drive=drive, beta=beta,
@@ -362,7 +363,8 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         "mass": f"{model.plate.mass:g} kg, rho_h = {d.rho_h:.6g} kg/m^2 "
                 f"(laminate {shell.mass_per_area:.6g} kg/m^2 + non-structural)",
         "mesh": (f"{len(mesh.vertices)} vertices ({len(mesh.free)} moving, nv = "
-                 f"{3 * len(mesh.free)}), {len(mesh.triangles)} triangles, ends = {mesh.ends}"),
+                 f"{3 * len(mesh.free) + len(d.shear_vertices)}), {len(mesh.triangles)} "
+                 f"triangles, ends = {mesh.ends}"),
         "bending": f"{len(d.bending)} fixed tendons (rotation-free Kirchhoff triangles and "
                    f"dispersion correction); flex bending off",
         "damping": f"bending beta = {d.beta:.6g} s: zeta(f) = {model.plate.damping.ratio:g} * f / "
@@ -370,6 +372,13 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         "known_errors": (f"Kirchhoff shell: core shear lowers a mode at f to ~f (1 + f / "
                          f"{shear_corner_hz(model):.4g} Hz)^-1/2"),
     }
+    if d.shear:
+        sx, sz = d.shear_stiffness
+        notes["shear"] = (f"first order: w = w_b + w_s on {len(d.shear_vertices)} vertices, "
+                          f"{len(d.shear)} shear tendons, S_x = {sx:.6g}, S_z = {sz:.6g} N/m, "
+                          f"armature {SHEAR_ARMATURE:g} x vertex mass (docs/plate.md section 5)")
+        notes["known_errors"] = ("rotations are grad w_b: exact for hard simple support, "
+                                 "stiff on clamped and free edges (docs/plate.md section 5)")
     return GeneratedModel(name=name, xml=to_text(root), inputs=("drive",),
                           outputs=tuple(outputs), notes=notes,
                           input_patterns={"drive": pattern} if drive_patch else {})

@@ -21,14 +21,13 @@ from satsim.scenario.schema import Analysis, Core, ElasticEdges, Laminate, Plate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant
 from satsim.theory import mindlin_plate as mp
-from satsim.theory import plate as theory
 
 SIZE, MASS = (0.8, 0.6), 20.0
 ANALYSIS = Analysis(method="frequency_domain", frequencies_hz=[10.0], timestep_s=1e-7,
                     integrator="Euler")
 #: Simply supported, default mesh, against the reference: the split is exact for SS modes
 #: (phi = grad w_b), so what is left is the mesh and the shear joints' armature (it adds
-#: (a / m) |w_s|^2 to the kinetic energy, lowering the modes with most shear): measured
+#: 1/2 a |dw_s/dt|^2 to the kinetic energy, lowering the modes with most shear): measured
 #: +0.2, -0.2, -0.8, -1.3 % on modes 1-4 of this plate.
 SS_RTOL = 0.015
 #: S -> infinity must give back the Kirchhoff model (issue 27: within 1 %).
@@ -84,15 +83,25 @@ def test_free_plate_has_no_spurious_shear_mode():
     assert np.all(f[:6] < 0.1) and f[6] > 10.0
 
 
+#: Stiff edge springs (2e7 N/m in all, ~0.2 of the plate's shear stiffness) on the soft-core
+#: plate, first three modes against the reference with springs at the same vertices:
+#: measured +0.6, +0.9, +0.5 % (springs on w_b alone: -34, -29, -19 %).
+SPRINGS_RTOL = 0.015
+
+
 def test_edge_springs_hold_the_whole_deflection():
-    # A plate far stiffer than its edge springs bounces at sqrt(K / M) whatever its shear: the
-    # springs must act on w_b + w_s (on w_b alone the shear joints would let the plate drop).
-    edges = ElasticEdges(normal_stiffness=2.0e4, normal_damping=0.0, inplane_stiffness=3.0e4,
+    edges = ElasticEdges(normal_stiffness=2.0e7, normal_damping=0.0, inplane_stiffness=3.0e4,
                          inplane_damping=0.0)
-    stiff = Laminate(core=Core(thickness=0.2))
-    f = normal_modes(plate("elastic", laminate=stiff, elastic=edges), count=1)
-    bounce = theory.bounce_frequency(2.0e4, MASS)
-    assert f[0] == pytest.approx(bounce, rel=0.01)
+    model = plate("elastic", elastic=edges)
+    d = gen.design(model, ANALYSIS)
+    springs = [(float(d.mesh.vertices[v][0]), float(d.mesh.vertices[v][1]), k)
+               for (v, axis), (k, _) in d.springs.items() if axis == "y"]
+    shell = lam.equivalent_shell(Laminate())
+    sx, sz = lam.transverse_shear_stiffness(Laminate())
+    p = mp.MindlinPlate(*SIZE, mp.isotropic_d(shell.bending, shell.poisson), sx, sz,
+                        MASS / (SIZE[0] * SIZE[1]))
+    ref = mp.converged_frequencies(p, ("free",) * 4, springs=springs, count=3)
+    np.testing.assert_allclose(normal_modes(model, count=3), ref, rtol=SPRINGS_RTOL)
 
 
 def test_the_shear_model_steps_without_warnings():
@@ -114,3 +123,23 @@ def test_bad_core_shear_modulus_is_refused_with_its_field(field, value):
                     f"model.plate.laminate.core.{field}={value}"])
     with pytest.raises(ScenarioError, match=rf"model\.plate\.laminate\.core\.{field}"):
         validate(raw)
+
+
+def test_mode_shape_plots_show_the_whole_deflection():
+    # satsim modes --png draws w = w_b + w_s: the vertex body's plate-normal motion, which
+    # the body's position Jacobian gives independently of the joint layout.
+    from satsim.outputs.modes.plots import plate_normal_shapes
+
+    plant = compile_plant(gen.plate_mjcf(plate("simply_supported"), ANALYSIS, name="shear"))
+    m = plant.model
+    shapes = linear.modes(linear.linearize(plant), 4).shapes
+    _, _, w = plate_normal_shapes(m, shapes)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    adr, num = int(m.flex_vertadr[0]), int(m.flex_vertnum[0])
+    jac = np.zeros((3, m.nv))
+    for i, body in enumerate(m.flex_vertbodyid[adr:adr + num]):
+        if body == 0:
+            continue
+        mujoco.mj_jacBody(m, d, jac, None, body)
+        np.testing.assert_allclose(w[i], jac[1] @ shapes, atol=1e-12)
