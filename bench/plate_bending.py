@@ -37,7 +37,10 @@ def plate_normal_modes(model: PlateModel, analysis, *, flex_bending: bool, skip:
     md = linear.modes(lin, 40)
     m = plant.model
     y = np.array([m.jnt_dofadr[j] for j in range(m.njnt) if m.jnt_axis[j][1] > 0.5])
-    normal = np.sum(md.shapes[y] ** 2, axis=0) > 0.5 * np.sum(md.shapes**2, axis=0)
+    # kinetic energy share of the plate-normal slides (rotations carry the rotary inertia)
+    mass = np.diag(lin.M)[:, None]
+    normal = (np.sum(mass[y] * md.shapes[y] ** 2, axis=0)
+              > 0.5 * np.sum(mass * md.shapes**2, axis=0))
     f = md.frequencies_hz[normal][skip:skip + 6]
     return f, stability.step_limit(lin, Integrator.EULER).limit_s
 

@@ -1,14 +1,14 @@
-"""Plates with transverse shear (the deflection split, ``shear: first_order``) against the
-shear-deformable reference (issue 27, lead (a)).
+"""Plates with transverse shear (``shear: first_order``: Mindlin triangles over deflection and
+rotation joints) against the shear-deformable reference (issue 27).
 
-    .venv/bin/python bench/plate_shear.py [--armature 0.03 0.1 0.3]
+    .venv/bin/python bench/plate_shear.py [--rotary 1 4 16]
 
 For the paper's 1 m, 50 kg sandwich and a held-out 0.7 x 0.5 m, 12 kg one, at the default
 24 cells: percent error of the first six plate-normal modes against the converged MITC4
 reference (satsim.theory.mindlin_plate, hard simple support = w and the tangential rotation
 held, clamped, free, and the paper's 60 normal edge springs at their perimeter points), for
-each shear-joint armature ratio, with the Euler step limit; then the Kirchhoff model
-(``shear: kirchhoff``) against the same reference.
+each rotary-inertia scale (``plate.ROTARY_INERTIA_SCALE``), with the Euler step limit; then
+the Kirchhoff model (``shear: kirchhoff``) against the same reference.
 """
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ def reference(a: float, b: float, mass: float, boundary: str) -> np.ndarray:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--armature", type=float, nargs="+", default=[0.03, 0.1, 0.3])
+    ap.add_argument("--rotary", type=float, nargs="+", default=[1.0, 4.0, 16.0])
     args = ap.parse_args()
     print("percent error of the first six plate-normal modes vs the MITC4 reference; "
           "Euler step limit")
@@ -74,15 +74,15 @@ def main() -> None:
             print(f"{a} x {b} m, {mass:g} kg, {boundary}: reference "
                   + " ".join(f"{f:.2f}" for f in ref) + " Hz")
             skip = 3 if boundary == "free" else 0
-            rows = [("kirchhoff", None)] + [("first_order", r) for r in args.armature]
+            rows = [("kirchhoff", None)] + [("first_order", r) for r in args.rotary]
             for shear, ratio in rows:
                 if ratio is not None:
-                    gen.SHEAR_ARMATURE = ratio
+                    gen.ROTARY_INERTIA_SCALE = ratio
                 model = PlateModel(kind="plate", plate=Plate(size=[a, b], mass=mass,
                                                              boundary=boundary, shear=shear))
                 f, dt = plate_normal_modes(model, ANALYSIS, flex_bending=False, skip=skip)
                 err = 100 * (f / ref - 1)
-                label = "kirchhoff" if ratio is None else f"split, armature {ratio:g} m"
+                label = "kirchhoff" if ratio is None else f"mindlin, rotary x{ratio:g}"
                 print(f"  {label:<24} {' '.join(f'{e:+6.2f}' for e in err)}   max "
                       f"{np.max(np.abs(err)):5.2f} %   dt_Euler {dt:.3g} s")
 

@@ -19,7 +19,8 @@ import numpy as np
 
 from satsim.errors import ScenarioError
 from satsim.modelgen import laminate as lam
-from satsim.modelgen.bending import BendingTerm, bending_terms
+from satsim.modelgen.bending import BendingTerm, bending_terms, plate_d_matrix
+from satsim.modelgen.mindlin import mindlin_terms
 from satsim.modelgen.mjcf import fmt, new_mujoco, option, to_text
 from satsim.modelgen.plate_mesh import PlateMesh, perimeter_points, plate_mesh, recommended_mesh
 from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
@@ -47,9 +48,9 @@ class PlateDesign:
       springs: {(vertex, axis): (stiffness N/m, damping N s/m)} for elastic edges.
       normal_springs: vertices carrying the plate-normal springs (one entry per vertex).
       bending: rank-one terms of the bending energy (vertex indices of ``mesh``).
-      shear: rank-one terms of the transverse shear energy on the vertices' shear
-        deflections (axis 3, joint "s"); empty for ``shear: kirchhoff``.
-      shear_stiffness: (S_x, S_z) N/m, or None for ``shear: kirchhoff``.
+      shear_stiffness: (S_x, S_z) N/m for ``shear: first_order`` (then ``bending`` holds
+        the Mindlin triangle's terms over w, phi_x, phi_z: satsim.modelgen.mindlin), or None.
+      rotations: (n x 2) bool for ``first_order``: which vertices have a phi_x, phi_z joint.
     """
 
     shell: lam.EquivalentShell
@@ -60,45 +61,43 @@ class PlateDesign:
     springs: dict[tuple[int, str], tuple[float, float]]
     normal_springs: tuple[int, ...]
     bending: tuple[BendingTerm, ...]
-    shear: tuple[BendingTerm, ...] = ()
     shear_stiffness: tuple[float, float] | None = None
-
-    @property
-    def shear_vertices(self) -> frozenset[int]:
-        """The vertices with a shear-deflection joint (those the shear terms act on)."""
-        return frozenset(int(v) for term in self.shear for v in term.vertices)
+    rotations: np.ndarray | None = None
 
 
-#: Armature of a vertex's shear-deflection joint per unit vertex mass. The split w = w_b + w_s
-#: gives the two joints one mass (their sum moves the body), so their difference needs an
-#: inertia of its own: it adds 1/2 a |dw_s/dt|^2 to the kinetic energy and an internal mode
-#: of stiffness ~ bending + shear over inertia a, which sets the explicit step
-#: (docs/plate.md, bench/plate_shear.py).
-SHEAR_ARMATURE = 0.1
+#: Rotary inertia of the rotation joints per the laminate's own (int rho y^2 dy times the
+#: vertex's area). The explicit step is set by the rotations' damped modes and grows in
+#: proportion; the modes move by -1/2 (I / rho_h) k^2. On the 1 m paper plate at 24 cells
+#: (bench/plate_shear.py): x1 dt 1.9e-7 s, x4 7.5e-7 s with the first six modes within
+#: 0.1 % of x1's (the "within 0.2 %" of issue 27), x16 2.9e-6 s but up to 0.5 % low.
+ROTARY_INERTIA_SCALE = 4.0
 
 
-def shear_terms(vertices: np.ndarray, triangles: np.ndarray, pinned: np.ndarray,
-                shear_x: float, shear_z: float) -> list[BendingTerm]:
-    """Rank-one terms of 1/2 int S_x (dw_s/dx)^2 + S_z (dw_s/dz)^2 dA for a w_s linear on each
-    triangle (vertices (n x 2) in the plate's x, z; pinned vertices hold w_s = 0): per triangle
-    and direction the gradient row g over its moving vertices, k = A S |g|^2, c = g / |g|."""
-    out = []
-    for tri in np.asarray(triangles):
-        p = vertices[tri]
-        jac = np.array([p[1] - p[0], p[2] - p[0]])  # rows: edge vectors
-        area = 0.5 * abs(np.linalg.det(jac))
-        # grad N = inv(jac) applied to the reference gradients of N0, N1, N2
-        grads = np.linalg.solve(jac, np.array([[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]]))
-        keep = ~pinned[tri]
-        if not keep.any():
-            continue
-        for row, s in ((grads[0], shear_x), (grads[1], shear_z)):
-            g = row[keep]
-            norm = float(np.linalg.norm(g))
-            if norm < 1e-12 * float(np.max(np.abs(row))):
-                continue  # w_s of the moving vertices has no slope this way (the rest pinned)
-            out.append(BendingTerm(vertices=tri[keep].astype(int), axes=np.full(keep.sum(), 3),
-                                   coef=g / norm, stiffness=area * s * norm**2, kind="shear"))
+def held_rotations(mesh: PlateMesh, boundary: Boundary) -> np.ndarray:
+    """(n x 3) bool: (w, phi_x, phi_z) held per vertex. Pinned vertices hold w; a simply
+    supported edge also holds the rotation about its normal (phi_z on x = 0, a; phi_x on
+    z = 0, b: the hard support, as the Kirchhoff plate's pinned edge); clamped edges hold both."""
+    held = np.zeros((len(mesh.vertices), 3), bool)
+    held[:, 0] = mesh.pinned
+    if boundary in (Boundary.SIMPLY_SUPPORTED, Boundary.CLAMPED):
+        a, b = mesh.size
+        x, z = mesh.vertices[:, 0], mesh.vertices[:, 1]
+        tol = 1e-9 * max(a, b)
+        on_x = mesh.pinned & ((np.abs(x) < tol) | (np.abs(x - a) < tol))
+        on_z = mesh.pinned & ((np.abs(z) < tol) | (np.abs(z - b) < tol))
+        clamped = boundary is Boundary.CLAMPED
+        held[:, 1] = on_z | (clamped & mesh.pinned)
+        held[:, 2] = on_x | (clamped & mesh.pinned)
+    return held
+
+
+def vertex_areas(mesh: PlateMesh) -> np.ndarray:
+    """(n,) a third of the area of each triangle at every vertex (m^2)."""
+    p = mesh.vertices[mesh.triangles]
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    area = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    out = np.zeros(len(mesh.vertices))
+    np.add.at(out, mesh.triangles, np.repeat(area[:, None] / 3.0, 3, axis=1))
     return out
 
 
@@ -183,20 +182,21 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
     beta = damping_coefficient(plate.damping.ratio, plate.damping.reference_hz)
     points = np.column_stack([mesh.vertices[:, 0], np.zeros(len(mesh.vertices)),
                               mesh.vertices[:, 1]])
-    terms = bending_terms(points, mesh.triangles, bending=shell.bending, poisson=shell.poisson,
-                          normals=np.tile([0.0, 1.0, 0.0], (len(mesh.triangles), 1)),
-                          pinned=mesh.pinned, clamped=mesh.clamped_edges)
-    shear, stiffness = (), None
+    stiffness = rotations = None
     if plate.shear == "first_order":
         stiffness = lam.transverse_shear_stiffness(plate.laminate)
-        # Without supports w_s is defined up to a constant (w_b takes it without energy): one
-        # vertex holds w_s = 0, which removes that null mode and leaves the potential energy
-        # unrestricted (the armature's kinetic term does depend on which vertex holds it).
-        held = mesh.pinned if mesh.pinned.any() else np.arange(len(mesh.pinned)) == mesh.center
-        shear = tuple(shear_terms(mesh.vertices, mesh.triangles, held, *stiffness))
+        held = held_rotations(mesh, plate.boundary)
+        terms = mindlin_terms(mesh.vertices, mesh.triangles, held,
+                              plate_d_matrix(shell.bending, shell.poisson), *stiffness)
+        rotations = ~held[:, 1:]
+    else:
+        terms = bending_terms(points, mesh.triangles, bending=shell.bending,
+                              poisson=shell.poisson,
+                              normals=np.tile([0.0, 1.0, 0.0], (len(mesh.triangles), 1)),
+                              pinned=mesh.pinned, clamped=mesh.clamped_edges)
     return PlateDesign(shell=shell, rho_h=rho_h, mesh=mesh, drive=drive, beta=beta,
                        springs=springs, normal_springs=normal, bending=tuple(terms),
-                       shear=shear, shear_stiffness=stiffness)
+                       shear_stiffness=stiffness, rotations=rotations)
 
 
 def shear_corner_hz(model: PlateModel) -> float:
@@ -275,18 +275,29 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
                   directional="true")
     h = mesh.cell[0]
     patch = drive_patch_weights(mesh, d.drive) if drive_patch else {d.drive: 1.0}
-    for i in mesh.free:
+    rotary = (ROTARY_INERTIA_SCALE * lam.rotary_inertia(model.plate.laminate)
+              * vertex_areas(mesh)) if d.rotations is not None else None
+    moving = [int(i) for i in range(len(mesh.vertices))
+              if not mesh.pinned[i] or (d.rotations is not None and d.rotations[i].any())]
+    for i in moving:
         x, z = mesh.vertices[i]
         body = ET.SubElement(world, "body", name=vertex_body(i), pos=fmt([x, 0.0, z]))
-        m = float(mesh.mass[i])
-        # Point mass on slide joints: the rotational inertia never enters; keep it positive.
-        inertia = 0.4 * m * (0.25 * h) ** 2
-        ET.SubElement(body, "inertial", pos="0 0 0", mass=fmt(m), diaginertia=fmt([inertia] * 3))
-        for axis, vec in _AXES.items():
-            ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="slide", axis=fmt(vec))
-        if d.shear and i in d.shear_vertices:  # w = w_b (joint y, bending) + w_s (joint s)
-            ET.SubElement(body, "joint", name=vertex_joint(i, "s"), type="slide",
-                          axis=fmt(_AXES["y"]), armature=fmt(SHEAR_ARMATURE * m))
+        m = float(mesh.mass[i]) if not mesh.pinned[i] else 1e-3 * float(np.max(mesh.mass))
+        # Point mass on slide joints: the rotational inertia never enters (Kirchhoff); keep it
+        # positive. With rotation joints it is the section's rotary inertia about x and z.
+        inertia = [0.4 * m * (0.25 * h) ** 2] * 3
+        if rotary is not None:
+            inertia = [float(rotary[i])] * 3  # about y: no joint, any valid value
+        ET.SubElement(body, "inertial", pos="0 0 0", mass=fmt(m), diaginertia=fmt(inertia))
+        if not mesh.pinned[i]:
+            for axis, vec in _AXES.items():
+                ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="slide",
+                              axis=fmt(vec))
+        if d.rotations is not None:  # phi_x: hinge about z; phi_z: hinge about x
+            for k, (axis, vec) in enumerate((("px", (0.0, 0.0, 1.0)), ("pz", (1.0, 0.0, 0.0)))):
+                if d.rotations[i, k]:
+                    ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="hinge",
+                                  axis=fmt(vec))
         if i == mesh.center:
             ET.SubElement(body, "site", name="center_site", size=fmt(0.01 * max(a, b)))
         if i == d.drive:
@@ -295,8 +306,9 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
             ET.SubElement(body, "site", name=f"drive_site_v{i}", size=fmt(0.005 * max(a, b)))
 
     bodies, local = [], []
+    has_body = set(moving)
     for i, (x, z) in enumerate(mesh.vertices):
-        if mesh.pinned[i]:
+        if i not in has_body:
             bodies.append("world")
             local.append(fmt([x, 0.0, z]))
         else:
@@ -311,11 +323,8 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
     if not flex_bending:
         add_bending_tendons(tendons, list(d.bending), joint=vertex_joint, beta=d.beta,
                             prefix=f"{_PREFIX}_bend")
-    if d.shear:
-        if flex_bending:
-            raise ValueError("flex_bending compares Kirchhoff plates: shear must be kirchhoff")
-        add_bending_tendons(tendons, list(d.shear), joint=vertex_joint, beta=d.beta,
-                            prefix=f"{_PREFIX}_shear")
+    if d.rotations is not None and flex_bending:
+        raise ValueError("flex_bending compares Kirchhoff plates: shear must be kirchhoff")
     if d.springs:
         # MuJoCo 4.x rejects joint damping on flex vertex bodies: each edge spring-dashpot is
         # a fixed tendon over one vertex slide joint (length = joint displacement).
@@ -323,8 +332,6 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
             fixed = ET.SubElement(tendons, "fixed", name=spring_tendon(v, axis), stiffness=fmt(k),
                                   damping=fmt(c), springlength="0")
             ET.SubElement(fixed, "joint", joint=vertex_joint(v, axis), coef="1")
-            if v in d.shear_vertices and axis == "y":  # the spring holds all of w_b + w_s
-                ET.SubElement(fixed, "joint", joint=vertex_joint(v, "s"), coef="1")
     actuators = ET.SubElement(root, "actuator")
     ET.SubElement(actuators, "general", name="drive", site="drive_site", gear="0 1 0 0 0 0",
                   gainprm="1", biasprm="0 0 0")
@@ -363,8 +370,8 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         "mass": f"{model.plate.mass:g} kg, rho_h = {d.rho_h:.6g} kg/m^2 "
                 f"(laminate {shell.mass_per_area:.6g} kg/m^2 + non-structural)",
         "mesh": (f"{len(mesh.vertices)} vertices ({len(mesh.free)} moving, nv = "
-                 f"{3 * len(mesh.free) + len(d.shear_vertices)}), {len(mesh.triangles)} "
-                 f"triangles, ends = {mesh.ends}"),
+                 f"{3 * len(mesh.free) + (0 if d.rotations is None else int(d.rotations.sum()))}"
+                 f"), {len(mesh.triangles)} triangles, ends = {mesh.ends}"),
         "bending": f"{len(d.bending)} fixed tendons (rotation-free Kirchhoff triangles and "
                    f"dispersion correction); flex bending off",
         "damping": f"bending beta = {d.beta:.6g} s: zeta(f) = {model.plate.damping.ratio:g} * f / "
@@ -372,13 +379,13 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         "known_errors": (f"Kirchhoff shell: core shear lowers a mode at f to ~f (1 + f / "
                          f"{shear_corner_hz(model):.4g} Hz)^-1/2"),
     }
-    if d.shear:
+    if d.rotations is not None:
         sx, sz = d.shear_stiffness
-        notes["shear"] = (f"first order: w = w_b + w_s on {len(d.shear_vertices)} vertices, "
-                          f"{len(d.shear)} shear tendons, S_x = {sx:.6g}, S_z = {sz:.6g} N/m, "
-                          f"armature {SHEAR_ARMATURE:g} x vertex mass (docs/plate.md section 5)")
-        notes["known_errors"] = ("rotations are grad w_b: exact for hard simple support, "
-                                 "stiff on clamped and free edges (docs/plate.md section 5)")
+        notes["bending"] = (f"{len(d.bending)} fixed tendons: Mindlin triangles (bending and "
+                            f"transverse shear over w, phi_x, phi_z; satsim.modelgen.mindlin)")
+        notes["shear"] = (f"first order: S_x = {sx:.6g}, S_z = {sz:.6g} N/m, rotary inertia "
+                          f"{ROTARY_INERTIA_SCALE:g} x the laminate's (docs/plate.md section 5)")
+        notes["known_errors"] = "rotations' own damping beta k as the bending's"
     return GeneratedModel(name=name, xml=to_text(root), inputs=("drive",),
                           outputs=tuple(outputs), notes=notes,
                           input_patterns={"drive": pattern} if drive_patch else {})

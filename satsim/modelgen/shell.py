@@ -32,7 +32,7 @@ from satsim.modelgen.mjcf import fmt
 #: zeta = pi f 1e-12 is below 1e-8 at the highest in-plane mode.
 MEMBRANE_DAMPING_S = 1e-12
 
-_AXES = "xyzs"  # "s": a vertex's shear deflection joint (plate.py)
+_AXES = ("x", "y", "z", "px", "pz")  # slides; hinges phi_x, phi_z (modelgen.mindlin)
 
 
 def add_membrane_flex(deformable: ET.Element, name: str, *, bodies: list[str], vertex: list[str],

@@ -1,10 +1,11 @@
-"""Plates with transverse shear (``model.plate.shear: first_order``, the deflection split
-w = w_b + w_s) against the shear-deformable reference satsim.theory.mindlin_plate (issue 27).
+"""Plates with transverse shear (``model.plate.shear: first_order``: Mindlin triangles over the
+vertices' deflection and rotation joints) against the shear-deformable reference
+satsim.theory.mindlin_plate (issue 27).
 
-The reference is independent of the generator (its own mesh, elements and rotations); both
+The reference is independent of the generator (MITC4 quadrilaterals on its own grid); both
 take the laminate's S from satsim.modelgen.laminate.transverse_shear_stiffness, which
-tests/theory/test_mindlin_plate.py checks against its closed-form limits. Plates differ in
-size and mass from the shipped ones.
+tests/theory/test_mindlin_plate.py checks against its closed-form limits. The plate here is a
+held-out size and mass (no shipped scenario has it).
 """
 
 from __future__ import annotations
@@ -25,12 +26,14 @@ from satsim.theory import mindlin_plate as mp
 SIZE, MASS = (0.8, 0.6), 20.0
 ANALYSIS = Analysis(method="frequency_domain", frequencies_hz=[10.0], timestep_s=1e-7,
                     integrator="Euler")
-#: Simply supported, default mesh, against the reference: the split is exact for SS modes
-#: (phi = grad w_b), so what is left is the mesh and the shear joints' armature (it adds
-#: 1/2 a |dw_s/dt|^2 to the kinetic energy, lowering the modes with most shear): measured
-#: +0.2, -0.2, -0.8, -1.3 % on modes 1-4 of this plate.
-SS_RTOL = 0.015
-#: S -> infinity must give back the Kirchhoff model (issue 27: within 1 %).
+EDGE_KINDS = {"simply_supported": "ss_hard", "clamped": "clamped", "free": "free"}
+#: First six modes at the default mesh against the reference (issue 27 asks 2 %): measured on
+#: this plate within 0.5 % for every boundary (bench/plate_shear.py: 1 m and 0.7 x 0.5 m plates
+#: within 0.45 %, the paper's edge springs included).
+SIX_MODES_RTOL = 0.01
+#: S -> infinity gives back the Kirchhoff plate (issue 27: within 1 %); the stabilised shear
+#: keeps the element free of locking there (measured within 0.88 %: the two elements' own
+#: discretisation errors, 0.4 % each at this mesh, differ).
 KIRCHHOFF_LIMIT_RTOL = 0.01
 
 
@@ -42,71 +45,77 @@ def plate(boundary: str, shear: str = "first_order", laminate: Laminate | None =
 
 
 def normal_modes(model: PlateModel, count: int = 6, skip: int = 0) -> np.ndarray:
-    """The first ``count`` plate-normal modes (Hz) after ``skip`` rigid ones."""
+    """The first ``count`` plate-normal modes (Hz) after ``skip`` rigid ones: the modes whose
+    kinetic energy is mostly in the plate-normal slides."""
     plant = compile_plant(gen.plate_mjcf(model, ANALYSIS, name="shear"))
-    md = linear.modes(linear.linearize(plant), 40)
+    lin = linear.linearize(plant)
+    md = linear.modes(lin, 40)
     m = plant.model
-    y = np.array([m.jnt_dofadr[j] for j in range(m.njnt) if m.jnt_axis[j][1] > 0.5])
-    normal = np.sum(md.shapes[y] ** 2, axis=0) > 0.5 * np.sum(md.shapes**2, axis=0)
+    y = np.array([m.jnt_dofadr[j] for j in range(m.njnt)
+                  if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE and m.jnt_axis[j][1] > 0.5])
+    mass = np.diag(lin.M)[:, None]
+    normal = (np.sum(mass[y] * md.shapes[y] ** 2, axis=0)
+              > 0.5 * np.sum(mass * md.shapes**2, axis=0))
     return md.frequencies_hz[normal][skip:skip + count]
 
 
-def reference(edges: str, count: int = 6) -> np.ndarray:
+def reference(edges: str, count: int = 6, springs=()) -> np.ndarray:
     shell = lam.equivalent_shell(Laminate())
     sx, sz = lam.transverse_shear_stiffness(Laminate())
     p = mp.MindlinPlate(*SIZE, mp.isotropic_d(shell.bending, shell.poisson), sx, sz,
                         MASS / (SIZE[0] * SIZE[1]))
-    return mp.converged_frequencies(p, (edges,) * 4, count=count)
+    skip = 1.0 if edges == "free" and not springs else None
+    return mp.converged_frequencies(p, (edges,) * 4, count=count, springs=springs,
+                                    skip_below_hz=skip)
 
 
-def test_simply_supported_sandwich_matches_the_shear_reference():
-    f = normal_modes(plate("simply_supported"), count=4)
-    ref = reference("ss_hard", count=4)
-    np.testing.assert_allclose(f, ref, rtol=SS_RTOL)
-    kirchhoff = normal_modes(plate("simply_supported", shear="kirchhoff"), count=4)
-    assert np.all(kirchhoff > 1.05 * ref)  # the core's shear is 5-20 % of these modes
+@pytest.mark.parametrize("boundary", ["simply_supported", "clamped", "free"])
+def test_sandwich_plate_matches_the_shear_reference(boundary):
+    f = normal_modes(plate(boundary), skip=3 if boundary == "free" else 0)
+    ref = reference(EDGE_KINDS[boundary])
+    np.testing.assert_allclose(f, ref, rtol=SIX_MODES_RTOL)
+    kirchhoff = normal_modes(plate(boundary, shear="kirchhoff"),
+                             skip=3 if boundary == "free" else 0)
+    assert np.max(kirchhoff / ref) > 1.05  # the core's shear matters on these modes
 
 
-def test_infinitely_stiff_core_gives_back_the_kirchhoff_plate():
-    core = Core(g13=Core().g13 * 1e5, g23=Core().g23 * 1e5)
-    stiff = Laminate(core=core)
-    for boundary, skip in (("simply_supported", 0), ("free", 3)):
-        with_shear = normal_modes(plate(boundary, laminate=stiff), skip=skip)
-        without = normal_modes(plate(boundary, shear="kirchhoff", laminate=stiff), skip=skip)
-        np.testing.assert_allclose(with_shear, without, rtol=KIRCHHOFF_LIMIT_RTOL)
+def test_paper_edge_springs_match_the_shear_reference():
+    model = plate("elastic")
+    d = gen.design(model, ANALYSIS)
+    springs = [(float(d.mesh.vertices[v][0]), float(d.mesh.vertices[v][1]), k)
+               for (v, axis), (k, _) in d.springs.items() if axis == "y"]
+    np.testing.assert_allclose(normal_modes(model), reference("free", springs=springs),
+                               rtol=SIX_MODES_RTOL)
 
 
-def test_free_plate_has_no_spurious_shear_mode():
-    # w_s is defined up to a constant without supports; one vertex holds it (plate.design).
+@pytest.mark.parametrize("boundary,skip", [("simply_supported", 0), ("clamped", 0), ("free", 3)])
+def test_infinitely_stiff_core_gives_back_the_kirchhoff_plate(boundary, skip):
+    stiff = Laminate(core=Core(g13=Core().g13 * 1e6, g23=Core().g23 * 1e6))
+    with_shear = normal_modes(plate(boundary, laminate=stiff), skip=skip)
+    without = normal_modes(plate(boundary, shear="kirchhoff", laminate=stiff), skip=skip)
+    np.testing.assert_allclose(with_shear, without, rtol=KIRCHHOFF_LIMIT_RTOL)
+
+
+def test_free_plate_has_only_rigid_body_zero_modes():
     plant = compile_plant(gen.plate_mjcf(plate("free"), ANALYSIS, name="shear"))
     f = linear.modes(linear.linearize(plant), 10).frequencies_hz
     assert np.all(f[:6] < 0.1) and f[6] > 10.0
 
 
-#: Stiff edge springs (2e7 N/m in all, ~0.2 of the plate's shear stiffness) on the soft-core
-#: plate, first three modes against the reference with springs at the same vertices:
-#: measured +0.6, +0.9, +0.5 % (springs on w_b alone: -34, -29, -19 %).
-SPRINGS_RTOL = 0.015
-
-
-def test_edge_springs_hold_the_whole_deflection():
-    edges = ElasticEdges(normal_stiffness=2.0e7, normal_damping=0.0, inplane_stiffness=3.0e4,
-                         inplane_damping=0.0)
-    model = plate("elastic", elastic=edges)
-    d = gen.design(model, ANALYSIS)
-    springs = [(float(d.mesh.vertices[v][0]), float(d.mesh.vertices[v][1]), k)
-               for (v, axis), (k, _) in d.springs.items() if axis == "y"]
-    shell = lam.equivalent_shell(Laminate())
-    sx, sz = lam.transverse_shear_stiffness(Laminate())
-    p = mp.MindlinPlate(*SIZE, mp.isotropic_d(shell.bending, shell.poisson), sx, sz,
-                        MASS / (SIZE[0] * SIZE[1]))
-    ref = mp.converged_frequencies(p, ("free",) * 4, springs=springs, count=3)
-    np.testing.assert_allclose(normal_modes(model, count=3), ref, rtol=SPRINGS_RTOL)
+def test_supports_hold_the_rotations_they_should():
+    # hard simple support: the rotation about the edge's normal held, the other free;
+    # clamped: both held (no rotation joint on the edge); free: both everywhere.
+    ss = gen.design(plate("simply_supported"), ANALYSIS)
+    x, z = ss.mesh.vertices[:, 0], ss.mesh.vertices[:, 1]
+    side = ss.mesh.pinned & np.isclose(x, 0.0) & ~np.isclose(z, 0.0) & ~np.isclose(z, SIZE[1])
+    assert side.any() and np.all(ss.rotations[side] == [True, False])
+    cl = gen.design(plate("clamped"), ANALYSIS)
+    assert not cl.rotations[cl.mesh.pinned].any()
+    assert gen.design(plate("free"), ANALYSIS).rotations.all()
 
 
 def test_the_shear_model_steps_without_warnings():
-    model = plate("clamped")
-    generated = gen.plate_mjcf(model, ANALYSIS, name="shear")
+    generated = gen.plate_mjcf(plate("simply_supported"), ANALYSIS, name="shear")
     plant = compile_plant(generated)
     m = plant.model
     d = mujoco.MjData(m)
@@ -116,18 +125,9 @@ def test_the_shear_model_steps_without_warnings():
     assert np.all(np.isfinite(d.qpos))
 
 
-@pytest.mark.parametrize("field,value", [("g13", 0.0), ("g23", -1.0e6)])
-def test_bad_core_shear_modulus_is_refused_with_its_field(field, value):
-    raw = load_raw("scenarios/plate_modes_ss.yaml",
-                   ["model.plate.shear=first_order",
-                    f"model.plate.laminate.core.{field}={value}"])
-    with pytest.raises(ScenarioError, match=rf"model\.plate\.laminate\.core\.{field}"):
-        validate(raw)
-
-
-def test_mode_shape_plots_show_the_whole_deflection():
-    # satsim modes --png draws w = w_b + w_s: the vertex body's plate-normal motion, which
-    # the body's position Jacobian gives independently of the joint layout.
+def test_mode_shape_plots_show_the_deflection():
+    # satsim modes --png draws the vertex bodies' plate-normal motion, which the body's
+    # position Jacobian gives independently of the joint layout.
     from satsim.outputs.modes.plots import plate_normal_shapes
 
     plant = compile_plant(gen.plate_mjcf(plate("simply_supported"), ANALYSIS, name="shear"))
@@ -143,3 +143,12 @@ def test_mode_shape_plots_show_the_whole_deflection():
             continue
         mujoco.mj_jacBody(m, d, jac, None, body)
         np.testing.assert_allclose(w[i], jac[1] @ shapes, atol=1e-12)
+
+
+@pytest.mark.parametrize("field,value", [("g13", 0.0), ("g23", -1.0e6)])
+def test_bad_core_shear_modulus_is_refused_with_its_field(field, value):
+    raw = load_raw("scenarios/plate_modes_ss.yaml",
+                   ["model.plate.shear=first_order",
+                    f"model.plate.laminate.core.{field}={value}"])
+    with pytest.raises(ScenarioError, match=rf"model\.plate\.laminate\.core\.{field}"):
+        validate(raw)

@@ -36,7 +36,7 @@ def plate_normal_shapes(model: mujoco.MjModel, shapes: np.ndarray, *, flex: int 
     for i, body in enumerate(bodies):
         for j in range(model.body_jntadr[body], model.body_jntadr[body] + model.body_jntnum[body]):
             if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE and abs(model.jnt_axis[j][1]) > 0.5:
-                w[i] += shapes[model.jnt_dofadr[j]] * np.sign(model.jnt_axis[j][1])  # w_b + w_s
+                w[i] += shapes[model.jnt_dofadr[j]] * np.sign(model.jnt_axis[j][1])
     eadr, enum = int(model.flex_elemdataadr[flex]), int(model.flex_elemnum[flex])
     tri = model.flex_elem[eadr:eadr + 3 * enum].reshape(-1, 3)
     return xyz[:, [0, 2]].copy(), tri.copy(), w
