@@ -152,3 +152,30 @@ def test_bad_core_shear_modulus_is_refused_with_its_field(field, value):
                     f"model.plate.laminate.core.{field}={value}"])
     with pytest.raises(ScenarioError, match=rf"model\.plate\.laminate\.core\.{field}"):
         validate(raw)
+
+
+#: Time domain (RK4 at 0.9 of the model's limit, a two-cycle dwell after one settling cycle) vs
+#: the linearised FRF at 120 Hz on the spring-held plate, the ring-spread drive: the edge
+#: springs' force and the centre's acceleration. The dwell starts on the linear model's periodic
+#: orbit, so what is left is MuJoCo's stepping of the hinge and tendon model against its own
+#: linearisation (measured 2.4e-7 dB; the Kirchhoff plate's test above holds 0.03 dB).
+DWELL_DB = 0.05
+
+
+def test_time_domain_of_the_shear_plate_matches_its_frf():
+    from satsim.scenario.schema import Dwell, Integrator, Settle
+    from satsim.simulation import dwell, stability
+
+    model = PlateModel(kind="plate", plate=Plate(size=[0.6, 0.45], mass=8.0, boundary="elastic",
+                                                 cells=8, shear="first_order"))
+    probe = compile_plant(gen.plate_mjcf(model, ANALYSIS, name="dwell", drive_patch=True))
+    lin = linear.linearize(probe)
+    dt = 0.9 * stability.step_limit(lin, Integrator.RK4).limit_s
+    an = Analysis(method="sine_dwell", frequencies_hz=[120.0], timestep_s=dt, integrator="RK4",
+                  settle=Settle(cycles=1.0, min_time_s=0.0), dwell=Dwell(cycles=2.0, min_time_s=0.0))
+    plant = compile_plant(gen.plate_mjcf(model, an, name="dwell", drive_patch=True))
+    f = np.array([120.0])
+    ref = linear.frf(lin, f)[0]
+    r = dwell.sine_dwell(plant, lin, f, an)
+    err = 20 * np.log10(np.abs(r.response[0]) / np.abs(ref))
+    assert np.all(np.abs(err) < DWELL_DB), dict(zip(plant.output_names, err))
