@@ -20,13 +20,14 @@ import numpy as np
 
 from satsim.errors import ScenarioError
 from satsim.modelgen import laminate as lam
-from satsim.modelgen.bending import bending_terms
+from satsim.modelgen import mindlin
+from satsim.modelgen.bending import BendingTerm, bending_terms, plate_d_matrix
 from satsim.modelgen.box_mesh import FACES, BoxMesh, box_mesh, face_point, point_weights
 from satsim.modelgen.isolator import AXES, add_isolator, isolator_geometry, new_parts
 from satsim.modelgen.mjcf import fmt, to_text
 from satsim.modelgen.payload import BODY as PAYLOAD_BODY
 from satsim.modelgen.payload import Carrier, add_mount_springs, add_payload_body, payload_outputs
-from satsim.modelgen.plate import damping_coefficient
+from satsim.modelgen.plate import ROTARY_INERTIA_SCALE, damping_coefficient
 from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
 from satsim.modelgen.types import GeneratedModel, OutputSpec, Report, SensorTerm
 from satsim.scenario.schema import Analysis, BottomJoint, CubeModel
@@ -97,10 +98,65 @@ def box_bending(mesh: BoxMesh, shell: lam.EquivalentShell, *,
                          normals=normals, pinned=pin)
 
 
+#: Term axes of a box vertex's hinge joints about world x, y, z (shell._AXES).
+HINGE_AXES = (5, 6, 7)
+
+
+def box_hinges(mesh: BoxMesh) -> dict[int, tuple[int, ...]]:
+    """{vertex: world axes of its rotation joints}: a vertex on one face turns about that
+    face's two in-plane axes (no drilling joint); a fold vertex about all three (its rotation
+    is shared by the faces that meet there)."""
+    faces_of: dict[int, list[str]] = {}
+    for face, ids in mesh.face_vertices.items():
+        for i in ids:
+            faces_of.setdefault(int(i), []).append(face)
+    out = {}
+    for i, faces in faces_of.items():
+        _, _, ra, ca = FACES[faces[0]]
+        out[i] = tuple(sorted((ra, ca))) if len(faces) == 1 else (0, 1, 2)
+    return out
+
+
+def box_mindlin(mesh: BoxMesh, shell: lam.EquivalentShell, shear: tuple[float, float]
+                ) -> list[BendingTerm]:
+    """Rank-one terms of the box's bending and core shear (Mindlin triangles per face,
+    satsim.modelgen.mindlin), on the vertices' slides and hinges: the face's deflection is the
+    slide along its normal, its slopes phi_u = -theta . (n x e_u) of the vertex rotation theta
+    (the normal tilts by theta x n). S_x of the laminate along each face's row axis."""
+    D = plate_d_matrix(shell.bending, shell.poisson)
+    out = []
+    for face, tri in mesh.faces.items():
+        fixed, _, ra, ca = FACES[face]
+        n = face_normal(face)
+        # element DOF (w, phi_u, phi_v) of a vertex -> (term axis, sign)
+        maps = [(fixed, float(n[fixed]))]
+        for e_axis in (ra, ca):
+            e = np.zeros(3)
+            e[e_axis] = 1.0
+            c = -np.cross(n, e)  # phi = theta . c
+            axis = int(np.argmax(np.abs(c)))
+            maps.append((HINGE_AXES[axis], float(c[axis])))
+        uv = mesh.points[:, [ra, ca]]
+        for t in tri:
+            k = mindlin.triangle_stiffness(uv[t], D, *shear)
+            lam_, vec = np.linalg.eigh(k)
+            verts = np.repeat(t, 3)
+            axes = np.array([maps[c][0] for _ in t for c in range(3)])
+            signs = np.array([maps[c][1] for _ in t for c in range(3)])
+            for value, v in zip(lam_, vec.T):
+                if value > 1e-10 * lam_[-1]:
+                    out.append(BendingTerm(vertices=verts.astype(int), axes=axes,
+                                           coef=v * signs, stiffness=float(value),
+                                           kind="mindlin"))
+    return out
+
+
 def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell, beta: float,
                   radius: float, pinned: frozenset[int] = frozenset(),
                   carrier: Carrier | None = None,
-                  native_bending: bool = False) -> dict[int, ET.Element]:
+                  native_bending: bool = False,
+                  shear: tuple[float, float] | None = None,
+                  rotary: float = 0.0) -> dict[int, ET.Element]:
     """Vertex bodies (point masses on x/y/z slides), one membrane flex per face, the box's
     bending tendons. Vertices in ``pinned`` are held by the world; those of ``carrier``
     are child bodies of its rigid body, without joints of their own (a rigid payload's
@@ -109,7 +165,15 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
     ``native_bending`` (comparisons only: bench/native_bending.py, docs/flex_bending.md):
     MuJoCo's own 2D flex bending (4.2's CR1) instead of the tendons, one folded flex per set
     of faces that share vertices (the whole box, or the bottom and the other five), at rest
-    folded (4.2 stores a rest dihedral angle per edge), flex damping beta on all of it."""
+    folded (4.2 stores a rest dihedral angle per edge), flex damping beta on all of it.
+
+    ``shear``: (S_x, S_z) N/m for Mindlin faces (:func:`box_mindlin`) instead of the Kirchhoff
+    tendons; each vertex gets hinge joints (:func:`box_hinges`) with ``rotary`` (kg, per area)
+    times its area as their inertia."""
+    if shear is not None and (pinned or carrier is not None):
+        raise ValueError("shear: no pinned or carried vertices (a rigid payload's mounts)")
+    hinges = box_hinges(mesh) if shear is not None else {}
+    rho_h = mesh.mass.sum() / (len(mesh.faces) * L * L)
     bodies: dict[int, ET.Element] = {}
     carried = carrier.vertices if carrier is not None else frozenset()
     h = mesh.cell
@@ -122,10 +186,14 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
         else:
             body = ET.SubElement(parts.worldbody, "body", name=vertex_body(i), pos=fmt(p))
         m = float(mesh.mass[i])
-        inertia = 0.4 * m * (0.25 * h) ** 2
+        # point masses: the rotational inertia enters only with the hinges (then the section's)
+        inertia = 0.4 * m * (0.25 * h) ** 2 if not hinges else rotary * m / rho_h
         ET.SubElement(body, "inertial", pos="0 0 0", mass=fmt(m), diaginertia=fmt([inertia] * 3))
         for axis, vec in _AXIS_VEC.items() if i not in carried else ():
             ET.SubElement(body, "joint", name=f"v{i}_{axis}", type="slide", axis=vec)
+        for a in hinges.get(i, ()):
+            ET.SubElement(body, "joint", name=f"v{i}_r{'xyz'[a]}", type="hinge",
+                          axis=_AXIS_VEC["xyz"[a]])
         bodies[i] = body
     deformable = ET.SubElement(parts.root, "deformable")
     if native_bending:
@@ -155,8 +223,9 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
             return carrier.joints(mesh.points[v], axis)
         return f"v{v}_{axis}"
 
-    add_bending_tendons(parts.tendon, box_bending(mesh, shell, pinned=pinned), joint=joint,
-                        beta=beta)
+    terms = (box_mindlin(mesh, shell, shear) if shear is not None
+             else box_bending(mesh, shell, pinned=pinned))
+    add_bending_tendons(parts.tendon, terms, joint=joint, beta=beta)
     return bodies
 
 
@@ -232,9 +301,16 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
             pick = vertex_picker(mesh, top_free)
             carrier = Carrier(body, payload_geo.com,
                               frozenset(pick(p) for p in payload_geo.mounts))
+    shear = None
+    if cube.shear == "first_order":
+        if carrier is not None:
+            raise ScenarioError("model.cube.shear: first_order is not offered with a rigid "
+                                "payload (payload.mounts.rigid); use spring mounts")
+        shear = lam.transverse_shear_stiffness(cube.laminate)
     bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta,
                            radius=0.5 * lam.thickness(cube.laminate), carrier=carrier,
-                           native_bending=native_bending)
+                           native_bending=native_bending, shear=shear,
+                           rotary=ROTARY_INERTIA_SCALE * lam.rotary_inertia(cube.laminate))
     h = mesh.cell
     if elastic:
         _elastic_bottom(parts, model, mesh, L)

@@ -32,7 +32,9 @@ from satsim.modelgen.mjcf import fmt
 #: zeta = pi f 1e-12 is below 1e-8 at the highest in-plane mode.
 MEMBRANE_DAMPING_S = 1e-12
 
-_AXES = ("x", "y", "z", "px", "pz")  # slides; hinges phi_x, phi_z (modelgen.mindlin)
+#: Joint suffixes by term axis: slides; a plate's hinges phi_x, phi_z (modelgen.mindlin); a
+#: box vertex's hinges about world x, y, z (modelgen.cube).
+_AXES = ("x", "y", "z", "px", "pz", "rx", "ry", "rz")
 
 
 def add_membrane_flex(deformable: ET.Element, name: str, *, bodies: list[str], vertex: list[str],

@@ -257,6 +257,9 @@ class Cube(Strict):
     elastic: ElasticEdges = ElasticEdges()
     laminate: Laminate = Laminate()
     damping: PlateDamping = PlateDamping()
+    #: As Plate.shear: "first_order" models the core's transverse shear (Mindlin triangles,
+    #: rotations shared at the folds); the laminate's x runs along each face's row axis.
+    shear: Literal["kirchhoff", "first_order"] = "kirchhoff"
 
 
 class PayloadMounts(Strict):
