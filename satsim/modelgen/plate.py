@@ -73,13 +73,15 @@ class PlateDesign:
 ROTARY_INERTIA_SCALE = 4.0
 
 
-def held_rotations(mesh: PlateMesh, boundary: Boundary) -> np.ndarray:
-    """(n x 3) bool: (w, phi_x, phi_z) held per vertex. Pinned vertices hold w; a simply
+def held_rotations(mesh: PlateMesh, boundary: Boundary, support: str = "hard") -> np.ndarray:
+    """(n x 3) bool: (w, phi_x, phi_z) held per vertex. Pinned vertices hold w; a hard simply
     supported edge also holds the rotation about its normal (phi_z on x = 0, a; phi_x on
-    z = 0, b: the hard support, as the Kirchhoff plate's pinned edge); clamped edges hold both."""
+    z = 0, b: as the Kirchhoff plate's pinned edge), a soft one nothing more; clamped edges
+    hold both."""
     held = np.zeros((len(mesh.vertices), 3), bool)
     held[:, 0] = mesh.pinned
-    if boundary in (Boundary.SIMPLY_SUPPORTED, Boundary.CLAMPED):
+    soft = boundary is Boundary.SIMPLY_SUPPORTED and support == "soft"
+    if boundary in (Boundary.SIMPLY_SUPPORTED, Boundary.CLAMPED) and not soft:
         a, b = mesh.size
         x, z = mesh.vertices[:, 0], mesh.vertices[:, 1]
         tol = 1e-9 * max(a, b)
@@ -183,9 +185,16 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
     points = np.column_stack([mesh.vertices[:, 0], np.zeros(len(mesh.vertices)),
                               mesh.vertices[:, 1]])
     stiffness = rotations = None
+    if plate.support == "soft" and (plate.boundary is not Boundary.SIMPLY_SUPPORTED
+                                    or plate.shear != "first_order"):
+        raise ScenarioError(
+            f"model.plate.support: 'soft' holds only the deflection of a simply supported "
+            f"edge, which needs the plate's own rotations: allowed with boundary: "
+            f"simply_supported and shear: first_order (here {plate.boundary.value}, "
+            f"{plate.shear})")
     if plate.shear == "first_order":
         stiffness = lam.transverse_shear_stiffness(plate.laminate)
-        held = held_rotations(mesh, plate.boundary)
+        held = held_rotations(mesh, plate.boundary, plate.support)
         terms = mindlin_terms(mesh.vertices, mesh.triangles, held,
                               plate_d_matrix(shell.bending, shell.poisson), *stiffness)
         rotations = ~held[:, 1:]

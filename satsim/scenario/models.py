@@ -126,6 +126,10 @@ class Plate(Strict):
     #: "first_order" adds the laminate's transverse shear stiffness per plate direction
     #: (for a sandwich the core's S = G_c d^2 / t_c; docs/plate.md).
     shear: Literal["kirchhoff", "first_order"] = "kirchhoff"
+    #: A simply supported edge holds w and the rotation about its normal ("hard", Navier's
+    #: support, the Kirchhoff plate's only one) or w alone ("soft", a knife edge: needs
+    #: ``shear: first_order``, whose rotations are free).
+    support: Literal["hard", "soft"] = "hard"
 
     @model_validator(mode="after")
     def _meshable(self) -> Plate:

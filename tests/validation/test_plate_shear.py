@@ -179,3 +179,24 @@ def test_time_domain_of_the_shear_plate_matches_its_frf():
     r = dwell.sine_dwell(plant, lin, f, an)
     err = 20 * np.log10(np.abs(r.response[0]) / np.abs(ref))
     assert np.all(np.abs(err) < DWELL_DB), dict(zip(plant.output_names, err))
+
+
+def test_soft_simple_support_matches_the_shear_reference():
+    # w held, both rotations free (a knife edge): below the hard support on every mode.
+    model = PlateModel(kind="plate", plate=Plate(size=list(SIZE), mass=MASS,
+                                                 boundary="simply_supported",
+                                                 shear="first_order", support="soft"))
+    f = normal_modes(model)
+    np.testing.assert_allclose(f, reference("ss_soft"), rtol=SIX_MODES_RTOL)
+    assert np.all(f < normal_modes(plate("simply_supported")))
+
+
+@pytest.mark.parametrize("sets", [["model.plate.support=soft"],
+                                  ["model.plate.support=soft", "model.plate.shear=first_order",
+                                   "model.plate.boundary=clamped"]])
+def test_soft_support_needs_shear_and_simple_support(sets):
+    from satsim.modelgen import generate
+
+    sc = validate(load_raw("scenarios/plate_modes_ss.yaml", sets))
+    with pytest.raises(ScenarioError, match=r"^model\.plate\.support: 'soft'"):
+        generate(sc)
