@@ -302,8 +302,10 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
             for axis, vec in _AXES.items():
                 ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="slide",
                               axis=fmt(vec))
-        if d.rotations is not None:  # phi_x: hinge about z; phi_z: hinge about x
-            for k, (axis, vec) in enumerate((("px", (0.0, 0.0, 1.0)), ("pz", (1.0, 0.0, 0.0)))):
+        if d.rotations is not None:
+            # the normal's slopes: turning by q about +z tilts it to slope phi_x = q, about -x
+            # to phi_z = q (so offset sites on the vertex move as the plate does)
+            for k, (axis, vec) in enumerate((("px", (0.0, 0.0, 1.0)), ("pz", (-1.0, 0.0, 0.0)))):
                 if d.rotations[i, k]:
                     ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="hinge",
                                   axis=fmt(vec))

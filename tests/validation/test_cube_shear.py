@@ -116,3 +116,30 @@ def test_shear_cube_steps_without_warnings_below_its_limit():
     mujoco.mj_step(m, d, 400)
     assert all(w.number == 0 for w in d.warning)
     assert np.all(np.isfinite(d.qpos)) and np.max(np.abs(d.qvel)) < 1.0
+
+
+@pytest.mark.parametrize("joint", ["rigid", "elastic"])
+@pytest.mark.parametrize("axis", [0, 1, 2])
+def test_a_rigid_rotation_of_the_box_stores_no_energy(joint, axis):
+    """Every vertex turned with the box (slides u = theta x r, hinges theta along their axes):
+    no bending, shear or joint tendon stretches, so the faces' slopes and the shared fold
+    rotations agree with rigid motion."""
+    import mujoco
+
+    from satsim.modelgen import generate
+    from satsim.simulation.plant import compile_plant
+
+    sc = validate(load_raw(f"scenarios/cube_{joint}.yaml", [
+        "model.cube.shear=first_order", "model.cube.cells=4", "model.wheels=[]"]))
+    m = compile_plant(generate(sc)).model
+    d = mujoco.MjData(m)
+    theta = np.zeros(3)
+    theta[axis] = 1e-3
+    for j in range(m.njnt):
+        adr = m.jnt_qposadr[j]
+        if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE:
+            d.qpos[adr] = theta @ m.jnt_axis[j]
+        elif m.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE:
+            d.qpos[adr] = np.cross(theta, m.body_pos[m.jnt_bodyid[j]]) @ m.jnt_axis[j]
+    mujoco.mj_forward(m, d)
+    assert np.max(np.abs(d.ten_length)) < 1e-12

@@ -200,3 +200,24 @@ def test_soft_support_needs_shear_and_simple_support(sets):
     sc = validate(load_raw("scenarios/plate_modes_ss.yaml", sets))
     with pytest.raises(ScenarioError, match=r"^model\.plate\.support: 'soft'"):
         generate(sc)
+
+
+@pytest.mark.parametrize("axis", [0, 1, 2])
+def test_a_rigid_rotation_stores_no_energy(axis):
+    """Turning the whole plate by theta (slides u = theta x r, every hinge by theta along its
+    axis) must stretch no bending or shear tendon: the hinges' senses are the geometric ones,
+    so sites offset from a vertex (the plate-isolator's legs) move with the plate."""
+    plant = compile_plant(gen.plate_mjcf(plate("free"), ANALYSIS, name="shear"))
+    m = plant.model
+    d = mujoco.MjData(m)
+    theta = np.zeros(3)
+    theta[axis] = 1e-3
+    for j in range(m.njnt):
+        body = m.jnt_bodyid[j]
+        adr = m.jnt_qposadr[j]
+        if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE:
+            d.qpos[adr] = theta @ m.jnt_axis[j]
+        else:
+            d.qpos[adr] = np.cross(theta, m.body_pos[body]) @ m.jnt_axis[j]
+    mujoco.mj_forward(m, d)
+    assert np.max(np.abs(d.ten_length)) < 1e-12
