@@ -1,4 +1,4 @@
-"""MuJoCo 4.0.1's flex bending vs satsim's bending tendons on free, SS and clamped plates.
+"""MuJoCo's flex bending vs satsim's bending tendons on free, SS and clamped plates.
 
 Prints, per mesh density, the first six elastic plate-normal modes of
 - NAFEMS FV12 (free square plate 10 x 10 x 0.05 m steel) against the benchmark and Leissa,

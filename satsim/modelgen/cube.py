@@ -137,17 +137,11 @@ def box_mindlin(mesh: BoxMesh, shell: lam.EquivalentShell, shear: tuple[float, f
             axis = int(np.argmax(np.abs(c)))
             maps.append((HINGE_AXES[axis], float(c[axis])))
         uv = mesh.points[:, [ra, ca]]
+        axes = np.tile([a for a, _ in maps], 3)
+        signs = np.tile([s for _, s in maps], 3)
         for t in tri:
-            k = mindlin.triangle_stiffness(uv[t], D, *shear)
-            lam_, vec = np.linalg.eigh(k)
-            verts = np.repeat(t, 3)
-            axes = np.array([maps[c][0] for _ in t for c in range(3)])
-            signs = np.array([maps[c][1] for _ in t for c in range(3)])
-            for value, v in zip(lam_, vec.T):
-                if value > 1e-10 * lam_[-1]:
-                    out.append(BendingTerm(vertices=verts.astype(int), axes=axes,
-                                           coef=v * signs, stiffness=float(value),
-                                           kind="mindlin"))
+            out += mindlin.rank_one_terms(mindlin.triangle_stiffness(uv[t], D, *shear),
+                                          np.repeat(t, 3), axes, signs)
     return out
 
 
@@ -386,6 +380,11 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
                      f"segments (x, y, z) {mesh.counts}, mean cell {h:.4g} m",
              "joints": f"bottom edges {cube.bottom_joint}; folds carry moment through the "
                        f"bending model"}
+    if shear is not None:
+        notes["shear"] = (f"first order (Mindlin faces, rotations shared at folds): S_x = "
+                          f"{shear[0]:.6g}, S_z = {shear[1]:.6g} N/m along each face's row and "
+                          f"column axes; rotary inertia {ROTARY_INERTIA_SCALE:g} x the "
+                          f"laminate's (docs/cube.md)")
     if payload is not None:
         kind = ("rigid: its mount vertices are child bodies of the payload" if carrier else
                 f"{payload.mounts.stiffness:g} N/m, {payload.mounts.damping or 0.0:g} N s/m per "

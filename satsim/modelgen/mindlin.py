@@ -79,6 +79,19 @@ def triangle_stiffness(p: np.ndarray, D: np.ndarray, shear_x: float, shear_z: fl
     return k
 
 
+def rank_one_terms(k: np.ndarray, vertices: np.ndarray, axes: np.ndarray,
+                   signs: np.ndarray | None = None) -> list[BendingTerm]:
+    """The eigenpairs of an element matrix ``k`` over DOFs (``vertices``, term ``axes``) as
+    rank-one terms, rigid motions (eigenvalues below _NULL of the largest) left out; ``signs``
+    (+-1 per DOF) turn element DOFs into the joints' senses."""
+    lam, vec = np.linalg.eigh(k)
+    if signs is not None:
+        vec = vec * signs[:, None]
+    return [BendingTerm(vertices=np.asarray(vertices, int), axes=np.asarray(axes), coef=v,
+                        stiffness=float(value), kind="mindlin")
+            for value, v in zip(lam, vec.T) if value > _NULL * lam[-1]]
+
+
 def mindlin_terms(vertices: np.ndarray, triangles: np.ndarray, held: np.ndarray,
                   D: np.ndarray, shear_x: float, shear_z: float) -> list[BendingTerm]:
     """Rank-one terms of the plate's bending and shear energy.
@@ -95,11 +108,6 @@ def mindlin_terms(vertices: np.ndarray, triangles: np.ndarray, held: np.ndarray,
         keep = ~held[tri].ravel()
         if not keep.any():
             continue
-        lam, vec = np.linalg.eigh(k[np.ix_(keep, keep)])
-        verts = np.repeat(tri, 3)[keep]
-        comp = np.tile(axes, 3)[keep]
-        for value, v in zip(lam, vec.T):
-            if value > _NULL * lam[-1]:
-                out.append(BendingTerm(vertices=verts.astype(int), axes=comp, coef=v,
-                                       stiffness=float(value), kind="mindlin"))
+        out += rank_one_terms(k[np.ix_(keep, keep)], np.repeat(tri, 3)[keep],
+                              np.tile(axes, 3)[keep])
     return out

@@ -182,8 +182,6 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
                             f"{plate.boundary.value} plate; choose a point inside the plate")
     springs, normal = _edge_springs(model, mesh) if plate.boundary is Boundary.ELASTIC else ({}, ())
     beta = damping_coefficient(plate.damping.ratio, plate.damping.reference_hz)
-    points = np.column_stack([mesh.vertices[:, 0], np.zeros(len(mesh.vertices)),
-                              mesh.vertices[:, 1]])
     stiffness = rotations = None
     if plate.support == "soft" and (plate.boundary is not Boundary.SIMPLY_SUPPORTED
                                     or plate.shear != "first_order"):
@@ -199,6 +197,8 @@ def design(model: PlateModel, analysis: Analysis) -> PlateDesign:
                               plate_d_matrix(shell.bending, shell.poisson), *stiffness)
         rotations = ~held[:, 1:]
     else:
+        points = np.column_stack([mesh.vertices[:, 0], np.zeros(len(mesh.vertices)),
+                                  mesh.vertices[:, 1]])
         terms = bending_terms(points, mesh.triangles, bending=shell.bending,
                               poisson=shell.poisson,
                               normals=np.tile([0.0, 1.0, 0.0], (len(mesh.triangles), 1)),
@@ -396,7 +396,9 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
                             f"transverse shear over w, phi_x, phi_z; satsim.modelgen.mindlin)")
         notes["shear"] = (f"first order: S_x = {sx:.6g}, S_z = {sz:.6g} N/m, rotary inertia "
                           f"{ROTARY_INERTIA_SCALE:g} x the laminate's (docs/plate.md section 5)")
-        notes["known_errors"] = "rotations' own damping beta k as the bending's"
+        notes["known_errors"] = ("the explicit step is set by the rotations' damped mesh "
+                                 "modes, several times finer than the Kirchhoff plate's "
+                                 "(docs/plate.md section 5)")
     return GeneratedModel(name=name, xml=to_text(root), inputs=("drive",),
                           outputs=tuple(outputs), notes=notes,
                           input_patterns={"drive": pattern} if drive_patch else {})
