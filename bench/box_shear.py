@@ -5,8 +5,8 @@
 
 For the main job's cube (1.145 m, 50 kg per face, the paper's laminate) with a rigid and an
 elastic bottom: the first N elastic modes of satsim.theory.cube_fe with DKQ (Kirchhoff) and
-with MITC4 (first-order shear, S = laminate.transverse_shear_stiffness along each face's
-element axes e1, e2 as the box mesh lays them), each the Richardson value of the ``--fe``
+with MITC4 (first-order shear, S = laminate.transverse_shear_stiffness, its ribbon entry along
+each face's default ``model.cube.ribbon`` axis), each the Richardson value of the ``--fe``
 meshes, and the shift. At a fold the shell shares the rotations of the two faces (each face's
 slope is then the rotation plus its own shear strain).
 """

@@ -117,12 +117,30 @@ def box_hinges(mesh: BoxMesh) -> dict[int, tuple[int, ...]]:
     return out
 
 
-def box_mindlin(mesh: BoxMesh, shell: lam.EquivalentShell, shear: tuple[float, float]
-                ) -> list[BendingTerm]:
+def face_shear(ribbon: dict[str, str], s_ribbon: float, s_across: float
+               ) -> dict[str, tuple[float, float]]:
+    """{face: (S_u, S_v)}: transverse shear stiffness (N/m) along each face's row axis u and
+    column axis v (box_mesh.FACES), given the world axis ('x', 'y' or 'z') of each face's
+    ribbon and the laminate's stiffness along (``s_ribbon``) and across (``s_across``) it.
+
+    Raises:
+      ValueError: a ribbon axis that is not in its face's plane.
+    """
+    out = {}
+    for face, (_, _, ra, ca) in FACES.items():
+        axis = "xyz".index(ribbon[face])
+        if axis not in (ra, ca):
+            raise ValueError(f"ribbon.{face}: {ribbon[face]!r} is not in the face's plane")
+        out[face] = (s_ribbon, s_across) if axis == ra else (s_across, s_ribbon)
+    return out
+
+
+def box_mindlin(mesh: BoxMesh, shell: lam.EquivalentShell,
+                shear: dict[str, tuple[float, float]]) -> list[BendingTerm]:
     """Rank-one terms of the box's bending and core shear (Mindlin triangles per face,
     satsim.modelgen.mindlin), on the vertices' slides and hinges: the face's deflection is the
     slide along its normal, its slopes phi_u = -theta . (n x e_u) of the vertex rotation theta
-    (the normal tilts by theta x n). S_x of the laminate along each face's row axis."""
+    (the normal tilts by theta x n). ``shear``: {face: (S_u, S_v)} (:func:`face_shear`)."""
     D = plate_d_matrix(shell.bending, shell.poisson)
     out = []
     for face, tri in mesh.faces.items():
@@ -140,7 +158,7 @@ def box_mindlin(mesh: BoxMesh, shell: lam.EquivalentShell, shear: tuple[float, f
         axes = np.tile([a for a, _ in maps], 3)
         signs = np.tile([s for _, s in maps], 3)
         for t in tri:
-            out += mindlin.rank_one_terms(mindlin.triangle_stiffness(uv[t], D, *shear),
+            out += mindlin.rank_one_terms(mindlin.triangle_stiffness(uv[t], D, *shear[face]),
                                           np.repeat(t, 3), axes, signs)
     return out
 
@@ -149,7 +167,7 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
                   radius: float, pinned: frozenset[int] = frozenset(),
                   carrier: Carrier | None = None,
                   native_bending: bool = False,
-                  shear: tuple[float, float] | None = None,
+                  shear: dict[str, tuple[float, float]] | None = None,
                   rotary: float = 0.0) -> dict[int, ET.Element]:
     """Vertex bodies (point masses on x/y/z slides), one membrane flex per face, the box's
     bending tendons. Vertices in ``pinned`` are held by the world; those of ``carrier``
@@ -161,7 +179,7 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
     of faces that share vertices (the whole box, or the bottom and the other five), at rest
     folded (4.2 stores a rest dihedral angle per edge), flex damping beta on all of it.
 
-    ``shear``: (S_x, S_z) N/m for Mindlin faces (:func:`box_mindlin`) instead of the Kirchhoff
+    ``shear``: {face: (S_u, S_v)} N/m for Mindlin faces (:func:`box_mindlin`) instead of the Kirchhoff
     tendons; each vertex gets hinge joints (:func:`box_hinges`) with ``rotary`` (kg, per area)
     times its area as their inertia."""
     if shear is not None and (pinned or carrier is not None):
@@ -300,7 +318,7 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
         if carrier is not None:
             raise ScenarioError("model.cube.shear: first_order is not offered with a rigid "
                                 "payload (payload.mounts.rigid); use spring mounts")
-        shear = lam.transverse_shear_stiffness(cube.laminate)
+        shear = face_shear(cube.ribbon.model_dump(), *lam.transverse_shear_stiffness(cube.laminate))
     bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta,
                            radius=0.5 * lam.thickness(cube.laminate), carrier=carrier,
                            native_bending=native_bending, shear=shear,
@@ -381,10 +399,12 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
              "joints": f"bottom edges {cube.bottom_joint}; folds carry moment through the "
                        f"bending model"}
     if shear is not None:
-        notes["shear"] = (f"first order (Mindlin faces, rotations shared at folds): S_x = "
-                          f"{shear[0]:.6g}, S_z = {shear[1]:.6g} N/m along each face's row and "
-                          f"column axes; rotary inertia {ROTARY_INERTIA_SCALE:g} x the "
-                          f"laminate's (docs/cube.md)")
+        s_r, s_a = lam.transverse_shear_stiffness(cube.laminate)
+        axes = ", ".join(f"{f} {a}" for f, a in cube.ribbon.model_dump().items())
+        notes["shear"] = (f"first order (Mindlin faces, rotations shared at folds): S = "
+                          f"{s_r:.6g} N/m along the ribbon, {s_a:.6g} N/m across; ribbon along "
+                          f"{axes}; rotary inertia {ROTARY_INERTIA_SCALE:g} x the laminate's "
+                          f"(docs/cube.md)")
     if payload is not None:
         kind = ("rigid: its mount vertices are child bodies of the payload" if carrier else
                 f"{payload.mounts.stiffness:g} N/m, {payload.mounts.damping or 0.0:g} N s/m per "

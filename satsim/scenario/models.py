@@ -245,6 +245,33 @@ def _default_wheels() -> list[WheelUnit]:
             for p, a, ax in layout]
 
 
+#: World axis normal to each face of the cube (0 x, 1 y, 2 z).
+CUBE_FACE_NORMALS = {"bottom": "y", "top": "y", "side_x0": "x", "side_x1": "x",
+                     "side_z0": "z", "side_z1": "z"}
+
+
+class CubeRibbon(Strict):
+    """World axis along which each face's laminate x runs: the honeycomb core's ribbon (its
+    axis 1, ``g13``) and the faces' 0 deg plies. An axis in the face's plane (not its normal).
+    The defaults: x on the top and bottom, horizontal on the sides."""
+
+    bottom: Literal["x", "y", "z"] = "x"
+    top: Literal["x", "y", "z"] = "x"
+    side_x0: Literal["x", "y", "z"] = "z"
+    side_x1: Literal["x", "y", "z"] = "z"
+    side_z0: Literal["x", "y", "z"] = "x"
+    side_z1: Literal["x", "y", "z"] = "x"
+
+    @model_validator(mode="after")
+    def _in_plane(self) -> CubeRibbon:
+        for face, normal in CUBE_FACE_NORMALS.items():
+            if getattr(self, face) == normal:
+                allowed = " or ".join(a for a in "xyz" if a != normal)
+                raise ValueError(f"@{face}: {normal!r} is the face's normal; allowed: "
+                                 f"{allowed} (an axis in the face's plane)")
+        return self
+
+
 class Cube(Strict):
     """Six honeycomb plates of edge ``size`` forming a closed box, y up (bottom plate normal).
 
@@ -262,8 +289,17 @@ class Cube(Strict):
     laminate: Laminate = Laminate()
     damping: PlateDamping = PlateDamping()
     #: As Plate.shear: "first_order" models the core's transverse shear (Mindlin triangles,
-    #: rotations shared at the folds); the laminate's x runs along each face's row axis.
+    #: rotations shared at the folds); the laminate's x runs along ``ribbon`` on every face.
     shear: Literal["kirchhoff", "first_order"] = "kirchhoff"
+    ribbon: CubeRibbon = CubeRibbon()
+
+    @model_validator(mode="after")
+    def _ribbon_per_face(self) -> Cube:
+        if "ribbon" in self.laminate.core.model_fields_set:
+            raise ValueError("@laminate.core.ribbon: not used on the cube; allowed: leave it out "
+                             "and give each face's ribbon axis in model.cube.ribbon (e.g. "
+                             "model.cube.ribbon.top: z)")
+        return self
 
 
 class PayloadMounts(Strict):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -67,6 +67,8 @@ class CubeSpec:
         ignored: rho_h = plate_mass / L^2). cells: quads per edge. bottom_joint: 'rigid' or
         'elastic'. damping_ratio, reference_hz: plate damping beta = 2 zeta / (2 pi f_ref) on
         the bending stiffness. isolator, wheels: the wheel units (empty: bare box).
+      ribbon: {face: world axis 'x' | 'y' | 'z'} along which ``shell.shear[0]`` runs on that
+        face (``shell.shear[1]`` across it); None: along each face's edge1 (FACES).
     """
 
     size: float
@@ -79,6 +81,7 @@ class CubeSpec:
     reference_hz: float = 50.0
     isolator: Hexapod = field(default_factory=Hexapod)
     wheels: tuple[WheelUnit, ...] = field(default_factory=tuple)
+    ribbon: dict[str, str] | None = None
 
     @property
     def rho_h(self) -> float:
@@ -108,10 +111,31 @@ def spec_from_model(model, shell: fe.Shell, cells: int, wheels: bool = True) -> 
                          iso.platform_radius, iso.height, iso.base_pair_angle_deg,
                          iso.platform_pair_angle_deg, iso.platform_mass,
                          iso.platform_thickness),
-        wheels=units)
+        wheels=units, ribbon=dict(c.ribbon.model_dump()))
 
 
 # -------------------------------------------------------------------------------- geometry
+
+
+def face_shells(spec: CubeSpec) -> dict[str, fe.Shell]:
+    """{face: shell} with ``shell.shear`` laid along each face's element axes (e1, e2) so that
+    its first entry runs along the face's ``spec.ribbon`` axis; {} without shear or ribbon.
+
+    Raises:
+      ValueError: a ribbon axis that is neither of the face's edges.
+    """
+    shell = spec.shell
+    if shell.shear is None or spec.ribbon is None:
+        return {}
+    out = {}
+    for name, _, e1, e2 in FACES:
+        axis = "xyz".index(spec.ribbon[name])
+        if axis not in (int(np.argmax(np.abs(e1))), int(np.argmax(np.abs(e2)))):
+            raise ValueError(f"ribbon {name}: {spec.ribbon[name]!r} is not in the face's plane")
+        along_e1 = axis == int(np.argmax(np.abs(e1)))
+        out[name] = replace(
+            shell, shear=shell.shear if along_e1 else shell.shear[::-1])
+    return out
 
 
 def box_mesh(size: float, cells: int, separate_bottom: bool) -> fe.ShellMesh:
@@ -235,7 +259,7 @@ def build_system(spec: CubeSpec) -> CubeSystem:
     mesh = box_mesh(L, spec.cells, separate_bottom=elastic)
     shell = fe.Shell(spec.shell.bending, spec.shell.poisson, spec.shell.membrane, spec.rho_h,
                      spec.shell.drill_factor, spec.shell.shear)
-    mats = fe.assemble(mesh, shell)
+    mats = fe.assemble(mesh, shell, face_shells(spec))
     nshell = mesh.dof_count
     nunits = len(spec.wheels)
     ndof = nshell + 6 * nunits

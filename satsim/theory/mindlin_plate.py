@@ -193,14 +193,16 @@ def frequencies(p: MindlinPlate, nx: int, nz: int, edges: tuple[str, str, str, s
 def converged_frequencies(p: MindlinPlate, edges, meshes=(24, 32, 48), count: int = 6,
                           springs=(), skip_below_hz: float | None = None) -> np.ndarray:
     """Richardson value (order 2 assumed, checked in the tests) of the two finest of ``meshes``
-    elements across the longer side, the other side scaled to near-square elements."""
+    elements across the longer side, the other side scaled to near-square elements. The mesh
+    size is the element's geometric mean side sqrt(a b / (n_x n_z)), so a rounded count on the
+    shorter side enters the extrapolation as it is."""
     vals = []
     hs = []
     for n in meshes:
         nx = n if p.a >= p.b else max(2, round(n * p.a / p.b))
         nz = n if p.b >= p.a else max(2, round(n * p.b / p.a))
         vals.append(frequencies(p, nx, nz, edges, count, springs, skip_below_hz))
-        hs.append(1.0 / n)
+        hs.append(float(np.sqrt(p.a * p.b / (nx * nz))))
     f1, f2 = vals[-2], vals[-1]
     r = (hs[-2] / hs[-1]) ** 2
     return f2 + (f2 - f1) / (r - 1)

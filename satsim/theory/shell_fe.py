@@ -359,11 +359,19 @@ def _sparse(values: np.ndarray, dofs: np.ndarray, ndof: int) -> sp.csr_matrix:
     return sp.coo_matrix((values.ravel(), (rows, cols)), shape=(ndof, ndof)).tocsr()
 
 
-def assemble(mesh: ShellMesh, shell: Shell) -> ShellMatrices:
-    """Global sparse stiffness (membrane + drilling, bending) and lumped mass of a mesh."""
+def assemble(mesh: ShellMesh, shell: Shell,
+             part_shells: dict[str, Shell] | None = None) -> ShellMatrices:
+    """Global sparse stiffness (membrane + drilling, bending) and lumped mass of a mesh.
+
+    ``part_shells``: {part name: shell} for parts whose stiffness differs from ``shell`` (e.g.
+    their shear axes turned); the mass is ``shell``'s everywhere."""
     frames = element_frames(mesh)
     xy = local_coordinates(mesh, frames)
     km, kb = _local_matrices(xy, shell)
+    for name, other in (part_shells or {}).items():
+        sel = mesh.part == mesh.part_names.index(name)
+        if other != shell and sel.any():
+            km[sel], kb[sel] = _local_matrices(xy[sel], other)
     t = _block_rotation(frames)
     tt = t.transpose(0, 2, 1)
     km_g, kb_g = tt @ km @ t, tt @ kb @ t
