@@ -7,7 +7,7 @@ For the paper's 1 m, 50 kg sandwich and a held-out 0.7 x 0.5 m, 12 kg one, at th
 24 cells: percent error of the first six plate-normal modes against the converged MITC4
 reference (satsim.theory.mindlin_plate, hard simple support = w and the tangential rotation
 held, clamped, free, and the paper's 60 normal edge springs at their perimeter points), for
-each rotary-inertia scale (``plate.ROTARY_INERTIA_SCALE``), with the Euler step limit; then
+each rotary-inertia scale (``model.plate.rotary_inertia_scale``), with the Euler step limit; then
 the Kirchhoff model (``shear: kirchhoff``) against the same reference.
 """
 
@@ -19,7 +19,6 @@ import numpy as np
 from plate_bending import plate_normal_modes
 
 from satsim.modelgen import laminate as lam
-from satsim.modelgen import plate as gen
 from satsim.scenario.schema import Analysis, ElasticEdges, Laminate, Plate, PlateModel
 from satsim.theory import mindlin_plate as mp
 
@@ -76,10 +75,10 @@ def main() -> None:
             skip = 3 if boundary == "free" else 0
             rows = [("kirchhoff", None)] + [("first_order", r) for r in args.rotary]
             for shear, ratio in rows:
-                if ratio is not None:
-                    gen.ROTARY_INERTIA_SCALE = ratio
+                extra = {"rotary_inertia_scale": ratio} if ratio is not None else {}
                 model = PlateModel(kind="plate", plate=Plate(size=[a, b], mass=mass,
-                                                             boundary=boundary, shear=shear))
+                                                             boundary=boundary, shear=shear,
+                                                             **extra))
                 f, dt = plate_normal_modes(model, ANALYSIS, flex_bending=False, skip=skip)
                 err = 100 * (f / ref - 1)
                 label = "kirchhoff" if ratio is None else f"mindlin, rotary x{ratio:g}"

@@ -27,7 +27,7 @@ from satsim.modelgen.isolator import AXES, add_isolator, isolator_geometry, new_
 from satsim.modelgen.mjcf import fmt, to_text
 from satsim.modelgen.payload import BODY as PAYLOAD_BODY
 from satsim.modelgen.payload import Carrier, add_mount_springs, add_payload_body, payload_outputs
-from satsim.modelgen.plate import ROTARY_INERTIA_SCALE, damping_coefficient
+from satsim.modelgen.plate import damping_coefficient
 from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
 from satsim.modelgen.types import GeneratedModel, OutputSpec, Report, SensorTerm
 from satsim.scenario.schema import Analysis, BottomJoint, CubeModel
@@ -322,7 +322,7 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
     bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta,
                            radius=0.5 * lam.thickness(cube.laminate), carrier=carrier,
                            native_bending=native_bending, shear=shear,
-                           rotary=ROTARY_INERTIA_SCALE * lam.rotary_inertia(cube.laminate))
+                           rotary=cube.rotary_inertia_scale * lam.rotary_inertia(cube.laminate))
     h = mesh.cell
     if elastic:
         _elastic_bottom(parts, model, mesh, L)
@@ -403,7 +403,7 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
         axes = ", ".join(f"{f} {a}" for f, a in cube.ribbon.model_dump().items())
         notes["shear"] = (f"first order (Mindlin faces, rotations shared at folds): S = "
                           f"{s_r:.6g} N/m along the ribbon, {s_a:.6g} N/m across; ribbon along "
-                          f"{axes}; rotary inertia {ROTARY_INERTIA_SCALE:g} x the laminate's "
+                          f"{axes}; rotary inertia {cube.rotary_inertia_scale:g} x the laminate's "
                           f"(docs/cube.md)")
     if payload is not None:
         kind = ("rigid: its mount vertices are child bodies of the payload" if carrier else

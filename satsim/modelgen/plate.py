@@ -65,12 +65,6 @@ class PlateDesign:
     rotations: np.ndarray | None = None
 
 
-#: Rotary inertia of the rotation joints per the laminate's own (int rho y^2 dy times the
-#: vertex's area). The explicit step is set by the rotations' damped modes and grows in
-#: proportion; the modes move by -1/2 (I / rho_h) k^2. On the 1 m paper plate at 24 cells
-#: (bench/plate_shear.py): x1 dt 1.9e-7 s, x4 7.5e-7 s with the first six modes within
-#: 0.1 % of x1's (the "within 0.2 %" of issue 27), x16 2.9e-6 s but up to 0.5 % low.
-ROTARY_INERTIA_SCALE = 4.0
 
 
 def held_rotations(mesh: PlateMesh, boundary: Boundary, support: str = "hard") -> np.ndarray:
@@ -284,7 +278,7 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
                   directional="true")
     h = mesh.cell[0]
     patch = drive_patch_weights(mesh, d.drive) if drive_patch else {d.drive: 1.0}
-    rotary = (ROTARY_INERTIA_SCALE * lam.rotary_inertia(model.plate.laminate)
+    rotary = (model.plate.rotary_inertia_scale * lam.rotary_inertia(model.plate.laminate)
               * vertex_areas(mesh)) if d.rotations is not None else None
     moving = [int(i) for i in range(len(mesh.vertices))
               if not mesh.pinned[i] or (d.rotations is not None and d.rotations[i].any())]
@@ -395,7 +389,8 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         notes["bending"] = (f"{len(d.bending)} fixed tendons: Mindlin triangles (bending and "
                             f"transverse shear over w, phi_x, phi_z; satsim.modelgen.mindlin)")
         notes["shear"] = (f"first order: S_x = {sx:.6g}, S_z = {sz:.6g} N/m, rotary inertia "
-                          f"{ROTARY_INERTIA_SCALE:g} x the laminate's (docs/plate.md section 5)")
+                          f"{model.plate.rotary_inertia_scale:g} x the laminate's "
+                          f"(model.plate.rotary_inertia_scale; docs/plate.md section 5)")
         notes["known_errors"] = ("the explicit step is set by the rotations' damped mesh "
                                  "modes, several times finer than the Kirchhoff plate's "
                                  "(docs/plate.md section 5)")

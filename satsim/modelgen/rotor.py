@@ -21,7 +21,6 @@ wheel, named by its prefix; ``runup_mjcf`` applies them to every wheel it finds:
 from __future__ import annotations
 
 import dataclasses
-
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass

@@ -108,6 +108,23 @@ class PlateDamping(Strict):
     reference_hz: PositiveFloat = 50.0
 
 
+#: Mass scaling of the rotation joints with ``shear: first_order``: their inertia is this times
+#: the laminate's rotary inertia (int rho y^2 dy per area). The explicit step limit grows in
+#: proportion (the rotations' damped modes set it) and the modes fall by about
+#: (s - 1) (I / rho_h) k^2 / 2; 4 moves the paper plate's and box's modes by under 0.2 %
+#: (docs/plate.md section 5, docs/cube.md). 1 is the physical section.
+RotaryInertiaScale = Annotated[float, Field(strict=True, ge=1.0, le=1000.0)]
+
+
+def _rotary_needs_shear(owner):
+    """Refuse a rotary_inertia_scale given to a model without rotation joints."""
+    if "rotary_inertia_scale" in owner.model_fields_set and owner.shear != "first_order":
+        raise ValueError(f"@rotary_inertia_scale: only used with shear: first_order (the "
+                         f"rotations' joints), not {owner.shear!r}; allowed: leave it out or "
+                         f"set shear: first_order")
+    return owner
+
+
 class Plate(Strict):
     """A rectangular honeycomb plate in the x-z plane, normal +y (the paper's Y)."""
 
@@ -130,6 +147,11 @@ class Plate(Strict):
     #: support, the Kirchhoff plate's only one) or w alone ("soft", a knife edge: needs
     #: ``shear: first_order``, whose rotations are free).
     support: Literal["hard", "soft"] = "hard"
+    rotary_inertia_scale: RotaryInertiaScale = 4.0
+
+    @model_validator(mode="after")
+    def _rotary_with_shear(self) -> Plate:
+        return _rotary_needs_shear(self)
 
     @model_validator(mode="after")
     def _meshable(self) -> Plate:
@@ -292,6 +314,11 @@ class Cube(Strict):
     #: rotations shared at the folds); the laminate's x runs along ``ribbon`` on every face.
     shear: Literal["kirchhoff", "first_order"] = "kirchhoff"
     ribbon: CubeRibbon = CubeRibbon()
+    rotary_inertia_scale: RotaryInertiaScale = 4.0  # as Plate's
+
+    @model_validator(mode="after")
+    def _rotary_with_shear(self) -> Cube:
+        return _rotary_needs_shear(self)
 
     @model_validator(mode="after")
     def _ribbon_per_face(self) -> Cube:

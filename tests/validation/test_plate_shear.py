@@ -38,10 +38,10 @@ KIRCHHOFF_LIMIT_RTOL = 0.01
 
 
 def plate(boundary: str, shear: str = "first_order", laminate: Laminate | None = None,
-          elastic: ElasticEdges | None = None) -> PlateModel:
+          elastic: ElasticEdges | None = None, **more) -> PlateModel:
     return PlateModel(kind="plate", plate=Plate(
         size=list(SIZE), mass=MASS, boundary=boundary, shear=shear,
-        laminate=laminate or Laminate(), elastic=elastic or ElasticEdges()))
+        laminate=laminate or Laminate(), elastic=elastic or ElasticEdges(), **more))
 
 
 def normal_modes(model: PlateModel, count: int = 6, skip: int = 0) -> np.ndarray:
@@ -59,11 +59,11 @@ def normal_modes(model: PlateModel, count: int = 6, skip: int = 0) -> np.ndarray
     return md.frequencies_hz[normal][skip:skip + count]
 
 
-def reference(edges: str, count: int = 6, springs=()) -> np.ndarray:
+def reference(edges: str, count: int = 6, springs=(), rotary: float = 0.0) -> np.ndarray:
     shell = lam.equivalent_shell(Laminate())
     sx, sz = lam.transverse_shear_stiffness(Laminate())
     p = mp.MindlinPlate(*SIZE, mp.isotropic_d(shell.bending, shell.poisson), sx, sz,
-                        MASS / (SIZE[0] * SIZE[1]))
+                        MASS / (SIZE[0] * SIZE[1]), rotary=rotary)
     skip = 1.0 if edges == "free" and not springs else None
     return mp.converged_frequencies(p, (edges,) * 4, count=count, springs=springs,
                                     skip_below_hz=skip)
@@ -94,6 +94,44 @@ def test_infinitely_stiff_core_gives_back_the_kirchhoff_plate(boundary, skip):
     with_shear = normal_modes(plate(boundary, laminate=stiff), skip=skip)
     without = normal_modes(plate(boundary, shear="kirchhoff", laminate=stiff), skip=skip)
     np.testing.assert_allclose(with_shear, without, rtol=KIRCHHOFF_LIMIT_RTOL)
+
+
+#: A rotary-inertia scale large enough to move the first six modes by percents (measured: 5.3 %
+#: below the reference without rotary inertia, within 0.37 % of the one with it).
+HEAVY_ROTATIONS = 256.0
+
+
+def test_rotary_inertia_scale_is_rotary_inertia():
+    """The scale's shift is the physics of rotary inertia: at 256x the section's the clamped
+    plate's modes fall by percents, and the reference with the same rotary inertia follows
+    within the shear plate's tolerance (the one without does not)."""
+    heavy = HEAVY_ROTATIONS * lam.rotary_inertia(Laminate())
+    f = normal_modes(plate("clamped", rotary_inertia_scale=HEAVY_ROTATIONS))
+    np.testing.assert_allclose(f, reference("clamped", rotary=heavy), rtol=SIX_MODES_RTOL)
+    assert np.max(np.abs(f / reference("clamped") - 1)) > 3 * SIX_MODES_RTOL
+
+
+def test_the_step_limit_grows_with_the_rotary_inertia_scale():
+    """The rotations' damped modes set the Euler limit (h ~ 2 I / (beta k)): doubling the
+    scale doubles it within 10 %."""
+    from satsim.scenario.schema import Integrator
+    from satsim.simulation import stability
+
+    limits = [stability.step_limit(linear.linearize(compile_plant(gen.plate_mjcf(
+        plate("simply_supported", rotary_inertia_scale=s), ANALYSIS, name="dt"))),
+        Integrator.EULER).limit_s for s in (4.0, 8.0)]
+    assert limits[1] / limits[0] == pytest.approx(2.0, rel=0.1)
+
+
+@pytest.mark.parametrize("sets,message", [
+    (["model.plate.rotary_inertia_scale=8"], r"model\.plate\.rotary_inertia_scale: only used "
+                                             r"with shear: first_order"),
+    (["model.plate.shear=first_order", "model.plate.rotary_inertia_scale=0.5"],
+     r"model\.plate\.rotary_inertia_scale"),
+])
+def test_bad_rotary_inertia_scale_is_refused_with_its_field(sets, message):
+    with pytest.raises(ScenarioError, match=message):
+        validate(load_raw("scenarios/plate_modes_ss.yaml", sets))
 
 
 def test_free_plate_has_only_rigid_body_zero_modes():
