@@ -158,8 +158,7 @@ def box_mindlin(mesh: BoxMesh, shell: lam.EquivalentShell,
         axes = np.tile([a for a, _ in maps], 3)
         signs = np.tile([s for _, s in maps], 3)
         for t in tri:
-            out += mindlin.rank_one_terms(mindlin.triangle_stiffness(uv[t], D, *shear[face]),
-                                          np.repeat(t, 3), axes, signs)
+            out += mindlin.triangle_terms(uv[t], D, *shear[face], np.repeat(t, 3), axes, signs)
     return out
 
 

@@ -43,6 +43,13 @@ def triangle_stiffness(p: np.ndarray, D: np.ndarray, shear_x: float, shear_z: fl
     """(9, 9) stiffness on (w, phi_x, phi_z) per vertex of the triangle ``p`` (3 x 2, the
     plate's x, z; m). D: (3 x 3) bending matrix (N m, Voigt [k_xx, k_zz, 2 k_xz]); shear_x,
     shear_z: S (N/m)."""
+    bending, shear = triangle_parts(p, D, shear_x, shear_z, alpha=alpha)
+    return bending + shear
+
+
+def triangle_parts(p: np.ndarray, D: np.ndarray, shear_x: float, shear_z: float, *,
+                   alpha: float = STABILISATION) -> tuple[np.ndarray, np.ndarray]:
+    """The (9, 9) bending (over the slopes only) and shear parts of :func:`triangle_stiffness`."""
     jac = np.array([p[1] - p[0], p[2] - p[0]])
     area = 0.5 * abs(np.linalg.det(jac))
     grads = np.linalg.solve(jac, np.array([[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]]))
@@ -51,7 +58,8 @@ def triangle_stiffness(p: np.ndarray, D: np.ndarray, shear_x: float, shear_z: fl
     B[1, 2::3] = grads[1]
     B[2, 1::3] = grads[1]
     B[2, 2::3] = grads[0]
-    k = area * B.T @ D @ B
+    bending = area * B.T @ D @ B
+    k = np.zeros((9, 9))
     centre = p.mean(axis=0)
     edges = ((0, 1), (1, 2), (2, 0))
     rows, lhs = [], []
@@ -76,7 +84,25 @@ def triangle_stiffness(p: np.ndarray, D: np.ndarray, shear_x: float, shear_z: fl
         m = 0.5 * (p[i] + p[j]) - centre
         gamma = np.array([coef[0] - m[1] * coef[2], coef[1] + m[0] * coef[2]])
         k += area / 3.0 * gamma.T @ s_h @ gamma
-    return k
+    return bending, k
+
+
+def triangle_terms(p: np.ndarray, D: np.ndarray, shear_x: float, shear_z: float,
+                   vertices: np.ndarray, axes: np.ndarray, signs: np.ndarray | None = None,
+                   keep: np.ndarray | None = None) -> list[BendingTerm]:
+    """Rank-one terms of one triangle (:func:`triangle_parts`), bending and shear apart: the
+    bending terms then span the six slopes only (fewer tendon entries to step than the
+    whole element's eigenvectors, which span all nine DOFs). ``vertices``, ``axes``,
+    ``signs`` per element DOF as :func:`rank_one_terms`; ``keep``: (9,) DOFs not held."""
+    keep = np.ones(9, bool) if keep is None else np.asarray(keep, bool)
+    signs = np.ones(9) if signs is None else np.asarray(signs, float)
+    out = []
+    for part in triangle_parts(p, D, shear_x, shear_z):
+        used = keep & np.any(part != 0.0, axis=1)
+        if used.any():
+            out += rank_one_terms(part[np.ix_(used, used)], np.asarray(vertices)[used],
+                                  np.asarray(axes)[used], signs[used])
+    return out
 
 
 def rank_one_terms(k: np.ndarray, vertices: np.ndarray, axes: np.ndarray,
@@ -104,10 +130,6 @@ def mindlin_terms(vertices: np.ndarray, triangles: np.ndarray, held: np.ndarray,
     axes = np.array([W_AXIS, PHI_X_AXIS, PHI_Z_AXIS])
     out = []
     for tri in np.asarray(triangles):
-        k = triangle_stiffness(vertices[tri], D, shear_x, shear_z)
-        keep = ~held[tri].ravel()
-        if not keep.any():
-            continue
-        out += rank_one_terms(k[np.ix_(keep, keep)], np.repeat(tri, 3)[keep],
-                              np.tile(axes, 3)[keep])
+        out += triangle_terms(vertices[tri], D, shear_x, shear_z, np.repeat(tri, 3),
+                              np.tile(axes, 3), keep=~held[tri].ravel())
     return out

@@ -587,3 +587,23 @@ def test_replay_with_display_starts_the_viewer(tmp_path, capsys):
     ("linux", {"WAYLAND_DISPLAY": "wayland-0"}, True), ("darwin", {}, True), ("win32", {}, True)])
 def test_has_display(platform, env, expected):
     assert replay.has_display(env, platform) is expected
+
+
+def test_a_shells_rotation_joints_are_not_hinge_channels():
+    """With core shear every shell vertex has rotation hinges (thousands on the cube); they
+    are the shell's deformation (in /flex, drawn magnified), not /hinge channels: the wheels'
+    spin hinges are all that is left."""
+    from satsim.modelgen import generate
+
+    sc = validate(load_raw("scenarios/cube_elastic.yaml", [
+        "model.cube.shear=first_order", "model.cube.cells=4"]))
+    generated = generate(sc)
+    plant = compile_plant(generated)
+    info = model_info(generated, plant=plant)
+    m = plant.model
+    shell_hinges = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
+                    and m.jnt_bodyid[j] in set(m.flex_vertbodyid.tolist())]
+    assert len(shell_hinges) > 100
+    assert len(info.hinges) == len(sc.model.wheels)
+    assert all("wheel_spin" in name for name, _, _ in info.hinges)
+    assert not info.keep_dofs[[m.jnt_dofadr[j] for j in shell_hinges]].any()

@@ -47,11 +47,11 @@ class ModelInfo:
       W0: (n_outputs x nsensordata), offsets: (n_outputs,), complete: (n_outputs,) True where
         the output has no rate (W1) or direct (Wu) part, i.e. W0 s + offset is all of it.
       bodies, body_names: bodies logged with poses (not the world, not bare flex vertices).
-      hinges: (name, qposadr, dofadr) of each hinge joint.
+      hinges: (name, qposadr, dofadr) of each hinge joint not on a flex vertex body.
       accelerometers: (sensor name, sensordata address, site name).
       tendons: (name, site ids of its path) of each tendon that runs through sites.
       flexes: FlexInfo of each flex.
-      keep_dofs: (nv,) True for DOFs drawn unmagnified (hinges without stiffness: rotors).
+      keep_dofs: (nv,) True for DOFs drawn unmagnified (those hinges without stiffness: rotors).
       extent: model size (m), MuJoCo's stat.extent.
     """
 
@@ -110,12 +110,15 @@ def model_info(generated, *, absolute_outputs: bool = False, plant=None) -> Mode
     flex_bodies = set(np.asarray(m.flex_vertbodyid).tolist()) if m.nflex else set()
     bodies = np.array([b for b in range(1, m.nbody)
                        if b not in flex_bodies or m.body_geomnum[b] > 0], dtype=int)
+    # A shell's own rotation joints (on its flex vertex bodies, with core shear) are part of
+    # the shell's deformation: logged through the flex, drawn magnified; not hinge channels.
+    rotor_like = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
+                  and int(m.jnt_bodyid[j]) not in flex_bodies]
     hinges = tuple((object_name(m, mujoco.mjtObj.mjOBJ_JOINT, j, "joint"), int(m.jnt_qposadr[j]),
-                    int(m.jnt_dofadr[j]))
-                   for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE)
+                    int(m.jnt_dofadr[j])) for j in rotor_like)
     keep = np.zeros(m.nv, dtype=bool)
-    for j in range(m.njnt):
-        if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE and m.jnt_stiffness[j] == 0:
+    for j in rotor_like:
+        if m.jnt_stiffness[j] == 0:
             keep[m.jnt_dofadr[j]] = True
     accels = tuple((object_name(m, mujoco.mjtObj.mjOBJ_SENSOR, s, "sensor"), int(m.sensor_adr[s]),
                     object_name(m, mujoco.mjtObj.mjOBJ_SITE, int(m.sensor_objid[s]), "site"))
