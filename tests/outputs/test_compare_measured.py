@@ -230,7 +230,22 @@ def test_unreadable_measurement(run_dir, tmp_path, capsys):
 
 
 def test_two_run_folders_still_compare(run_dir, tmp_path):
+    """Two run folders whose summaries differ by known amounts (B's mean acceleration 10 %
+    above A's, its mean transmissibility 2 dB above): compare reports B - A with its sign."""
+    import shutil
+
+    runs = {}
+    for name, accel, trans_db in (("a", 0.02, -10.0), ("b", 0.022, -8.0)):
+        runs[name] = tmp_path / name
+        shutil.copytree(run_dir, runs[name])
+        summary = json.loads((runs[name] / "summary.json").read_text())
+        summary["mean_accel_1_100hz"] = {"top": accel}
+        summary["mean_transmissibility_db_30_200hz"] = {"transmissibility": trans_db}
+        (runs[name] / "summary.json").write_text(json.dumps(summary))
     out = tmp_path / "cmp"
-    assert main(["compare", str(run_dir), str(run_dir), "--out", str(out)]) == 0
+    assert main(["compare", str(runs["a"]), str(runs["b"]), "--out", str(out)]) == 0
     result = json.loads((out / "compare.json").read_text())
-    assert result["run_a"] == result["run_b"] == str(run_dir)
+    assert (result["run_a"], result["run_b"]) == (str(runs["a"]), str(runs["b"]))
+    assert result["mean_accel_change_percent"]["top"] == pytest.approx(10.0, rel=1e-9)
+    assert result["mean_transmissibility_change_db"]["transmissibility"] == pytest.approx(2.0)
+    assert (out / "compare.png").stat().st_size > 1000

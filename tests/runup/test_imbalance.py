@@ -97,13 +97,15 @@ def test_delta_zero_is_todays_loads():
     us, ud, w = dist.static, dist.dynamic, 640.0
     want = np.array([1j * us, us, 0, -ud, 1j * ud, 0]) * w**2
     np.testing.assert_array_equal(order_phasors(dist, 1.0, w), want)
-    np.testing.assert_array_equal(order_phasors(dist, 1.0, w, dynamic_phase=0.0), want)
+    # the time-domain loads at the default carry the same table: their DFT over a turn
+    phi = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    dft = 2j * np.mean(wheel_loads(dist, phi, w, 0.0) * np.exp(-1j * phi)[:, None], axis=0)
+    np.testing.assert_allclose(dft, want, atol=1e-9 * np.abs(want).max())
+    # wheel k at phase p_k: its phasors are the table turned by e^{i p_k}
     phases = np.array([0.0, 1.3])
-    np.testing.assert_array_equal(load_phasors(dist, 1.0, w, phases, dynamic_phases=0.0),
-                                  load_phasors(dist, 1.0, w, phases))
-    phi = np.linspace(0, 9, 50)
-    np.testing.assert_array_equal(wheel_loads(dist, phi, w, 3.0, dynamic_phase=0.0),
-                                  wheel_loads(dist, phi, w, 3.0))
+    np.testing.assert_allclose(load_phasors(dist, 1.0, w, phases),
+                               np.concatenate([want * np.exp(1j * p) for p in phases]),
+                               atol=1e-12 * np.abs(want).max())
     scenario = validate(load_raw(SCENARIOS / "cube_rigid_runup.yaml"))
     np.testing.assert_array_equal(dynamic_phases(scenario), np.zeros(6))
 

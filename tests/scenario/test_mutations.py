@@ -175,8 +175,12 @@ def test_mutated_scenario_is_refused_or_runs(tmp_path, capsys, record_property, 
     signal.setitimer(signal.ITIMER_REAL, RUN_LIMIT_S)
     try:
         code = main(["run", str(file), "--out", str(out), "--quiet", *short])
-    except _TooLong:  # still stepping, no error so far: an extreme but valid value
-        record_property("outcome", f"stopped after {RUN_LIMIT_S:g} s")
+    except _TooLong:  # still going, no error so far: an extreme but valid value
+        # stopped from outside: nothing half-written is left (no run folder, no staging one)
+        assert not out.exists(), f"an interrupted run left {out}"
+        assert not (out.parent.exists() and list(out.parent.glob(".run.*"))), (
+            "an interrupted run left its staging folder")
+        record_property("outcome", f"stopped after {RUN_LIMIT_S:g} s, nothing written")
         return
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)

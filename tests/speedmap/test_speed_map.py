@@ -158,7 +158,15 @@ def test_phase_combinations_against_brute_force():
         for s in grid])
     np.testing.assert_allclose(tb.rss_phase_min, shifted.min(axis=0), rtol=1e-6)
     np.testing.assert_allclose(tb.rss_phase_max, shifted.max(axis=0), rtol=1e-6)
-    assert np.all(tb.rss_phase_min <= tb.rss + 1e-12) and np.all(tb.rss <= tb.rss_phase_max + 1e-12)
+    # closed form of the extremes over a common phase shift s: RSS^2 = A + 2 Re(e^{i s} B),
+    # A = sum |F|^2 + |D|^2, B = sum conj(F) e^{i delta} D, so max^2 + min^2 = 2 A and
+    # max^2 - min^2 = 4 |B| (per speed)
+    ed = np.exp(1j * delta)[None, :, None, None] * D
+    A = (np.abs(F) ** 2 + np.abs(D) ** 2).sum(axis=(1, 2, 3))
+    B = (np.conj(F) * ed).sum(axis=(1, 2, 3))
+    np.testing.assert_allclose(tb.rss_phase_max**2 + tb.rss_phase_min**2, 2 * A, rtol=1e-9)
+    np.testing.assert_allclose(tb.rss_phase_max**2 - tb.rss_phase_min**2, 4 * np.abs(B),
+                               rtol=1e-9)
 
 
 def test_per_wheel_ranges():
@@ -255,8 +263,15 @@ def test_run_folder(tmp_path):
     assert set(header) <= set(summary["units"])
     assert summary["units"]["accel_top_worst_amp"] == "m/s^2"
     q = summary["quantities"]["accel_top"]
-    assert q["worst"]["value"] >= q["rss"]["value"] > 0
-    assert 1000 <= q["worst"]["rpm"] <= 8000
+    # the summary's peaks are the table's: the largest value of each column, at its speed
+    import csv
+
+    rows = list(csv.DictReader((out / "speed_map.csv").open()))
+    for quantity, column in (("worst", "accel_top_worst_amp"), ("rss", "accel_top_rss_amp")):
+        values = np.array([float(r[column]) for r in rows])
+        k = int(np.argmax(values))
+        assert q[quantity]["value"] == pytest.approx(values[k], rel=1e-9)
+        assert q[quantity]["rpm"] == pytest.approx(float(rows[k]["wheel_speed_rpm"]), rel=1e-9)
     for name in summary["files"]["plots"]:
         assert (out / name).stat().st_size > 1000
     assert (out / "model.xml").exists()

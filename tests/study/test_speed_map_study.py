@@ -106,7 +106,6 @@ def test_speed_map_outputs_equal_the_maps_own_tables(tmp_path, capsys):
         expect["larger"] = max(expect["worst"], expect["side_rss_phase_max"])
         for name, value in expect.items():
             assert float(row[name]) == pytest.approx(value, rel=SAME_MAP_RTOL), name
-        assert float(row["worst_mean"]) < float(row["worst"])
     summary = json.loads((out / "summary.json").read_text())
     assert summary["units"] == {"worst": "m/s^2", "worst_mean": "m/s^2",
                                 "side_rss_phase_max": "m/s^2", "larger": "m/s^2",
@@ -140,6 +139,19 @@ def test_optimize_the_shipped_study_on_a_tiny_cube(tmp_path, capsys):
                              "feasible"]
     assert len(rows) == result["search"]["evaluations"] and not any(r["error"] for r in rows)
     assert result["optimum"]["outputs"]["worst"] == min(float(r["worst"]) for r in rows)
+    # the optimum's outputs are the speed map's at its values, run here without the study
+    raw = load_raw(data["scenarios"]["cube"])
+    for path, value in {**data["set"],
+                        "model.cube.elastic.normal_stiffness": result["optimum"]["values"]["k_n"],
+                        "model.cube.elastic.normal_damping": result["optimum"]["values"]["c_n"],
+                        }.items():
+        raw = set_path(raw, path, value)
+    smap = run_speed_map(validate(raw))
+    los, rpm = smap.tables["los_payload"], smap.speeds_rpm[:, 0]
+    assert result["optimum"]["outputs"]["worst"] == pytest.approx(los.worst.max(),
+                                                                  rel=SAME_MAP_RTOL)
+    assert result["optimum"]["outputs"]["worst_mean"] == pytest.approx(
+        mean_over_rpm(rpm, los.worst), rel=SAME_MAP_RTOL)
     assert result["reference"]["values"] == {"k_n": 340000.0, "c_n": 2000.0}
 
 
