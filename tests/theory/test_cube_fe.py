@@ -7,11 +7,11 @@ import pytest
 import scipy.linalg
 import scipy.sparse as sp
 
-from satsim.modelgen.laminate import equivalent_shell
 from satsim.scenario import load_scenario
 from satsim.scenario.schema import Laminate
 from satsim.theory import cube_fe as C
 from satsim.theory import fe_solve as fs
+from satsim.theory import laminate_clt as clt
 from satsim.theory import shell_fe as fe
 from satsim.theory import wheel_unit_fe as W
 
@@ -39,7 +39,7 @@ PLATE_MASS = 50.0
 
 @pytest.fixture(scope="module")
 def shell() -> fe.Shell:
-    es = equivalent_shell(Laminate())
+    es = clt.equivalent_shell(Laminate())
     return fe.Shell(bending=es.bending, poisson=es.poisson, membrane=es.membrane,
                     mass_per_area=PLATE_MASS / SIZE**2)
 

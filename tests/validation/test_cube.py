@@ -19,6 +19,7 @@ from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import Analysis, Laminate
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant
+from satsim.theory import laminate_clt as clt
 
 #: Two-span plate oracle (reference.md §3): an L of two square plates, outer edges simply
 #: supported, joint line held by the other plate's in-plane stiffness. Antisymmetric mode =
@@ -112,7 +113,7 @@ def test_local_plate_modes_lie_between_simply_supported_and_clamped():
     md = linear.modes(lin, 80)
     shares = linear.participation(plant.model, lin, md.shapes, generated.groups)
     cube = sc.model.cube
-    shell = lam.equivalent_shell(cube.laminate)
+    shell = clt.equivalent_shell(cube.laminate)
     rho_h = cube.plate_mass / cube.size**2
     scale = np.sqrt(shell.bending / rho_h) / (2 * np.pi * cube.size**2)
     f_ss, f_clamped = SS_SQUARE * scale, 35.99 * scale  # Navier (1,1); Leissa clamped

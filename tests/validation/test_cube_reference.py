@@ -16,11 +16,11 @@ import pytest
 from conftest import SCENARIOS
 
 from satsim.analysis.frf import band_mean
-from satsim.modelgen.laminate import equivalent_shell
 from satsim.pipeline.frf import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.theory import cube_fe, shell_fe
+from satsim.theory import laminate_clt as clt
 from satsim.theory.convergence import richardson
 
 #: Issue 13: modes of the bare box within 2 % of the converged reference, rigid and elastic
@@ -53,7 +53,7 @@ def cube(joint: str, *, wheels: bool, size: float | None = None, mass: float | N
 
 def fe_spec(scenario, cells: int, *, wheels: bool) -> cube_fe.CubeSpec:
     model = scenario.model
-    es = equivalent_shell(model.cube.laminate)
+    es = clt.equivalent_shell(model.cube.laminate)
     shell = shell_fe.Shell(bending=es.bending, poisson=es.poisson, membrane=es.membrane,
                            mass_per_area=model.cube.plate_mass / model.cube.size**2)
     return cube_fe.spec_from_model(model, shell, cells, wheels=wheels)

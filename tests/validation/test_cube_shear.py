@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 from satsim.analysis.frf import band_mean
-from satsim.modelgen import laminate as lam
 from satsim.pipeline.frf import build, run_case
 from satsim.scenario import load_raw, validate
 from satsim.simulation import linear
 from satsim.theory import cube_fe, shell_fe
+from satsim.theory import laminate_clt as clt
 from satsim.theory.convergence import richardson
 
 RIGID_HZ = 0.5
@@ -52,9 +52,9 @@ def scenario(joint: str, *, wheels: bool, size: float = 1.145, mass: float = 50.
 
 def fe_spec(sc, cells: int, wheels: bool):
     c = sc.model.cube
-    es = lam.equivalent_shell(c.laminate)
+    es = clt.equivalent_shell(c.laminate)  # the references' own lamination theory
     shell = shell_fe.Shell(es.bending, es.poisson, es.membrane, c.plate_mass / c.size**2,
-                           shear=lam.transverse_shear_stiffness(c.laminate))
+                           shear=clt.transverse_shear(c.laminate))
     return cube_fe.spec_from_model(sc.model, shell, cells, wheels=wheels)
 
 

@@ -36,6 +36,7 @@ from satsim.scenario.schema import (
 )
 from satsim.simulation import linear, stability
 from satsim.simulation.plant import compile_plant
+from satsim.theory import laminate_clt as clt
 from satsim.theory import plate as theory
 
 #: First six bending modes at the default mesh vs Kirchhoff theory on plates of other sizes
@@ -165,7 +166,7 @@ def rho_h(model: PlateModel) -> float:
 
 def kirchhoff(model: PlateModel, count=6, nu=None) -> np.ndarray:
     a, b = model.plate.size
-    shell = lam.equivalent_shell(model.plate.laminate)
+    shell = clt.equivalent_shell(model.plate.laminate)
     return theory.kirchhoff_frequencies(a, b, shell.bending, shell.poisson if nu is None else nu,
                                         rho_h(model), boundary=model.plate.boundary.value,
                                         count=count)
@@ -275,7 +276,7 @@ def test_mujoco_flex_bending_twists_with_its_own_poisson_ratio():
     """The comparison docs/flex_bending.md rests on: 4.2's flex bending gets the free plate's
     twisting mode right, and satsim's tendons stay closer to Kirchhoff on every mode."""
     model = fv12_model()
-    shell = lam.equivalent_shell(model.plate.laminate)
+    shell = clt.equivalent_shell(model.plate.laminate)
     leissa = FV12_LEISSA_LAMBDA / (2 * np.pi * 10.0**2) * np.sqrt(shell.bending / 400.0)
     cr1 = bending_modes(model, flex_bending=True)[0][3:9]
     assert cr1[0] == pytest.approx(leissa[0], rel=CR1_TWIST_RTOL)
@@ -313,7 +314,7 @@ def test_elastic_plate_modes_match_ritz_with_point_springs():
     f = bending_modes(model)[0][:9]
     d = gen.design(model, analysis())
     springs = [(*d.mesh.vertices[v], k) for (v, axis), (k, _) in d.springs.items() if axis == "y"]
-    shell = lam.equivalent_shell(PAPER)
+    shell = clt.equivalent_shell(PAPER)
     r = theory.ritz_modes(1.0, 1.0, shell.bending, 50.0, edges=("free",) * 4,
                           nu=shell.poisson, springs=np.array(springs), count=9)
     np.testing.assert_allclose(f, r.frequencies_hz, rtol=SIX_MODES_RTOL)
@@ -325,7 +326,7 @@ def test_generator_shear_correction_is_the_ss_mindlin_sandwich():
     laminate = Laminate(core=Core(g13=0.09e9, g23=0.09e9))
     a, b, mass = 1.2, 0.8, 40.0
     model = plate_model((a, b), mass, "simply_supported", laminate=laminate)
-    shell = lam.equivalent_shell(laminate)
+    shell = clt.equivalent_shell(laminate)
     sx, sz = lam.core_shear_stiffness(laminate)
     fk, mn = theory.navier_frequencies(a, b, shell.bending, mass / (a * b), 6)
     mindlin = theory.ss_sandwich_frequencies(a, b, shell.bending, shell.poisson, mass / (a * b),

@@ -2,9 +2,9 @@
 vertices' deflection and rotation joints) against the shear-deformable reference
 satsim.theory.mindlin_plate (issue 27).
 
-The reference is independent of the generator (MITC4 quadrilaterals on its own grid); both
-take the laminate's S from satsim.modelgen.laminate.transverse_shear_stiffness, which
-tests/theory/test_mindlin_plate.py checks against its closed-form limits. The plate here is a
+The reference is independent of the generator (MITC4 quadrilaterals on its own grid) and takes
+the laminate's D, nu and S from its own lamination theory (satsim.theory.laminate_clt, checked
+against satsim.modelgen.laminate and textbook limits in tests/theory/test_laminate_clt.py). The plate here is a
 held-out size and mass (no shipped scenario has it).
 """
 
@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 
 from satsim.errors import ScenarioError
-from satsim.modelgen import laminate as lam
 from satsim.modelgen import plate as gen
 from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import Analysis, Core, ElasticEdges, Laminate, Plate, PlateModel
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant
+from satsim.theory import laminate_clt as clt
 from satsim.theory import mindlin_plate as mp
 
 SIZE, MASS = (0.8, 0.6), 20.0
@@ -60,8 +60,8 @@ def normal_modes(model: PlateModel, count: int = 6, skip: int = 0) -> np.ndarray
 
 
 def reference(edges: str, count: int = 6, springs=(), rotary: float = 0.0) -> np.ndarray:
-    shell = lam.equivalent_shell(Laminate())
-    sx, sz = lam.transverse_shear_stiffness(Laminate())
+    shell = clt.equivalent_shell(Laminate())  # the references' own lamination theory
+    sx, sz = clt.transverse_shear(Laminate())
     p = mp.MindlinPlate(*SIZE, mp.isotropic_d(shell.bending, shell.poisson), sx, sz,
                         MASS / (SIZE[0] * SIZE[1]), rotary=rotary)
     skip = 1.0 if edges == "free" and not springs else None
@@ -105,7 +105,7 @@ def test_rotary_inertia_scale_is_rotary_inertia():
     """The scale's shift is the physics of rotary inertia: at 256x the section's the clamped
     plate's modes fall by percents, and the reference with the same rotary inertia follows
     within the shear plate's tolerance (the one without does not)."""
-    heavy = HEAVY_ROTATIONS * lam.rotary_inertia(Laminate())
+    heavy = HEAVY_ROTATIONS * clt.rotary_inertia(Laminate())
     f = normal_modes(plate("clamped", rotary_inertia_scale=HEAVY_ROTATIONS))
     np.testing.assert_allclose(f, reference("clamped", rotary=heavy), rtol=SIX_MODES_RTOL)
     assert np.max(np.abs(f / reference("clamped") - 1)) > 3 * SIX_MODES_RTOL
@@ -124,8 +124,8 @@ def test_the_step_limit_grows_with_the_rotary_inertia_scale():
 
 
 @pytest.mark.parametrize("sets,message", [
-    (["model.plate.rotary_inertia_scale=8"], r"model\.plate\.rotary_inertia_scale: only used "
-                                             r"with shear: first_order"),
+    (["model.plate.rotary_inertia_scale=8"],
+     r"model\.plate\.rotary_inertia_scale: only used with shear: first_order"),
     (["model.plate.shear=first_order", "model.plate.rotary_inertia_scale=0.5"],
      r"model\.plate\.rotary_inertia_scale"),
 ])
