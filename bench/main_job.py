@@ -1,12 +1,16 @@
 """Wall time of the main job and of its frequency-domain variant, whole processes (issue 13).
 
     python bench/main_job.py [--repeats 3] [--scenario scenarios/cube_elastic.yaml]
+                             [--shear SCALE TIMESTEP_S]
 
 Runs ``python -m satsim run <scenario>`` and the same with ``--set
 analysis.method=frequency_domain``, alternated ``repeats`` times (this machine's speed
 drifts by tens of % within minutes; alternating keeps both under the same drift), each as a
 fresh process into a temporary folder. Prints every time, the medians, their ratio, and each
 median against issue 13's target (3 min and 10 s). Run it with nothing else on the machine.
+``--shear SCALE TIMESTEP_S`` adds the same two with the core's shear (``model.cube.shear:
+first_order``, ``rotary_inertia_scale`` SCALE, the time domain at TIMESTEP_S), against issue
+27's targets (2 min and 10 s), in the same alternation.
 """
 
 from __future__ import annotations
@@ -21,7 +25,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Issue 13's targets on this 2-core machine (s).
-TARGETS = {"time domain": 180.0, "frequency domain": 10.0}
+TARGETS = {"time domain": 180.0, "frequency domain": 10.0,
+           "shear time domain": 120.0, "shear freq. domain": 10.0}
 
 
 def whole_process(scenario: Path, extra: list[str]) -> float:
@@ -37,9 +42,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--scenario", type=Path, default=ROOT / "scenarios" / "cube_elastic.yaml")
+    ap.add_argument("--shear", nargs=2, type=float, metavar=("SCALE", "TIMESTEP_S"))
     args = ap.parse_args()
-    variants = {"time domain": [],
-                "frequency domain": ["--set", "analysis.method=frequency_domain"]}
+    fd = ["--set", "analysis.method=frequency_domain"]
+    variants = {"time domain": [], "frequency domain": fd}
+    if args.shear:
+        shear = ["--set", "model.cube.shear=first_order",
+                 "--set", f"model.cube.rotary_inertia_scale={args.shear[0]!r}"]
+        variants["shear time domain"] = [*shear, "--set", f"analysis.timestep_s={args.shear[1]!r}"]
+        variants["shear freq. domain"] = [*shear, *fd]
     times: dict[str, list[float]] = {k: [] for k in variants}
     for r in range(args.repeats):
         for name, extra in variants.items():
@@ -52,6 +63,8 @@ def main() -> None:
               f"({', '.join(f'{t:.1f}' for t in times[name])}); target {TARGETS[name]:.0f} s, "
               f"median / target {m / TARGETS[name]:.2f}")
     print(f"time domain / frequency domain: {med['time domain'] / med['frequency domain']:.1f}")
+    if args.shear:
+        print(f"shear time domain / time domain: {med['shear time domain'] / med['time domain']:.2f}")
 
 
 if __name__ == "__main__":
