@@ -178,8 +178,8 @@ def add_box_faces(parts, mesh: BoxMesh, L: float, *, shell: lam.EquivalentShell,
     of faces that share vertices (the whole box, or the bottom and the other five), at rest
     folded (4.2 stores a rest dihedral angle per edge), flex damping beta on all of it.
 
-    ``shear``: {face: (S_u, S_v)} N/m for Mindlin faces (:func:`box_mindlin`) instead of the Kirchhoff
-    tendons; each vertex gets hinge joints (:func:`box_hinges`) with ``rotary`` (kg, per area)
+    ``shear``: {face: (S_u, S_v)} N/m for Mindlin faces (:func:`box_mindlin`) instead of the
+    Kirchhoff tendons; each vertex gets hinge joints (:func:`box_hinges`) with ``rotary`` (kg, per area)
     times its area as their inertia."""
     if shear is not None and (pinned or carrier is not None):
         raise ValueError("shear: no pinned or carried vertices (a rigid payload's mounts)")
@@ -317,7 +317,8 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
         if carrier is not None:
             raise ScenarioError("model.cube.shear: first_order is not offered with a rigid "
                                 "payload (payload.mounts.rigid); use spring mounts")
-        shear = face_shear(cube.ribbon.model_dump(), *lam.transverse_shear_stiffness(cube.laminate))
+        s_r, s_a = lam.transverse_shear_stiffness(cube.laminate)  # along, across the ribbon
+        shear = face_shear(cube.ribbon.model_dump(), s_r, s_a)
     bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta,
                            radius=0.5 * lam.thickness(cube.laminate), carrier=carrier,
                            native_bending=native_bending, shear=shear,
@@ -398,7 +399,6 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
              "joints": f"bottom edges {cube.bottom_joint}; folds carry moment through the "
                        f"bending model"}
     if shear is not None:
-        s_r, s_a = lam.transverse_shear_stiffness(cube.laminate)
         axes = ", ".join(f"{f} {a}" for f, a in cube.ribbon.model_dump().items())
         notes["shear"] = (f"first order (Mindlin faces, rotations shared at folds): S = "
                           f"{s_r:.6g} N/m along the ribbon, {s_a:.6g} N/m across; ribbon along "

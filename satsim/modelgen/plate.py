@@ -65,8 +65,6 @@ class PlateDesign:
     rotations: np.ndarray | None = None
 
 
-
-
 def held_rotations(mesh: PlateMesh, boundary: Boundary, support: str = "hard") -> np.ndarray:
     """(n x 3) bool: (w, phi_x, phi_z) held per vertex. Pinned vertices hold w; a hard simply
     supported edge also holds the rotation about its normal (phi_z on x = 0, a; phi_x on

@@ -267,7 +267,7 @@ def _default_wheels() -> list[WheelUnit]:
             for p, a, ax in layout]
 
 
-#: World axis normal to each face of the cube (0 x, 1 y, 2 z).
+#: World axis ('x', 'y' or 'z') normal to each face of the cube.
 CUBE_FACE_NORMALS = {"bottom": "y", "top": "y", "side_x0": "x", "side_x1": "x",
                      "side_z0": "z", "side_z1": "z"}
 

@@ -117,24 +117,24 @@ def spec_from_model(model, shell: fe.Shell, cells: int, wheels: bool = True) -> 
 # -------------------------------------------------------------------------------- geometry
 
 
-def face_shells(spec: CubeSpec) -> dict[str, fe.Shell]:
-    """{face: shell} with ``shell.shear`` laid along each face's element axes (e1, e2) so that
-    its first entry runs along the face's ``spec.ribbon`` axis; {} without shear or ribbon.
+def face_shells(spec: CubeSpec, shell: fe.Shell | None = None) -> dict[str, fe.Shell]:
+    """{face: shell} with ``shell.shear`` (default ``spec.shell``'s) laid along each face's
+    element axes (e1, e2) so that its first entry runs along the face's ``spec.ribbon`` axis;
+    {} without shear or ribbon.
 
     Raises:
       ValueError: a ribbon axis that is neither of the face's edges.
     """
-    shell = spec.shell
+    shell = shell or spec.shell
     if shell.shear is None or spec.ribbon is None:
         return {}
     out = {}
     for name, _, e1, e2 in FACES:
         axis = "xyz".index(spec.ribbon[name])
-        if axis not in (int(np.argmax(np.abs(e1))), int(np.argmax(np.abs(e2)))):
+        edges = (int(np.argmax(np.abs(e1))), int(np.argmax(np.abs(e2))))
+        if axis not in edges:
             raise ValueError(f"ribbon {name}: {spec.ribbon[name]!r} is not in the face's plane")
-        along_e1 = axis == int(np.argmax(np.abs(e1)))
-        out[name] = replace(
-            shell, shear=shell.shear if along_e1 else shell.shear[::-1])
+        out[name] = replace(shell, shear=shell.shear if axis == edges[0] else shell.shear[::-1])
     return out
 
 
@@ -259,7 +259,7 @@ def build_system(spec: CubeSpec) -> CubeSystem:
     mesh = box_mesh(L, spec.cells, separate_bottom=elastic)
     shell = fe.Shell(spec.shell.bending, spec.shell.poisson, spec.shell.membrane, spec.rho_h,
                      spec.shell.drill_factor, spec.shell.shear)
-    mats = fe.assemble(mesh, shell, face_shells(spec))
+    mats = fe.assemble(mesh, shell, face_shells(spec, shell))
     nshell = mesh.dof_count
     nunits = len(spec.wheels)
     ndof = nshell + 6 * nunits
