@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -11,9 +12,11 @@ from pathlib import Path
 import yaml
 from tqdm import tqdm
 
-from satsim.errors import SatsimError, ScenarioError, Terminated
+from satsim import numerical
+from satsim.errors import NumericalFailure, SatsimError, ScenarioError, Terminated
 from satsim.outputs.progress import StageBars
 from satsim.scenario import load_raw, study_cases, validate
+from satsim.scenario.ranges import likely_cause
 from satsim.scenario.schema import Method
 from satsim.study.spec import Backend
 
@@ -85,6 +88,7 @@ def _add_study(p: argparse.ArgumentParser) -> None:
 def _load(args):
     raw = load_raw(args.scenario, args.overrides)
     scenario = validate(raw, source=str(args.scenario))
+    args.validated = scenario  # for main's NumericalFailure hint
     return raw, scenario, study_cases(raw, scenario)
 
 
@@ -400,13 +404,45 @@ def cmd_replay(args) -> int:
     return replay(args.run_dir)
 
 
+def _collect_mujoco_warnings() -> list[str]:
+    """MuJoCo's warnings, kept instead of printed as they come: a numerical failure names the
+    first in its one line; a command that ends well prints each distinct one once."""
+    import mujoco
+
+    warned: list[str] = []
+
+    def keep(text: str) -> None:
+        text = " ".join(text.split())
+        if text not in warned:
+            warned.append(text)
+
+    mujoco.set_mju_user_warning(keep)
+    return warned
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     handler = {"run": cmd_run, "validate": cmd_validate, "modes": cmd_modes,
                "generate": cmd_generate, "replay": cmd_replay, "compare": cmd_compare,
                "study": cmd_study, "optimize": cmd_optimize}[args.command]
+    warned = _collect_mujoco_warnings()
     try:
-        return handler(args)
+        try:
+            code = handler(args)
+            for w in warned:
+                print(f"satsim {args.command}: MuJoCo warning: {w}", file=sys.stderr)
+            return code
+        except Exception as err:  # a library failure outside any stage: one line too
+            if os.environ.get("SATSIM_DEBUG") or not numerical.is_numerical(err):
+                raise
+            raise NumericalFailure("an unnamed stage", numerical.first_line(err)) from err
+    except NumericalFailure as err:
+        scenario = getattr(args, "validated", None)
+        if err.hint is None and scenario is not None:
+            err.hint = likely_cause(scenario)
+        said = f" (MuJoCo warned: {warned[0]})" if warned else ""
+        print(f"satsim {args.command}: error: {err}{said}", file=sys.stderr)
+        return err.exit_code
     except SatsimError as err:
         print(f"satsim {args.command}: error: {err}", file=sys.stderr)
         return err.exit_code

@@ -43,3 +43,19 @@ class Terminated(SystemExit):
     def __init__(self, signum: int):
         self.signum = signum
         super().__init__(128 + signum)
+
+
+class NumericalFailure(SatsimError):
+    """A numerical library failed on the model (a factorisation, an eigen solve, non-finite
+    numbers): one line naming the stage, what failed and, where the scenario shows one, the
+    likely cause (``hint``, set by the command that knows the scenario); nothing written."""
+
+    exit_code = 3
+
+    def __init__(self, stage: str, what: str, hint: str | None = None):
+        self.stage, self.what, self.hint = stage, what, hint
+        super().__init__(stage)
+
+    def __str__(self) -> str:
+        cause = f"; likely cause: {self.hint}" if self.hint else ""
+        return f"{self.stage} failed: {self.what}{cause}"

@@ -11,10 +11,10 @@ from conftest import ROOT
 
 PACKAGE = ROOT / "satsim"
 #: The stages in data-flow order (docs/architecture.md); a module may import its own stage or
-#: an earlier one. errors and progress are the shared vocabulary of every stage.
-STAGES = ("errors", "progress", "scenario", "excitation", "modelgen", "simulation", "analysis",
+#: an earlier one. errors, numerical and progress are the shared vocabulary of every stage.
+STAGES = ("errors", "numerical", "progress", "scenario", "excitation", "modelgen", "simulation", "analysis",
           "theory", "pipeline", "preflight", "outputs", "study", "cli", "__main__")
-SHARED = ("errors", "progress")
+SHARED = ("errors", "numerical", "progress")
 
 
 def _module(path: Path) -> str:

@@ -1,6 +1,7 @@
 """Model generation stage: a validated scenario in, MJCF plus input/output names out
 (``generate``; a run-up's driven rotors on top: ``runup_model``)."""
 
+from satsim import numerical
 from satsim.errors import ScenarioError
 from satsim.excitation.imbalance import dynamic_phases
 from satsim.modelgen.cube import cube_mjcf
@@ -22,6 +23,7 @@ from satsim.scenario.schema import (
 )
 
 
+@numerical.stage("model generation")
 def generate(scenario: Scenario) -> GeneratedModel:
     """Dispatch on ``scenario.model.kind``."""
     model = scenario.model

@@ -20,21 +20,34 @@ from satsim.scenario.base import (
     Method,
     MotorReaction,
     MultisinePhases,
-    NonNegativeFloat,
-    PositiveFloat,
     ProfileKind,
     Spacing,
     SpeedControl,
     Strict,
 )
+from satsim.scenario.ranges import (
+    Cycles,
+    DynamicImbalance,
+    Force,
+    ForceCoefficient,
+    Frequency,
+    PositiveCycles,
+    Resolution,
+    Speed,
+    StaticImbalance,
+    TorqueCoefficient,
+    Wait,
+)
+from satsim.scenario.ranges import Duration as DurationS
+from satsim.scenario.ranges import Harmonic as HarmonicNumber
 
 
 class FrequencyGrid(Strict):
     """A linear or logarithmic grid of drive frequencies (Hz), both ends included."""
 
     spacing: Spacing
-    start_hz: PositiveFloat
-    stop_hz: PositiveFloat
+    start_hz: Frequency
+    stop_hz: Frequency
     count: Annotated[int, Field(strict=True, ge=1, le=100_000)]
 
     @model_validator(mode="after")
@@ -60,7 +73,7 @@ def _frequencies_tag(value: Any) -> str | None:
 
 
 Frequencies = Annotated[
-    Annotated[Annotated[list[PositiveFloat], Field(min_length=1)], Tag("list")] | Annotated[FrequencyGrid, Tag("grid")],
+    Annotated[Annotated[list[Frequency], Field(min_length=1, max_length=100_000)], Tag("list")] | Annotated[FrequencyGrid, Tag("grid")],
     Discriminator(
         _frequencies_tag,
         custom_error_type="frequencies_type",
@@ -74,15 +87,15 @@ class Settle(Strict):
     """Settling before the measured window: the larger of ``cycles`` periods and ``min_time_s``."""
 
     initial_state: InitialState = InitialState.LINEAR_STEADY_STATE
-    cycles: NonNegativeFloat = 4.0
-    min_time_s: NonNegativeFloat = 0.02
+    cycles: Cycles = 4.0
+    min_time_s: Wait = 0.02
 
 
 class Dwell(Strict):
     """Measured window: the larger of ``cycles`` periods and ``min_time_s``."""
 
-    cycles: PositiveFloat = 8.0
-    min_time_s: NonNegativeFloat = 0.02
+    cycles: PositiveCycles = 8.0
+    min_time_s: Wait = 0.02
 
 
 class Multisine(Strict):
@@ -101,7 +114,7 @@ class Multisine(Strict):
     core (at least two when ``periods`` is 1 and the period is not split).
     """
 
-    resolution_hz: PositiveFloat = 1.0
+    resolution_hz: Resolution = 1.0
     periods: Annotated[int, Field(strict=True, ge=1, le=100)] = 2
     settle_periods: Annotated[int, Field(strict=True, ge=0, le=100)] = 0
     runs: Annotated[int, Field(strict=True, ge=0, le=64)] = 1
@@ -132,10 +145,10 @@ Angles = Annotated[
 class Harmonic(Strict):
     """One Masterson-Miller harmonic: amplitude C * Omega^2 at h times the wheel speed."""
 
-    harmonic: PositiveFloat  # h_i (1 = imbalance)
-    radial_force: NonNegativeFloat = 0.0  # C_i, N / (rad/s)^2
-    axial_force: NonNegativeFloat = 0.0  # N / (rad/s)^2
-    radial_torque: NonNegativeFloat = 0.0  # N m / (rad/s)^2
+    harmonic: HarmonicNumber  # h_i (1 = imbalance)
+    radial_force: ForceCoefficient = 0.0  # C_i, N / (rad/s)^2
+    axial_force: ForceCoefficient = 0.0  # N / (rad/s)^2
+    radial_torque: TorqueCoefficient = 0.0  # N m / (rad/s)^2
 
 
 class Imbalance(Strict):
@@ -155,8 +168,8 @@ class Imbalance(Strict):
     real wheel's value is unknown: run-up summaries report the spread over it.
     """
 
-    static: NonNegativeFloat = 1.5e-6  # U_s, kg m: radial force U_s Omega^2
-    dynamic: NonNegativeFloat = 2.2e-7  # U_d, kg m^2: radial torque U_d Omega^2
+    static: StaticImbalance = 1.5e-6  # U_s, kg m: radial force U_s Omega^2
+    dynamic: DynamicImbalance = 2.2e-7  # U_d, kg m^2: radial torque U_d Omega^2
     harmonics: list[Harmonic] = []  # noqa: RUF012 (pydantic copies defaults)
     seed: Annotated[int, Field(strict=True, ge=0)] = 0  # phases of the harmonics and wheels
     phases_deg: list[Angle] | None = None
@@ -184,10 +197,10 @@ class SpeedProfile(Strict):
     """Wheel speed against time for a run-up."""
 
     kind: ProfileKind = ProfileKind.LINEAR
-    start_rpm: PositiveFloat = 1000.0
-    stop_rpm: PositiveFloat = 8000.0
-    duration_s: PositiveFloat = 20.0
-    steps: Annotated[int, Field(strict=True, ge=1)] = 8  # plateaus, for kind: stepped
+    start_rpm: Speed = 1000.0
+    stop_rpm: Speed = 8000.0
+    duration_s: DurationS = 20.0
+    steps: Annotated[int, Field(strict=True, ge=1, le=100_000)] = 8  # plateaus, for kind: stepped
     control: SpeedControl = SpeedControl.PRESCRIBED
 
 
@@ -202,7 +215,7 @@ class RunUp(Strict):
     """
 
     profile: SpeedProfile = SpeedProfile()
-    orders: Annotated[list[PositiveFloat], Field(min_length=1)] = [1.0]  # noqa: RUF012 (pydantic)
+    orders: Annotated[list[HarmonicNumber], Field(min_length=1, max_length=100)] = [1.0]  # noqa: RUF012 (pydantic)
     motor_reaction: MotorReaction = MotorReaction.STRUCTURE
 
     def top_speed_rpm(self) -> float:
@@ -217,13 +230,13 @@ class SpeedMap(Strict):
     ``orders``: the disturbance orders mapped (default: every order of the disturbance
     model, ``excitation.imbalance``)."""
 
-    start_rpm: PositiveFloat = 1000.0
-    stop_rpm: PositiveFloat = 8000.0
+    start_rpm: Speed = 1000.0
+    stop_rpm: Speed = 8000.0
     count: Annotated[int, Field(strict=True, ge=2, le=100_000)] = 200
     spacing: Spacing = Spacing.LINEAR
-    wheel_ranges_rpm: list[Annotated[list[PositiveFloat], Field(min_length=2, max_length=2)]] \
+    wheel_ranges_rpm: list[Annotated[list[Speed], Field(min_length=2, max_length=2)]] \
         | None = None
-    orders: Annotated[list[PositiveFloat], Field(min_length=1)] | None = None
+    orders: Annotated[list[HarmonicNumber], Field(min_length=1, max_length=100)] | None = None
 
     def speeds_rpm(self, n_wheels: int) -> np.ndarray:
         """(count x n_wheels) each wheel's speed (rpm) at every point of the map."""
@@ -244,9 +257,9 @@ class Analysis(Strict):
 
     method: Method = Method.SINE_DWELL
     frequencies_hz: Frequencies | None = None
-    timestep_s: Annotated[float, Field(strict=True, gt=0, le=0.01)] = 1e-4
+    timestep_s: Annotated[float, Field(strict=True, ge=1e-9, le=0.01)] = 1e-4
     integrator: Integrator = Integrator.RK4
-    force_amplitude_n: PositiveFloat = 1.0
+    force_amplitude_n: Force = 1.0
     settle: Settle = Settle()
     dwell: Dwell = Dwell()
     multisine: Multisine = Multisine()  # used when method is multisine

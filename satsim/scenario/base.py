@@ -24,6 +24,9 @@ MAX_TIME_STEPS = 50_000_000
 
 #: Most cells along one side of a plate mesh (``model.plate.mesh``, or what ``cells`` implies).
 MAX_PLATE_MESH = 200
+#: Most spring-dashpot points of an elastic edge set (``elastic.normal_points``,
+#: ``inplane_points``): one per edge vertex of the finest mesh allowed, 4 x MAX_PLATE_MESH.
+MAX_EDGE_POINTS = 4 * MAX_PLATE_MESH
 
 
 class Strict(BaseModel):

@@ -7,10 +7,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pydantic
 import yaml
 
 from satsim.errors import ScenarioError
+from satsim.scenario.ranges import ALLOW_KEY
 from satsim.scenario.schema import Scenario
 
 
@@ -165,6 +167,10 @@ def describe_error(err: dict[str, Any], allowed_keys: dict[tuple, list[str]]) ->
         return f"{path}: {value!r} is not allowed; must match {ctx.get('pattern')}"
     if kind == "value_error":
         return f"{path}: {msg}"
+    if kind == "implausible":
+        return (f"{path}: {err['msg']}; allowed: {ctx['low']} to {ctx['high']}"
+                + (" or 0" if ctx["zero"] else "")
+                + f"; set {ALLOW_KEY}: true to go past it on purpose")
     return f"{path}: {err['msg']} (got {value!r})"
 
 
@@ -228,8 +234,11 @@ def validate_mapping(cls: type[pydantic.BaseModel], data: Any, source: str,
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: expected a mapping at the top level, got "
                             f"{type(data).__name__}")
+    # ``allow_implausible: true`` lets values past the plausible ranges (scenario.ranges); the
+    # rules' arithmetic on such values may overflow, which their refusal then says in words.
     try:
-        return cls.model_validate(data)
+        with np.errstate(all="ignore"):
+            return cls.model_validate(data, context={ALLOW_KEY: data.get(ALLOW_KEY) is True})
     except pydantic.ValidationError as exc:
         keys = allowed_keys(data)
         problems = [describe_error(e, keys)

@@ -9,14 +9,29 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from satsim.scenario.base import (
+    MAX_EDGE_POINTS,
     MAX_PLATE_MESH,
     Axis,
     BottomJoint,
     Boundary,
     Mount,
-    NonNegativeFloat,
-    PositiveFloat,
     Strict,
+)
+from satsim.scenario.ranges import (
+    Clearance,
+    Coordinate,
+    CoreDensity,
+    CoreThickness,
+    Damping,
+    DampingRatio,
+    Density,
+    Frequency,
+    Inertia,
+    Length,
+    Mass,
+    Modulus,
+    Stiffness,
+    Thickness,
 )
 
 
@@ -24,9 +39,9 @@ class Stage(Strict):
     """One stage of a lumped chain: a mass on a spring-dashpot to the stage below."""
 
     name: Annotated[str, Field(strict=True, pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
-    mass: PositiveFloat  # kg
-    stiffness: PositiveFloat  # N/m
-    damping: NonNegativeFloat  # N s/m
+    mass: Mass  # kg
+    stiffness: Stiffness  # N/m
+    damping: Damping  # N s/m
 
 
 class LumpedModel(Strict):
@@ -48,27 +63,27 @@ class LumpedModel(Strict):
 class Ply(Strict):
     """An orthotropic ply (the paper's CFRP by default; Pa, kg/m^3, m)."""
 
-    e1: PositiveFloat = 160e9
-    e2: PositiveFloat = 9.0e9
-    g12: PositiveFloat = 8.0e9
-    g13: PositiveFloat = 4.8e9
-    g23: PositiveFloat = 4.8e9
+    e1: Modulus = 160e9
+    e2: Modulus = 9.0e9
+    g12: Modulus = 8.0e9
+    g13: Modulus = 4.8e9
+    g23: Modulus = 4.8e9
     nu12: Annotated[float, Field(strict=True, gt=-1, lt=0.5)] = 0.36
-    density: PositiveFloat = 1600.0
-    thickness: PositiveFloat = 0.15e-3
+    density: Density = 1600.0
+    thickness: Thickness = 0.15e-3
 
 
 class Core(Strict):
     """Honeycomb core (the paper's aluminium honeycomb by default; Pa, kg/m^3, m)."""
 
-    e1: PositiveFloat = 1.57e5
-    e2: PositiveFloat = 1.57e5
-    g12: PositiveFloat = 2.954e4
-    g13: PositiveFloat = 0.0738e9
-    g23: PositiveFloat = 0.1107e9
+    e1: Modulus = 1.57e5
+    e2: Modulus = 1.57e5
+    g12: Modulus = 2.954e4
+    g13: Modulus = 0.0738e9
+    g23: Modulus = 0.1107e9
     nu12: Annotated[float, Field(strict=True, gt=-1, lt=0.5)] = 0.33
-    density: PositiveFloat = 42.0
-    thickness: PositiveFloat = 28.8e-3
+    density: CoreDensity = 42.0
+    thickness: CoreThickness = 28.8e-3
     #: Plate axis along which the core's axis 1 (the honeycomb ribbon, L: g13) runs; axis 2
     #: (g23) is the other in-plane axis.
     ribbon: Literal["x", "z"] = "x"
@@ -79,7 +94,8 @@ class Laminate(Strict):
 
     ply: Ply = Ply()
     core: Core = Core()
-    face_layup_deg: Annotated[list[float], Field(min_length=1)] = [0.0, 45.0, -45.0, 90.0]  # noqa: RUF012
+    face_layup_deg: Annotated[list[Annotated[float, Field(strict=True, ge=-360, le=360)]],
+                             Field(min_length=1, max_length=200)] = [0.0, 45.0, -45.0, 90.0]  # noqa: RUF012
 
 
 class ElasticEdges(Strict):
@@ -90,12 +106,12 @@ class ElasticEdges(Strict):
     total / (inplane_points / 2), as the paper's 64 elements with K/32).
     """
 
-    normal_stiffness: PositiveFloat = 340_000.0  # N/m, total
-    normal_damping: NonNegativeFloat = 2000.0  # N s/m, total
-    inplane_stiffness: PositiveFloat = 600_000.0  # N/m, total per in-plane direction
-    inplane_damping: NonNegativeFloat = 2000.0  # N s/m, total per in-plane direction
-    normal_points: Annotated[int, Field(strict=True, ge=4)] = 60
-    inplane_points: Annotated[int, Field(strict=True, ge=4)] = 64
+    normal_stiffness: Stiffness = 340_000.0  # N/m, total
+    normal_damping: Damping = 2000.0  # N s/m, total
+    inplane_stiffness: Stiffness = 600_000.0  # N/m, total per in-plane direction
+    inplane_damping: Damping = 2000.0  # N s/m, total per in-plane direction
+    normal_points: Annotated[int, Field(strict=True, ge=4, le=MAX_EDGE_POINTS)] = 60
+    inplane_points: Annotated[int, Field(strict=True, ge=4, le=MAX_EDGE_POINTS)] = 64
 
 
 class PlateDamping(Strict):
@@ -104,8 +120,8 @@ class PlateDamping(Strict):
     zeta(f) = ratio * f / reference_hz (stiffness-proportional damping grows linearly with f).
     """
 
-    ratio: NonNegativeFloat = 0.005
-    reference_hz: PositiveFloat = 50.0
+    ratio: DampingRatio = 0.005
+    reference_hz: Frequency = 50.0
 
 
 #: Mass scaling of the rotation joints with ``shear: first_order``: their inertia is this times
@@ -128,8 +144,8 @@ def _rotary_needs_shear(owner):
 class Plate(Strict):
     """A rectangular honeycomb plate in the x-z plane, normal +y (the paper's Y)."""
 
-    size: Annotated[list[PositiveFloat], Field(min_length=2, max_length=2)]  # [a (x), b (z)] m
-    mass: PositiveFloat  # kg, total (structure + uniform non-structural mass)
+    size: Annotated[list[Length], Field(min_length=2, max_length=2)]  # [a (x), b (z)] m
+    mass: Mass  # kg, total (structure + uniform non-structural mass)
     # Mesh density: triangle bases across sqrt(a b); satsim picks the near-equilateral [nx, ny]
     # with the parities the boundary needs. An explicit ``mesh: [nx, ny]`` overrides it.
     cells: Annotated[int, Field(strict=True, ge=4, le=120)] = 24
@@ -178,7 +194,7 @@ class PlateModel(Strict):
 
     kind: Literal["plate"]
     plate: Plate
-    drive_point: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # centre
+    drive_point: Annotated[list[Coordinate], Field(min_length=2, max_length=2)] | None = None  # centre
 
 
 class Hexapod(Strict):
@@ -189,15 +205,15 @@ class Hexapod(Strict):
     to the nearer platform point of the neighbouring pair. Angles about the plate normal.
     """
 
-    leg_stiffness: PositiveFloat = 50_000.0  # N/m, each leg
-    leg_damping: NonNegativeFloat = 100.0  # N s/m, each leg
-    base_radius: PositiveFloat = 0.16  # m
-    platform_radius: PositiveFloat = 0.10  # m
-    height: PositiveFloat = 0.08  # m, between base and platform attachment planes
+    leg_stiffness: Stiffness = 50_000.0  # N/m, each leg
+    leg_damping: Damping = 100.0  # N s/m, each leg
+    base_radius: Length = 0.16  # m
+    platform_radius: Length = 0.10  # m
+    height: Length = 0.08  # m, between base and platform attachment planes
     base_pair_angle_deg: Annotated[float, Field(strict=True, ge=0, lt=120)] = 20.0
     platform_pair_angle_deg: Annotated[float, Field(strict=True, ge=0, lt=120)] = 20.0
-    platform_mass: PositiveFloat = 1.5  # kg (paper: < 2 kg)
-    platform_thickness: PositiveFloat = 0.012  # m (a disk of platform_radius)
+    platform_mass: Mass = 1.5  # kg (paper: < 2 kg)
+    platform_thickness: Thickness = 0.012  # m (a disk of platform_radius)
 
 
 class Flywheel(Strict):
@@ -207,12 +223,12 @@ class Flywheel(Strict):
     (right-hand rule): 0 = spin axis along +y (normal), 90 = in the plate plane.
     """
 
-    mass: PositiveFloat = 8.0  # kg
-    radius: PositiveFloat = 0.12  # m
-    thickness: PositiveFloat = 0.06  # m
+    mass: Mass = 8.0  # kg
+    radius: Length = 0.12  # m
+    thickness: Thickness = 0.06  # m
     mount_angle_deg: Annotated[float, Field(strict=True, ge=-180, le=180)] = 0.0
     mount_axis: Axis = Axis.X
-    clearance: NonNegativeFloat = 0.01  # m between platform top and the wheel's lowest point
+    clearance: Clearance = 0.01  # m between platform top and the wheel's lowest point
 
     def spin_axis(self) -> np.ndarray:
         """Unit spin axis: +y tilted by mount_angle_deg about mount_axis (right-hand rule)."""
@@ -234,7 +250,7 @@ class IsolatorModel(Strict):
     isolator: Hexapod = Hexapod()
     flywheel: Flywheel = Flywheel()
     plate: Plate | None = None
-    position: Annotated[list[float], Field(min_length=2, max_length=2)] | None = None  # [x, z]
+    position: Annotated[list[Coordinate], Field(min_length=2, max_length=2)] | None = None  # [x, z] m
     # "rigid": the wheel on a rigid mount (platform fixed to the ground; run_up measures the
     # load into the mount); "isolator": on the legs.
     mount: Mount = Mount.ISOLATOR
@@ -303,8 +319,8 @@ class Cube(Strict):
     points are tied to the side plates by the ``elastic`` spring-dashpots only.
     """
 
-    size: PositiveFloat = 1.145  # m; 1.145^3 = 1.5 m^3, the paper's "1.5 m^3" cube
-    plate_mass: PositiveFloat = 50.0  # kg on every plate
+    size: Length = 1.145  # m; 1.145^3 = 1.5 m^3, the paper's "1.5 m^3" cube
+    plate_mass: Mass = 50.0  # kg on every plate
     cells: Annotated[int, Field(strict=True, ge=4, le=60)] = 10  # triangle bases per edge
     bottom_joint: BottomJoint = BottomJoint.RIGID
     elastic: ElasticEdges = ElasticEdges()
@@ -336,9 +352,9 @@ class PayloadMounts(Strict):
     """
 
     count: Annotated[int, Field(strict=True, ge=3, le=24)] = 3
-    radius: PositiveFloat  # m
-    stiffness: PositiveFloat | None = None  # N/m per mount per direction
-    damping: NonNegativeFloat | None = None  # N s/m per mount per direction
+    radius: Length  # m
+    stiffness: Stiffness | None = None  # N/m per mount per direction
+    damping: Damping | None = None  # N s/m per mount per direction
     rigid: Annotated[bool, Field(strict=True)] = False
 
     @model_validator(mode="after")
@@ -363,12 +379,12 @@ class Payload(Strict):
     along x, y, z (exactly one of the two).
     """
 
-    mass: PositiveFloat  # kg
-    inertia: Annotated[list[PositiveFloat], Field(min_length=3, max_length=3)] | None = None
-    size: Annotated[list[PositiveFloat], Field(min_length=3, max_length=3)] | None = None
+    mass: Mass  # kg
+    inertia: Annotated[list[Inertia], Field(min_length=3, max_length=3)] | None = None
+    size: Annotated[list[Length], Field(min_length=3, max_length=3)] | None = None
     position: Annotated[list[Annotated[float, Field(strict=True, gt=0, lt=1)]],
                         Field(min_length=2, max_length=2)] = [0.5, 0.5]  # noqa: RUF012
-    height: PositiveFloat  # m
+    height: Length  # m
     mounts: PayloadMounts
 
     @model_validator(mode="after")

@@ -73,6 +73,7 @@ from satsim.scenario.models import (  # noqa: F401 (the schema's public names)
     WheelUnit,
     wheel_count,
 )
+from satsim.scenario.ranges import Magnification
 
 # --------------------------------------------------------------------------------- outputs
 
@@ -95,7 +96,7 @@ class Log(Strict):
     rerun: bool = True
     frames_per_period: Annotated[int, Field(strict=True, ge=2, le=1000)] = 16
     periods: Annotated[float, Field(strict=True, gt=0, le=100)] = 2.0
-    magnify: PositiveFloat | None = None
+    magnify: Magnification | None = None
 
 
 class Outputs(Strict):
@@ -123,6 +124,8 @@ class Scenario(Strict):
     excitation: Excitation = Excitation()
     outputs: Outputs = Outputs()
     study: Study | None = None
+    #: Let dimensional values past their plausible ranges (satsim.scenario.ranges) on purpose.
+    allow_implausible: Annotated[bool, Field(strict=True)] = False
 
     @model_validator(mode="after")
     def _fits_the_method(self) -> Scenario:

@@ -19,6 +19,7 @@ import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
 
+from satsim import numerical
 from satsim.simulation.threads import single_threaded
 
 #: Relative residual at which a frequency is converged. The states come out closer than
@@ -155,6 +156,7 @@ def pencil_residuals(KV, MV, CV, B: np.ndarray, q: np.ndarray, mass_coef: np.nda
     return np.linalg.norm(R, axis=(1, 2)) / np.linalg.norm(B)
 
 
+@numerical.stage("Krylov reduction")
 @single_threaded
 def project(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, *, rtol: float = RTOL,
             n_moments: int = MOMENTS, max_shifts: int = MAX_SHIFTS) -> Projection | None:

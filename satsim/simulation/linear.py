@@ -17,6 +17,7 @@ import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
 
+from satsim import numerical
 from satsim.simulation import fixed_tendons, krylov, sparsity
 from satsim.simulation.plant import Plant
 from satsim.simulation.threads import single_threaded
@@ -75,6 +76,7 @@ class LinearModel:
         return poles(self)
 
 
+@numerical.stage("linearisation")
 def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
               ctrl: np.ndarray | None = None, coloured: bool = True) -> LinearModel:
     """Linearise about qpos0 with velocity ``qvel`` (default zero) and controls ``ctrl``
@@ -131,6 +133,7 @@ def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
         B[:, j] = d.qfrc_actuator - f0
     d.ctrl[:] = base_ctrl
     mujoco.mj_forward(m, d)
+    numerical.finite("linearisation", "linearised mass, stiffness or damping matrix", M, K, C, B)
     lin = LinearModel(M=M, K=K, C=C, B=B, Sq=Sq, Sv=Sv, Sa=Sa,
                       W0=plant.W0, W1=plant.W1, Wu=plant.Wu,
                       translation=rigid_translations(m, d), method=method)
@@ -364,6 +367,7 @@ def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndar
 PROJECTION_MIN_FREQS = 16
 
 
+@numerical.stage("frequency-domain solve")
 @single_threaded
 def frequency_states(lin: LinearModel, freqs_hz: np.ndarray, progress=None) -> np.ndarray:
     """X (n_freqs x nv x n_inputs): displacement amplitudes per unit of every input.
@@ -439,6 +443,7 @@ SHIFT_RAD_S = 2 * np.pi * 0.1
 DEFAULT_SPARSE_MODES = 30
 
 
+@numerical.stage("modal eigen solve")
 @single_threaded
 def modes(lin: LinearModel, count: int | None = None) -> Modes:
     """Undamped modes, damping ratios and effective masses of the linearised model.
@@ -520,6 +525,7 @@ def participation(model: mujoco.MjModel, lin: LinearModel, shapes: np.ndarray,
     return out
 
 
+@numerical.stage("pole eigen solve")
 @single_threaded
 def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:
     """Complex poles s (rad/s) with Im s >= 0 of the damped linearised model.
@@ -536,6 +542,7 @@ def poles(lin: LinearModel, count: int | None = None) -> np.ndarray:
     return -z * w + 1j * w * np.sqrt(np.clip(1 - z**2, 0, None))
 
 
+@numerical.stage("highest-frequency eigen solve")
 @single_threaded
 def max_angular_frequency(lin: LinearModel) -> float:
     """Largest undamped natural angular frequency (rad/s): sets the explicit step limit 2/w."""

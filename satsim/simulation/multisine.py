@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
+from satsim import numerical
 from satsim.scenario.schema import Analysis, InitialState, Integrator, MultisinePhases
 from satsim.simulation import krylov, linear, transient
 from satsim.simulation.dwell import (
@@ -146,6 +147,7 @@ class MultisineResult:
     runs: int = 1
 
 
+@numerical.stage("multisine")
 def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
                   analysis: Analysis, *, input_index: int = 0,
                   progress: Callable[[float], None] | None = None,
@@ -377,6 +379,7 @@ def euler_mass(model: mujoco.MjModel, M, h: float):
     return M
 
 
+@numerical.stage("multisine periodic start")
 def euler_periodic_states(model, lin, freqs_hz: np.ndarray, h: float, input_index: int,
                           continuous: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """States X_k (n_lines x nv) per unit input of Euler's periodic orbit at each line, and
@@ -433,6 +436,7 @@ def euler_solve(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, h: float,
     return X
 
 
+@numerical.stage("multisine transient check")
 def junction_states(model: mujoco.MjModel, lin: linear.LinearModel, freqs_hz: np.ndarray,
                     h: float, ends_at: np.ndarray, jq: np.ndarray, jv: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

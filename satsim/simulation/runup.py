@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from satsim import numerical
 from satsim.excitation.imbalance import WheelDisturbance, wheel_loads
 from satsim.excitation.schedule import SpeedSchedule
 from satsim.modelgen import rotor
@@ -212,6 +213,7 @@ def _wheel_loads(drive: WheelDrive, phi: np.ndarray, omega: np.ndarray, alpha: n
                                   dynamic_phase=w.dynamic_phase) for w in drive.wheels])
 
 
+@numerical.stage("run-up")
 def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
              initial_state: np.ndarray, decimation: int,
              keep_frames: np.ndarray | None = None,

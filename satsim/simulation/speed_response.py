@@ -29,6 +29,7 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
+from satsim import numerical
 from satsim.simulation import krylov, spinning
 from satsim.simulation.plant import Plant
 from satsim.simulation.threads import single_threaded
@@ -84,6 +85,7 @@ def _sparse(lin, name: str) -> scipy.sparse.csc_matrix:
     return {"K": k, "C": c}[name]
 
 
+@numerical.stage("speed-map model")
 def speed_model(plant: Plant, groups: tuple[tuple[int, ...], ...], speed_ref: float,
                 *, n_wheels: int) -> SpeedModel:
     """Linearise at rest, once per group (its wheels at ``speed_ref`` rad/s, > 0), and once
@@ -261,6 +263,7 @@ class Responses:
     max_residual: float = 0.0
 
 
+@numerical.stage("speed-map solve")
 @single_threaded
 def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column], *,
                     rtol: float = RTOL, direct: bool | None = None,

@@ -15,6 +15,7 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse.linalg
 
+from satsim import numerical
 from satsim.errors import ScenarioError
 from satsim.scenario.schema import Analysis, Integrator
 from satsim.simulation.linear import LinearModel
@@ -132,6 +133,7 @@ def euler_limit(K, M, C, nv: int, *, start: float) -> float:
     return float(h * min(1.0, 2.0 / np.sqrt(lam)))  # unconverged: scaled into the safe side
 
 
+@numerical.stage("time step limit")
 def step_limit(lin: LinearModel, integrator: Integrator) -> StepLimit:
     """The explicit step limit of the linearised model under ``integrator``.
 
@@ -158,6 +160,7 @@ def step_limit(lin: LinearModel, integrator: Integrator) -> StepLimit:
     return StepLimit(omega_max=w_max, damping_rate_max=c_max, limit_s=limit)
 
 
+@numerical.stage("time step limit")
 def check_timestep(lin: LinearModel, analysis: Analysis) -> StepLimit:
     """Refuse a time step above the model's stability limit (before any stepping).
 

@@ -52,7 +52,7 @@ BAD_INPUTS = [
      "number (kg)"),
     (["model.chain.1.damping=.nan"], "model.chain[1].damping: nan is not allowed; allowed: a "
      "finite number (N s/m)"),
-    (["model.chain.1.mass=1e-12"],
+    (["model.chain.1.mass=1e-12", "allow_implausible=true"],  # past the range on purpose
      "model: MuJoCo cannot compile the generated model: mass and inertia of moving bodies must "
      "be larger than mjMINVAL (Element name 'flywheel', id 2, line 14); allowed: values that "
      "give every moving body a mass and inertia above mjMINVAL (1e-15) and finite geometry"),

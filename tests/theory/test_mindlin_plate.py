@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from satsim.modelgen import laminate as lam
+from satsim.scenario.ranges import ALLOW_KEY
 from satsim.scenario.schema import Core, Laminate, Ply
 from satsim.theory import mindlin_plate as mp
 from satsim.theory import plate as theory
@@ -96,7 +97,8 @@ def test_homogeneous_plate_has_five_sixths_g_t():
 def test_thin_faces_give_the_sandwich_formula_along_the_ribbon():
     # thin faces on a core without in-plane stiffness of its own
     thin = Laminate(ply=Ply(thickness=1e-5), face_layup_deg=[0.0],
-                    core=Core(e1=1.0, e2=1.0, g12=0.4))
+                    core=Core.model_validate({"e1": 1.0, "e2": 1.0, "g12": 0.4},  # ~0 Pa
+                                             context={ALLOW_KEY: True}))
     sx, sz = lam.transverse_shear_stiffness(thin)
     d = lam.face_centroid_distance(thin)
     assert sx == pytest.approx(thin.core.g13 * d**2 / thin.core.thickness, rel=1e-3)

@@ -82,7 +82,7 @@ CASES = {
 
 @pytest.mark.parametrize("case", CASES)
 def test_mount_modes_match_rigid_body_on_springs(case):
-    sc = scenario(model__wheels=[], model__cube__cells=4,
+    sc = scenario(model__wheels=[], model__cube__cells=4, allow_implausible=True,  # 1e9 kg
                   model__cube__plate_mass=HEAVY_PLATE_KG, **CASES[case])
     p, L = sc.model.payload, sc.model.cube.size
     _, lin = linearised(sc)

@@ -17,6 +17,7 @@ import pytest
 from satsim.errors import ScenarioError
 from satsim.modelgen import plate as gen
 from satsim.scenario import load_raw, validate
+from satsim.scenario.ranges import ALLOW_KEY
 from satsim.scenario.schema import Analysis, Core, ElasticEdges, Laminate, Plate, PlateModel
 from satsim.simulation import linear
 from satsim.simulation.plant import compile_plant
@@ -90,7 +91,8 @@ def test_paper_edge_springs_match_the_shear_reference():
 
 @pytest.mark.parametrize("boundary,skip", [("simply_supported", 0), ("clamped", 0), ("free", 3)])
 def test_infinitely_stiff_core_gives_back_the_kirchhoff_plate(boundary, skip):
-    stiff = Laminate(core=Core(g13=Core().g13 * 1e6, g23=Core().g23 * 1e6))
+    stiff = Laminate(core=Core.model_validate(  # 1e6 x the core's shear moduli: past the range
+        {"g13": Core().g13 * 1e6, "g23": Core().g23 * 1e6}, context={ALLOW_KEY: True}))
     with_shear = normal_modes(plate(boundary, laminate=stiff), skip=skip)
     without = normal_modes(plate(boundary, shear="kirchhoff", laminate=stiff), skip=skip)
     np.testing.assert_allclose(with_shear, without, rtol=KIRCHHOFF_LIMIT_RTOL)
