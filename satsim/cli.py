@@ -56,6 +56,16 @@ def _parser() -> argparse.ArgumentParser:
                         "file: UFF dataset 58 (.uff/.unv) or a CSV in the frf.csv layout")
     p.add_argument("--out", type=Path, help="folder for compare.png/json (default "
                    "runs/compare_<A>_vs_<B>/)")
+    p = sub.add_parser("verify", help="check every claimed figure against its independent "
+                       "reference at the claimed tolerance (verification.md / .json)")
+    p.add_argument("--quick", action="store_true", help="the fast cases only (a few minutes)")
+    p.add_argument("--case", dest="cases", action="append", metavar="NAME",
+                   help="run only this case (repeatable)")
+    p.add_argument("--out", type=Path, default=Path("runs") / "verification",
+                   help="report folder (default runs/verification/)")
+    p.add_argument("--set", dest="overrides", action="append", default=[],
+                   metavar="CASE:KEY=VALUE", help="override a field of one case's model (not "
+                   "its reference), e.g. plate_ss:model.plate.mass=55; the case should fail")
     p = sub.add_parser("replay", help="open a run's recording.rrd in the Rerun viewer")
     p.add_argument("run_dir", type=Path, help="run folder written by `satsim run`, or an .rrd "
                    "file (e.g. from `satsim modes FILE --rerun OUT.rrd`)")
@@ -398,6 +408,29 @@ def _compare_measured(args) -> int:
     return 0
 
 
+def cmd_verify(args) -> int:
+    from satsim.verify import verify
+
+    overrides: dict[str, list[str]] = {}
+    for item in args.overrides:
+        case, sep, setting = item.partition(":")
+        if not sep or "=" not in setting:
+            raise ScenarioError(f"--set {item}: expected CASE:key.path=value")
+        overrides.setdefault(case, []).append(setting)
+    report = verify(args.out, args.quick, only=args.cases, overrides=overrides,
+                    progress=lambda c: print(f"verify: {c.name} ({c.title})", file=sys.stderr))
+    for c in report["cases"]:
+        worst = max(c["checks"], key=lambda k: abs(k["measured"]) / k["tolerance"])
+        print(f"{c['case']:<14} {'pass' if c['passed'] else 'FAIL'}  {worst['name']}: "
+              f"{worst['measured']:.3g} {worst['unit']} (tolerance {worst['tolerance']:g}) "
+              f"[{c['wall_s']:.1f} s]")
+    print(f"wrote {args.out}/verification.md, verification.json")
+    if not report["passed"]:
+        print(f"satsim verify: failed: {', '.join(report['failed_cases'])}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def cmd_replay(args) -> int:
     from satsim.outputs.replay import replay
 
@@ -423,7 +456,8 @@ def _collect_mujoco_warnings() -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     handler = {"run": cmd_run, "validate": cmd_validate, "modes": cmd_modes,
-               "generate": cmd_generate, "replay": cmd_replay, "compare": cmd_compare,
+               "generate": cmd_generate, "replay": cmd_replay, "verify": cmd_verify,
+               "compare": cmd_compare,
                "study": cmd_study, "optimize": cmd_optimize}[args.command]
     warned = _collect_mujoco_warnings()
     try:

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from satsim import numerical
 from satsim.modelgen import rotor
 from satsim.simulation import linear
 from satsim.simulation.plant import Plant
@@ -82,6 +83,7 @@ def _blend(a: linear.LinearModel, b: linear.LinearModel, x: float) -> linear.Lin
                                      for f in fields})
 
 
+@numerical.stage("linearisation about the spinning wheels")
 def spinning_linearization(plant: Plant, speed_ref: float) -> SpinningLinearization:
     """Linearise at rest and at ``speed_ref`` (rad/s, > 0); check the blend at speed_ref / 2."""
     if speed_ref <= 0:
@@ -98,6 +100,7 @@ def spinning_linearization(plant: Plant, speed_ref: float) -> SpinningLinearizat
     return SpinningLinearization(rest, spin, float(speed_ref), err)
 
 
+@numerical.stage("run-up linear prediction")
 def output_response(lin: linear.LinearModel, freq_hz: float, force: np.ndarray) -> np.ndarray:
     """(n_outputs,) complex output amplitudes for inputs u(t) = Im(force e^{i w t}), force
     (n_inputs,) complex; like ``linear.frf`` for a combination of inputs. A force

@@ -82,3 +82,13 @@ def test_found_cases_end_in_one_clear_message(name, overrides, code, words):
     assert rc == code, err
     for w in words:
         assert w in err, (w, err)
+
+
+def test_a_numerical_failure_in_run_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "runs" / "x"
+    rc = main(["run", str(mut.SCENARIOS / "lumped_3stage_z.yaml"), "--out", str(out), "--quiet",
+               "--set", "model.chain.1.mass=1e30", "--set", "allow_implausible=true"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 3 and len(err) == 1 and "failed: " in err[0], err
+    assert "model.chain[1].mass = 1e+30 kg" in err[0]
+    assert not out.exists() and not [p for p in tmp_path.rglob("*") if p.is_file()]

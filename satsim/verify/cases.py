@@ -1,0 +1,286 @@
+"""The verification cases: each builds a shipped scenario, computes its independent reference and
+returns the claimed figures (measured value, the tolerance the docs state, where they state it).
+
+A case takes ``overrides``: ``--set`` strings applied to the model side only (never to the
+reference), so that breaking one input of a case shows that case fail (tests/cli/test_verify.py).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from satsim.analysis.frf import band_mean, to_db
+from satsim.pipeline.frf import build, run_case
+from satsim.scenario import load_raw, validate
+from satsim.scenario.schema import Scenario
+from satsim.simulation import linear
+from satsim.theory import chain, cube_fe, hexapod, shell_fe
+from satsim.theory import laminate_clt as clt
+from satsim.theory import plate as plate_theory
+from satsim.theory.convergence import richardson
+from satsim.theory.wheel_unit import documented_unit
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+#: Modes below this are rigid-body modes (Hz).
+RIGID_HZ = 0.5
+
+
+@dataclass(frozen=True)
+class Check:
+    """One claimed figure: |measured| <= tolerance (both in ``unit``)."""
+
+    name: str
+    measured: float
+    tolerance: float
+    unit: str
+    claim: str  # where the README or docs state the figure
+
+    @property
+    def passed(self) -> bool:
+        return bool(np.isfinite(self.measured) and abs(self.measured) <= self.tolerance)
+
+
+@dataclass(frozen=True)
+class Series:
+    """What a case's figure draws: model and reference against x."""
+
+    x: np.ndarray
+    model: np.ndarray
+    reference: np.ndarray
+    xlabel: str
+    ylabel: str
+
+
+@dataclass
+class CaseResult:
+    case: str
+    title: str
+    reference: str  # what the reference is and where it comes from
+    checks: list[Check]
+    series: Series | None = None
+    wall_s: float = 0.0
+    figure: str | None = None
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    title: str
+    quick: bool  # part of ``satsim verify --quick``
+    run: Callable[[list[str]], CaseResult]
+
+
+def _scenario(file: str, sets: list[str]) -> Scenario:
+    return validate(load_raw(SCENARIOS / file, sets), source=file)
+
+
+def _max_rel_percent(got: np.ndarray, ref: np.ndarray) -> float:
+    return float(100 * np.max(np.abs(np.asarray(got) / np.asarray(ref) - 1)))
+
+
+def _modes(sc: Scenario, count: int) -> np.ndarray:
+    _, _, lin = build(sc)
+    f = linear.modes(lin, count + 6).frequencies_hz
+    return f[f > RIGID_HZ][:count]
+
+
+# ----------------------------------------------------------------------------- lumped chains
+def lumped_chain(overrides: list[str]) -> CaseResult:
+    """The paper's 3-stage chain (Y): sine dwell and the linearised FRF vs the exact solution."""
+    ref_sc = _scenario("lumped_3stage_y.yaml", [])
+    sc = _scenario("lumped_3stage_y.yaml", overrides)
+    case = run_case(sc)
+    f = case.frf.freqs_hz
+    st = ref_sc.model.chain
+    exact = chain.chain_response([s.mass for s in st], [s.stiffness for s in st],
+                                 [s.damping for s in st], f)["transmissibility"]
+    got = case.frf.output("transmissibility").response
+    db = float(np.max(np.abs(to_db(got) - to_db(exact))))
+    deg = float(np.max(np.abs(np.degrees(np.angle(got / exact)))))
+    return CaseResult(
+        "lumped_chain", "3-stage chain (Y): sine-dwell transmissibility vs the exact solution",
+        "exact frequency-domain solution of the chain (satsim/theory/chain.py)",
+        [Check("transmissibility, largest |dB error| over the lines", db, 0.1, "dB",
+               "docs/tests.md (lumped chains)"),
+         Check("transmissibility, largest |phase error|", deg, 0.1, "deg",
+               "docs/tests.md (lumped chains)")],
+        Series(f, to_db(got), to_db(exact), "frequency (Hz)", "transmissibility (dB)"))
+
+
+# ------------------------------------------------------------------------------------ plates
+def _plate_reference(sc: Scenario, count: int = 6) -> np.ndarray:
+    p = sc.model.plate
+    shell = clt.equivalent_shell(p.laminate)
+    return plate_theory.kirchhoff_frequencies(p.size[0], p.size[1], shell.bending, shell.poisson,
+                                              p.mass / (p.size[0] * p.size[1]),
+                                              boundary=p.boundary.value, count=count)
+
+
+def _plate_case(name: str, file: str, boundary: str, tol: float, overrides: list[str]
+                ) -> CaseResult:
+    ref = _plate_reference(_scenario(file, []))
+    got = _modes(_scenario(file, overrides), len(ref))
+    source = "Navier (exact)" if boundary == "simply_supported" else "Rayleigh-Ritz, 14^2 terms"
+    return CaseResult(
+        name, f"1 m paper plate, {boundary.replace('_', ' ')}, default mesh: first six modes",
+        f"Kirchhoff plate theory, {source}, D from the references' own CLT (satsim/theory)",
+        [Check("first six modes, largest |error|", _max_rel_percent(got, ref), tol, "%",
+               "docs/plate.md (Mesh)")],
+        Series(np.arange(1, len(ref) + 1), got, ref, "mode", "frequency (Hz)"))
+
+
+def plate_ss(overrides: list[str]) -> CaseResult:
+    return _plate_case("plate_ss", "plate_modes_ss.yaml", "simply_supported", 0.3, overrides)
+
+
+def plate_clamped(overrides: list[str]) -> CaseResult:
+    return _plate_case("plate_clamped", "plate_modes_clamped.yaml", "clamped", 0.6, overrides)
+
+
+#: NAFEMS FV12 (R0015) after the three rigid-body modes, and Leissa's Kirchhoff values.
+NAFEMS_FV12_HZ = np.array([1.622, 2.360, 2.922, 4.233, 4.233, 7.416])
+LEISSA_FV12_HZ = np.array([1.622, 2.360, 2.922, 4.190, 4.190, 7.356])
+
+
+def nafems_fv12(overrides: list[str]) -> CaseResult:
+    got = _modes(_scenario("nafems_fv12.yaml", overrides), 6)
+    return CaseResult(
+        "nafems_fv12", "NAFEMS FV12: free thin square steel plate, first six flexible modes",
+        "NAFEMS R0015 benchmark values; Leissa's Kirchhoff values",
+        [Check("vs Kirchhoff (Leissa), largest |error|", _max_rel_percent(got, LEISSA_FV12_HZ),
+               0.4, "%", "docs/plate.md (Mesh)"),
+         Check("vs NAFEMS, largest |error|", _max_rel_percent(got, NAFEMS_FV12_HZ), 1.0, "%",
+               "docs/plate.md (Mesh)")],
+        Series(np.arange(1, 7), got, LEISSA_FV12_HZ, "mode", "frequency (Hz)"))
+
+
+# --------------------------------------------------------------------------------- isolator
+def isolator(overrides: list[str]) -> CaseResult:
+    """Flywheel on the six-leg isolator, rigid ground: its six modes vs the rigid body on legs."""
+    model = _scenario("isolator_rigid.yaml", []).model
+    iso, w = model.isolator, model.flywheel
+    geo = documented_unit(iso, w)  # docs/wheel_unit.md, not the generator's geometry
+    a = geo.spin_axis
+    mass, com, inertia = hexapod.combine_bodies([
+        (iso.platform_mass, geo.platform_com, geo.platform_inertia),
+        (w.mass, geo.wheel_center, geo.wheel_transverse * (np.eye(3) - np.outer(a, a)))])
+    ref = hexapod.natural_frequencies(hexapod.rigid_mass_matrix(mass, com, inertia, com),
+                                      hexapod.leg_matrix(geo.base, geo.platform, com,
+                                                         iso.leg_stiffness))
+    got = _modes(_scenario("isolator_rigid.yaml", overrides), 6)
+    return CaseResult(
+        "isolator", "Flywheel on the six-leg isolator (rigid ground): six modes",
+        "rigid platform + wheel on six axial springs (satsim/theory/hexapod.py, the documented "
+        "wheel unit)",
+        [Check("six modes, largest |error|", _max_rel_percent(got, ref), 0.5, "%",
+               "docs/tests.md (isolator)")],
+        Series(np.arange(1, 7), got, ref, "mode", "frequency (Hz)"))
+
+
+# -------------------------------------------------------------------------------------- cube
+#: FE meshes (quads per edge) of the cube reference's Richardson value (README's table).
+CUBE_FE_MESHES = (16, 24, 32)
+#: README's claims on the cube: means within 2.3 %, reductions within 0.6 points, the main
+#: job's time domain within 0.11 dB (top) and 0.12 dB (side) of its FRF.
+README = "README.md (Results beside the paper and the reference)"
+CUBE_MEAN_PERCENT = 2.3
+CUBE_REDUCTION_POINTS = 0.6
+MAIN_JOB_TD_VS_FD_DB = {"top": 0.11, "side": 0.12}
+BAND = "{spacing: linear, start_hz: 1.0, stop_hz: 100.0, count: 100}"
+
+
+def _cube(joint: str, sets: list[str]) -> Scenario:
+    return _scenario(f"cube_{joint}.yaml", ["analysis.method=frequency_domain",
+                                            f"analysis.frequencies_hz={BAND}", *sets])
+
+
+def _fe_means(sc: Scenario) -> dict[str, float]:
+    model = sc.model
+    es = clt.equivalent_shell(model.cube.laminate)
+    shell = shell_fe.Shell(bending=es.bending, poisson=es.poisson, membrane=es.membrane,
+                           mass_per_area=model.cube.plate_mass / model.cube.size**2)
+    runs = [cube_fe.mean_accel_1_100hz(cube_fe.spec_from_model(model, shell, c, wheels=True),
+                                       method="reduced") for c in CUBE_FE_MESHES]
+    h = 1.0 / np.array(CUBE_FE_MESHES, float)
+    out = {}
+    for s in ("top", "side"):
+        r = richardson(h, [run[s] for run in runs])
+        out[s] = r.value if np.isfinite(r.value) else runs[-1][s]
+    return out
+
+
+def cube_means(overrides: list[str]) -> CaseResult:
+    """README's results table: the six-wheel cube's mean accelerations and reductions."""
+    got, ref = {}, {}
+    for joint in ("rigid", "elastic"):
+        case = run_case(_cube(joint, overrides))
+        f = case.frf.freqs_hz
+        got[joint] = {s: band_mean(f, np.abs(case.frf.output(f"accel_{s}").response), 1.0, 100.0)
+                      for s in ("top", "side")}
+        ref[joint] = _fe_means(_cube(joint, []))
+    checks = []
+    for joint in ("rigid", "elastic"):
+        for s in ("top", "side"):
+            checks.append(Check(f"{joint} bottom, {s} plate centre, mean 1-100 Hz",
+                                100 * (got[joint][s] / ref[joint][s] - 1), CUBE_MEAN_PERCENT,
+                                "%", README))
+    for s in ("top", "side"):
+        red = {k: 100 * (1 - v["elastic"][s] / v["rigid"][s]) for k, v in
+               (("model", got), ("reference", ref))}
+        checks.append(Check(f"{s} plate centre, elastic vs rigid reduction",
+                            red["model"] - red["reference"], CUBE_REDUCTION_POINTS, "points",
+                            README))
+    labels = [f"{j} {s}" for j in ("rigid", "elastic") for s in ("top", "side")]
+    return CaseResult(
+        "cube_means", "Cube, six wheel units: mean accelerations 1-100 Hz, rigid and elastic bottom",
+        "independent shell FE of the cube (satsim/theory/cube_fe.py), Richardson value of "
+        f"{'/'.join(map(str, CUBE_FE_MESHES))} quads per edge",
+        checks,
+        Series(np.arange(1, 5), np.array([got[j][s] for j in got for s in ("top", "side")]),
+               np.array([ref[j][s] for j in ref for s in ("top", "side")]),
+               "case (" + ", ".join(labels) + ")", "mean acceleration (m/s^2 per N)"))
+
+
+def main_job(overrides: list[str]) -> CaseResult:
+    """The main job: the multisine's time domain against the linearised model's FRF."""
+    case = run_case(_scenario("cube_elastic.yaml", overrides))
+    checks, series = [], None
+    for s in ("top", "side"):
+        td = case.frf.output(f"accel_{s}").response
+        fd = case.frf.output(f"accel_{s}").linear
+        err = float(np.max(np.abs(to_db(td) - to_db(fd))))
+        checks.append(Check(f"{s} plate centre resultant, largest |TD - FD| over the lines", err,
+                            MAIN_JOB_TD_VS_FD_DB[s], "dB", README))
+        if series is None:
+            series = Series(case.frf.freqs_hz, to_db(td), to_db(fd), "frequency (Hz)",
+                            f"{s} acceleration (dB re 1 m/s^2 per N)")
+    return CaseResult("main_job", "Main job (cube_elastic): time domain vs frequency domain",
+                      "the same model's linearised FRF (satsim's frequency domain)", checks, series)
+
+
+CASES = (
+    Case("lumped_chain", "3-stage chain vs the exact solution", True, lumped_chain),
+    Case("plate_ss", "SS plate vs Navier", True, plate_ss),
+    Case("plate_clamped", "clamped plate vs Ritz", True, plate_clamped),
+    Case("nafems_fv12", "NAFEMS FV12", True, nafems_fv12),
+    Case("isolator", "isolator modes vs the rigid body on legs", True, isolator),
+    Case("cube_means", "cube means vs the shell FE", False, cube_means),
+    Case("main_job", "main job TD vs FD", False, main_job),
+)
+
+
+def run_one(case: Case, overrides: list[str]) -> CaseResult:
+    t0 = time.perf_counter()
+    result = case.run(overrides)
+    result.wall_s = time.perf_counter() - t0
+    return result

@@ -1,0 +1,61 @@
+"""``satsim verify`` (issue 30): the quick run passes and writes its report; a broken input of one
+case (its model, not its reference) fails that case and the command exits non-zero naming it;
+every check's tolerance is the figure its claim's page states."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from conftest import ROOT
+
+from satsim.cli import main
+from satsim.verify import cases
+from satsim.verify.cases import CASES
+
+UNIT_TEXT = {"%": "{:g} %", "dB": "{:g} dB", "points": "{:g} points", "deg": "{:g}°"}
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("verify") / "report"
+    assert main(["verify", "--quick", "--out", str(out)]) == 0
+    return out, json.loads((out / "verification.json").read_text())
+
+
+def test_quick_run_passes_every_quick_case_and_writes_the_report(quick_report):
+    out, report = quick_report
+    assert report["passed"] and report["quick"]
+    assert [c["case"] for c in report["cases"]] == [c.name for c in CASES if c.quick]
+    for c in report["cases"]:
+        assert c["checks"] and all(k["passed"] for k in c["checks"]), c
+        assert (out / c["figure"]).stat().st_size > 10_000
+    text = (out / "verification.md").read_text()
+    assert "every check passed" in text and text.count("| pass |") == sum(
+        len(c["checks"]) for c in report["cases"])
+
+
+def test_a_broken_model_input_fails_its_case_and_names_it(tmp_path, capsys):
+    """The plate 4 % heavier on the model side only: its modes fall ~2 %, past the 0.3 %."""
+    out = tmp_path / "report"
+    assert main(["verify", "--case", "plate_ss", "--set", "plate_ss:model.plate.mass=52.0",
+                 "--out", str(out)]) == 1
+    assert "satsim verify: failed: plate_ss" in capsys.readouterr().err
+    report = json.loads((out / "verification.json").read_text())
+    assert report["failed_cases"] == ["plate_ss"]
+    measured = report["cases"][0]["checks"][0]["measured"]
+    assert 1.5 < measured < 2.5  # sqrt(52 / 50) - 1 = 1.98 %, on top of the mesh's 0.3 %
+
+
+def test_every_tolerance_is_the_figure_its_claim_states(quick_report):
+    """The quick cases' checks from the report, the full cases' from their constants: each
+    tolerance appears, with its unit, on the page its claim names."""
+    checks = [(k["name"], k["tolerance"], k["unit"], k["claim"])
+              for c in quick_report[1]["cases"] for k in c["checks"]]
+    checks += [("cube mean", cases.CUBE_MEAN_PERCENT, "%", cases.README),
+               ("cube reduction", cases.CUBE_REDUCTION_POINTS, "points", cases.README)]
+    checks += [(f"main job {s}", t, "dB", cases.README)
+               for s, t in cases.MAIN_JOB_TD_VS_FD_DB.items()]
+    for name, tol, unit, claim in checks:
+        page = (ROOT / claim.split(" (")[0]).read_text()
+        assert UNIT_TEXT[unit].format(tol) in page, (name, tol, unit, claim)
