@@ -10,7 +10,9 @@ atomic folder. Exit 0 only when every check passes; otherwise the failing cases 
 from __future__ import annotations
 
 import json
+import os
 import platform
+import subprocess
 import time
 from pathlib import Path
 
@@ -56,15 +58,33 @@ def as_json(results: list[CaseResult], quick: bool, wall_s: float) -> dict:
         "passed": all(r.passed for r in results),
         "failed_cases": [r.case for r in results if not r.passed],
         "wall_s": wall_s,
-        "machine": f"{platform.machine()}, {platform.processor() or platform.system()}",
-        "versions": versions(),
+        "machine": f"{platform.machine()}, {platform.system()}, {os.cpu_count()} cores",
+        "commit": _commit(),
+        "versions": versions("scipy"),
         "cases": [{
             "case": r.case, "title": r.title, "reference": r.reference, "passed": r.passed,
-            "wall_s": round(r.wall_s, 2), "figure": r.figure,
+            "wall_s": round(r.wall_s, 2), "figure": r.figure, "values": r.values,
             "checks": [{"name": c.name, "measured": c.measured, "tolerance": c.tolerance,
                         "unit": c.unit, "claim": c.claim, "passed": c.passed}
                        for c in r.checks]} for r in results],
     }
+
+
+def _commit() -> str:
+    """The source tree's git commit (``+dirty`` with uncommitted changes), or 'unknown'."""
+    root = Path(__file__).resolve().parents[2]
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, text=True,
+                              capture_output=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=root, text=True, capture_output=True, timeout=10, check=True).stdout
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return head + ("+dirty" if dirty.strip() else "")
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
 
 
 def as_markdown(report: dict) -> str:
@@ -72,18 +92,24 @@ def as_markdown(report: dict) -> str:
                else "FAILED: " + ", ".join(report["failed_cases"]))
     lines = ["# satsim verification report", "",
              (f"{'Quick' if report['quick'] else 'Full'} run: {verdict} ({report['wall_s']:.0f} "
-              f"s; {report['machine']}; mujoco {report['versions'].get('mujoco', '?')})."), "",
+              f"s; {report['machine']}; commit {report['commit']}; mujoco "
+              f"{report['versions'].get('mujoco', '?')})."), "",
              "| case | check | measured | tolerance | claimed in | result | wall (s) |",
              "|---|---|---|---|---|---|---|"]
     for c in report["cases"]:
         for i, k in enumerate(c["checks"]):
-            lines.append(f"| {c['case'] if i == 0 else ''} | {k['name']} | {k['measured']:.3g} "
-                         f"{k['unit']} | {k['tolerance']:g} {k['unit']} | {k['claim']} | "
+            lines.append(f"| {c['case'] if i == 0 else ''} | {_cell(k['name'])} | "
+                         f"{k['measured']:.3g} {k['unit']} | {k['tolerance']:g} {k['unit']} | "
+                         f"{k['claim']} | "
                          f"{'pass' if k['passed'] else 'FAIL'} | "
                          f"{c['wall_s'] if i == 0 else ''} |")
     lines += ["", "## Cases", ""]
     for c in report["cases"]:
         lines += [f"### {c['case']}: {c['title']}", "", f"Reference: {c['reference']}.", ""]
+        if c["values"]:
+            lines += ["| figure | value |", "|---|---|"]
+            lines += [f"| {v['name']} | {v['value']:.5g} {v['unit']} |" for v in c["values"]]
+            lines.append("")
         if c["figure"]:
             lines += [f"![{c['case']}]({c['figure']})", ""]
     return "\n".join(lines) + "\n"

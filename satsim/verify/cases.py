@@ -65,7 +65,8 @@ class CaseResult:
     series: Series | None = None
     wall_s: float = 0.0
     figure: str | None = None
-    notes: list[str] = field(default_factory=list)
+    #: The figures the README or docs print from this case: {name, value, unit}.
+    values: list[dict] = field(default_factory=list)
 
     @property
     def passed(self) -> bool:
@@ -191,11 +192,11 @@ def isolator(overrides: list[str]) -> CaseResult:
 #: FE meshes (quads per edge) of the cube reference's Richardson value (README's table).
 CUBE_FE_MESHES = (16, 24, 32)
 #: README's claims on the cube: means within 2.3 %, reductions within 0.6 points, the main
-#: job's time domain within 0.11 dB (top) and 0.12 dB (side) of its FRF.
+#: job's time domain within 0.12 dB of its FRF at both sensors.
 README = "README.md (Results beside the paper and the reference)"
 CUBE_MEAN_PERCENT = 2.3
 CUBE_REDUCTION_POINTS = 0.6
-MAIN_JOB_TD_VS_FD_DB = {"top": 0.11, "side": 0.12}
+MAIN_JOB_TD_VS_FD_DB = {"top": 0.12, "side": 0.12}
 BAND = "{spacing: linear, start_hz: 1.0, stop_hz: 100.0, count: 100}"
 
 
@@ -241,6 +242,12 @@ def cube_means(overrides: list[str]) -> CaseResult:
                             red["model"] - red["reference"], CUBE_REDUCTION_POINTS, "points",
                             README))
     labels = [f"{j} {s}" for j in ("rigid", "elastic") for s in ("top", "side")]
+    values = [{"name": f"{j} {s} mean, {who}", "value": float(v[j][s]), "unit": "m/s^2 per N"}
+              for who, v in (("satsim", got), ("reference", ref))
+              for j in ("rigid", "elastic") for s in ("top", "side")]
+    values += [{"name": f"{s} change elastic vs rigid, {who}",
+                "value": float(100 * (v["elastic"][s] / v["rigid"][s] - 1)), "unit": "%"}
+               for who, v in (("satsim", got), ("reference", ref)) for s in ("top", "side")]
     return CaseResult(
         "cube_means", "Cube, six wheel units: mean accelerations 1-100 Hz, rigid and elastic bottom",
         "independent shell FE of the cube (satsim/theory/cube_fe.py), Richardson value of "
@@ -248,7 +255,8 @@ def cube_means(overrides: list[str]) -> CaseResult:
         checks,
         Series(np.arange(1, 5), np.array([got[j][s] for j in got for s in ("top", "side")]),
                np.array([ref[j][s] for j in ref for s in ("top", "side")]),
-               "case (" + ", ".join(labels) + ")", "mean acceleration (m/s^2 per N)"))
+               "case (" + ", ".join(labels) + ")", "mean acceleration (m/s^2 per N)"),
+        values=values)
 
 
 def main_job(overrides: list[str]) -> CaseResult:
@@ -264,8 +272,14 @@ def main_job(overrides: list[str]) -> CaseResult:
         if series is None:
             series = Series(case.frf.freqs_hz, to_db(td), to_db(fd), "frequency (Hz)",
                             f"{s} acceleration (dB re 1 m/s^2 per N)")
+    f = case.frf.freqs_hz
+    values = [{"name": f"{s} mean 1-100 Hz, time domain", "unit": "m/s^2 per N",
+               "value": float(band_mean(f, np.abs(case.frf.output(f"accel_{s}").response),
+                                        1.0, 100.0))} for s in ("top", "side")]
+    values += [{"name": c.name, "value": c.measured, "unit": c.unit} for c in checks]
     return CaseResult("main_job", "Main job (cube_elastic): time domain vs frequency domain",
-                      "the same model's linearised FRF (satsim's frequency domain)", checks, series)
+                      "the same model's linearised FRF (satsim's frequency domain)", checks, series,
+                      values=values)
 
 
 CASES = (

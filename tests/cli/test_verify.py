@@ -5,6 +5,7 @@ every check's tolerance is the figure its claim's page states."""
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 from conftest import ROOT
@@ -59,3 +60,37 @@ def test_every_tolerance_is_the_figure_its_claim_states(quick_report):
     for name, tol, unit, claim in checks:
         page = (ROOT / claim.split(" (")[0]).read_text()
         assert UNIT_TEXT[unit].format(tol) in page, (name, tol, unit, claim)
+
+
+REPORT = ROOT / "docs" / "verification" / "verification.json"
+ROW = re.compile(r"^\| (top|side) plate centre \| ([0-9.]+) / ([0-9.]+) \| ([0-9.]+) / ([0-9.]+) "
+                 r"\| −([0-9.]+) % / −([0-9.]+) % / −[0-9.]+ % \|$", re.MULTILINE)
+
+
+def _agrees(printed: str, value: float) -> bool:
+    """``printed`` is ``value`` rounded to the digits it shows."""
+    decimals = len(printed.split(".")[1]) if "." in printed else 0
+    return abs(float(printed) - value) <= 0.5 * 10 ** -decimals + 1e-12
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/results.md"])
+def test_results_tables_are_the_committed_full_verification(page):
+    """Every satsim and reference number of the results table is the committed full report's
+    (docs/verification/, `satsim verify --out docs/verification`), whose every check passed,
+    made with the installed MuJoCo."""
+    import mujoco
+
+    report = json.loads(REPORT.read_text())
+    assert not report["quick"] and report["passed"]
+    assert report["versions"]["mujoco"] == mujoco.__version__, "re-run the full verification"
+    values = {v["name"]: v["value"] for c in report["cases"] for v in c["values"]}
+    rows = ROW.findall((ROOT / page).read_text())
+    assert [r[0] for r in rows] == ["top", "side"], page
+    for s, rig, rig_ref, ela, ela_ref, red, red_ref in rows:
+        pairs = [(rig, f"rigid {s} mean, satsim"), (rig_ref, f"rigid {s} mean, reference"),
+                 (ela, f"elastic {s} mean, satsim"), (ela_ref, f"elastic {s} mean, reference"),
+                 (red, f"{s} change elastic vs rigid, satsim"),
+                 (red_ref, f"{s} change elastic vs rigid, reference")]
+        for printed, name in pairs:
+            value = abs(values[name])
+            assert _agrees(printed, value), (page, name, printed, value)
