@@ -7,6 +7,7 @@ reference), so that breaking one input of a case shows that case fail (tests/cli
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -188,6 +189,38 @@ def isolator(overrides: list[str]) -> CaseResult:
         Series(np.arange(1, 7), got, ref, "mode", "frequency (Hz)"))
 
 
+def isolator_runup(overrides: list[str]) -> CaseResult:
+    """The shipped isolator run-up (spinning wheel on the legs): the time-domain order-1 track
+    against the analytic spinning platform on legs, away from resonance."""
+    from satsim.pipeline.runup import run_runup
+
+    r = run_runup(_scenario("isolator_runup.yaml", overrides))
+    if r.exact is None:
+        raise ValueError("isolator_runup: the run-up gave no analytic prediction")
+    # Outputs with an analytic counterpart, each at least 10 % of the largest (the axial leg
+    # force of an upright wheel is zero by symmetry: its dB error means nothing).
+    finite = [j for j in range(len(r.output_names)) if np.all(np.isfinite(r.exact[:, 0, j]))]
+    size = {j: float(np.max(np.abs(r.exact[:, 0, j]))) for j in finite}
+    cols = [j for j in finite if size[j] >= 0.1 * max(size.values())]
+    # Away from resonance and from where the sweep cannot follow the steady state (the run's
+    # own flags: the first windows, while the start transient decays, are such).
+    far = ~(r.near_resonance[:, 0] | r.sweep_transient[:, 0])
+    track, exact = r.track.amplitude[:, 0][:, cols], r.exact[:, 0][:, cols]
+    err = np.abs(to_db(track[far]) - to_db(exact[far]))
+    rpm = r.track.speed * 60 / (2 * np.pi)
+    return CaseResult(
+        "isolator_runup", "Isolator run-up 1000-8000 rpm: order-1 leg forces vs the spinning "
+        "rigid body on legs",
+        "analytic spinning platform on six legs with the wheel's gyroscopic matrix "
+        "(satsim/theory/spinning_hexapod.py)",
+        [Check(f"order 1, {', '.join(r.output_names[j] for j in cols)}, {int(far.sum())} of "
+               f"{len(far)} windows away from resonance, largest |dB error|",
+               float(np.max(err)), 0.05, "dB",
+               "docs/runup.md (checks)")],
+        Series(rpm, to_db(track[:, 0]), to_db(exact[:, 0]), "wheel speed (rpm)",
+               f"{r.output_names[cols[0]]} order 1 (dB re 1 {r.output_units[cols[0]]})"))
+
+
 # -------------------------------------------------------------------------------------- cube
 #: FE meshes (quads per edge) of the cube reference's Richardson value (README's table).
 CUBE_FE_MESHES = (16, 24, 32)
@@ -205,11 +238,21 @@ def _cube(joint: str, sets: list[str]) -> Scenario:
                                             f"analysis.frequencies_hz={BAND}", *sets])
 
 
+def _fe_shell(model) -> shell_fe.Shell:
+    es = clt.equivalent_shell(model.cube.laminate)
+    return shell_fe.Shell(bending=es.bending, poisson=es.poisson, membrane=es.membrane,
+                          mass_per_area=model.cube.plate_mass / model.cube.size**2)
+
+
+@functools.cache
+def _fe_means_of(joint: str) -> dict[str, float]:
+    """The shipped cube's FE means (the reference side: never overridden)."""
+    return _fe_means(_cube(joint, []))
+
+
 def _fe_means(sc: Scenario) -> dict[str, float]:
     model = sc.model
-    es = clt.equivalent_shell(model.cube.laminate)
-    shell = shell_fe.Shell(bending=es.bending, poisson=es.poisson, membrane=es.membrane,
-                           mass_per_area=model.cube.plate_mass / model.cube.size**2)
+    shell = _fe_shell(model)
     runs = [cube_fe.mean_accel_1_100hz(cube_fe.spec_from_model(model, shell, c, wheels=True),
                                        method="reduced") for c in CUBE_FE_MESHES]
     h = 1.0 / np.array(CUBE_FE_MESHES, float)
@@ -228,7 +271,7 @@ def cube_means(overrides: list[str]) -> CaseResult:
         f = case.frf.freqs_hz
         got[joint] = {s: band_mean(f, np.abs(case.frf.output(f"accel_{s}").response), 1.0, 100.0)
                       for s in ("top", "side")}
-        ref[joint] = _fe_means(_cube(joint, []))
+        ref[joint] = _fe_means_of(joint)
     checks = []
     for joint in ("rigid", "elastic"):
         for s in ("top", "side"):
@@ -257,6 +300,121 @@ def cube_means(overrides: list[str]) -> CaseResult:
                np.array([ref[j][s] for j in ref for s in ("top", "side")]),
                "case (" + ", ".join(labels) + ")", "mean acceleration (m/s^2 per N)"),
         values=values)
+
+
+#: README's mesh table: MuJoCo cells per edge, FE quads of the modes' Richardson value, the
+#: claims at the default mesh (docs/cube.md: rigid 0.91 %, elastic 1.66 %; means 2.3 %).
+MESH_CELLS = (8, 10, 12, 16)
+DEFAULT_CELLS = 12
+CUBE_FE_MODE_MESHES = (32, 40, 48)
+BOX_MODES = 30
+BOX_MODES_PERCENT = {"rigid": 0.91, "elastic": 1.66}
+
+
+def _box_modes_reference(joint: str) -> np.ndarray:
+    model = _scenario(f"cube_{joint}.yaml", ["model.wheels=[]"]).model
+    runs = []
+    for c in CUBE_FE_MODE_MESHES:
+        f = cube_fe.cube_modes(cube_fe.spec_from_model(model, _fe_shell(model), c, wheels=False),
+                               BOX_MODES + 6).frequencies_hz
+        runs.append(f[f > RIGID_HZ][:BOX_MODES])
+    h = 1.0 / np.array(CUBE_FE_MODE_MESHES, float)
+    ref = np.array([richardson(h, [r[i] for r in runs]).value for i in range(BOX_MODES)])
+    return np.sort(np.where(np.isfinite(ref), ref, runs[-1]))  # non-monotone: finest mesh
+
+
+def cube_mesh(overrides: list[str]) -> CaseResult:
+    """README's mesh table: the bare box's first 30 modes and the four means against cells."""
+    checks, values = [], []
+    errors = {}
+    for joint in ("rigid", "elastic"):
+        ref = _box_modes_reference(joint)
+        for c in MESH_CELLS:
+            got = _modes(_scenario(f"cube_{joint}.yaml", ["model.wheels=[]",
+                                                         f"model.cube.cells={c}", *overrides]),
+                         BOX_MODES)
+            err = _max_rel_percent(got, ref)
+            errors[(joint, c)] = (got, ref)
+            values.append({"name": f"bare box, first {BOX_MODES} modes, {joint} bottom, {c} cells",
+                           "value": err, "unit": "%"})
+            if c == DEFAULT_CELLS:
+                checks.append(Check(f"bare box, first {BOX_MODES} modes, {joint} bottom, default "
+                                    f"mesh, largest |error|", err, BOX_MODES_PERCENT[joint], "%",
+                                    "docs/cube.md (In short)"))
+    for c in MESH_CELLS:
+        worst = 0.0
+        for joint in ("rigid", "elastic"):
+            case = run_case(_cube(joint, [f"model.cube.cells={c}", *overrides]))
+            f = case.frf.freqs_hz
+            for s in ("top", "side"):
+                m = band_mean(f, np.abs(case.frf.output(f"accel_{s}").response), 1.0, 100.0)
+                worst = max(worst, abs(100 * (m / _fe_means_of(joint)[s] - 1)))
+        values.append({"name": f"the four means, {c} cells", "value": worst, "unit": "%"})
+        if c == DEFAULT_CELLS:
+            checks.append(Check("the four means, default mesh, largest |error|", worst,
+                                CUBE_MEAN_PERCENT, "%", README))
+    got, ref = errors[("elastic", DEFAULT_CELLS)]
+    return CaseResult(
+        "cube_mesh", "Cube against the mesh: bare-box modes and the four means (README's table)",
+        f"independent shell FE of the cube, Richardson value of "
+        f"{'/'.join(map(str, CUBE_FE_MODE_MESHES))} quads (modes) and "
+        f"{'/'.join(map(str, CUBE_FE_MESHES))} quads (means)",
+        checks, Series(np.arange(1, BOX_MODES + 1), got, ref, "mode (elastic bottom, 12 cells)",
+                       "frequency (Hz)"), values=values)
+
+
+#: README's jitter-map table: the quantities, and the finer map that shows how well the
+#: shipped 200 speeds resolve the payload's narrow 24 Hz peak.
+JITTER_QUANTITIES = {"accel_top": "top plate centre acceleration",
+                     "accel_side": "side plate centre acceleration",
+                     "accel_payload": "payload acceleration", "los_payload": "payload line of sight"}
+FINE_SPEEDS = 2000
+JITTER_RESOLUTION_PERCENT = 2.5
+
+
+def jitter_map(overrides: list[str]) -> CaseResult:
+    """README's jitter map: worst cases at their worst speeds, rigid and elastic bottom, and the
+    payload's worst line of sight on a 10x finer speed grid."""
+    from satsim.analysis.runup import mean_over_speed
+    from satsim.pipeline.speed_map import run_speed_map
+
+    maps = {j: run_speed_map(_scenario(f"cube_{j}_speedmap.yaml", overrides))
+            for j in ("rigid", "elastic")}
+    values, checks = [], []
+    for q, label in JITTER_QUANTITIES.items():
+        for j, r in maps.items():
+            worst, rpm = r.tables[q].worst, r.speeds_rpm[:, 0]
+            k = int(np.argmax(worst))
+            values += [{"name": f"{label}, {j} bottom, worst case", "value": float(worst[k]),
+                        "unit": r.quantity_units[q]},
+                       {"name": f"{label}, {j} bottom, worst speed", "value": float(rpm[k]),
+                        "unit": "rpm"}]
+        rigid, elastic = (maps[j].tables[q].worst for j in ("rigid", "elastic"))
+        rpm = maps["rigid"].speeds_rpm[:, 0]
+        values += [{"name": f"{label}, elastic vs rigid, worst", "unit": "%",
+                    "value": float(100 * (elastic.max() / rigid.max() - 1))},
+                   {"name": f"{label}, elastic vs rigid, mean over speed", "unit": "%",
+                    "value": float(100 * (mean_over_speed(rpm, elastic)
+                                          / mean_over_speed(rpm, rigid) - 1))}]
+    series = None
+    for j, r in maps.items():
+        fine = run_speed_map(_scenario(f"cube_{j}_speedmap.yaml",
+                                       [f"analysis.speed_map.count={FINE_SPEEDS}", *overrides]))
+        coarse_los, fine_los = r.tables["los_payload"].worst, fine.tables["los_payload"].worst
+        values.append({"name": f"payload line of sight, {j} bottom, worst case at "
+                       f"{FINE_SPEEDS} speeds", "value": float(fine_los.max()), "unit": "rad"})
+        checks.append(Check(f"{j} bottom: worst line of sight at {len(coarse_los)} speeds vs "
+                            f"{FINE_SPEEDS}", 100 * (coarse_los.max() / fine_los.max() - 1),
+                            JITTER_RESOLUTION_PERCENT, "%", "docs/speed_map.md (jitter map)"))
+        if series is None:
+            f_rpm = fine.speeds_rpm[:, 0]
+            series = Series(r.speeds_rpm[:, 0], 1e6 * coarse_los,
+                            1e6 * np.interp(r.speeds_rpm[:, 0], f_rpm, fine_los), "wheel speed (rpm)",
+                            f"{j} bottom: worst line of sight (urad; reference: {FINE_SPEEDS} speeds)")
+    return CaseResult(
+        "jitter_map", "Jitter map (payload on the cube, six HR12 wheels): README's worst cases",
+        f"the same speed map on {FINE_SPEEDS} speeds (the figures themselves are the model's; "
+        "their physical reference is issue 30's open item)", checks, series, values=values)
 
 
 def main_job(overrides: list[str]) -> CaseResult:
@@ -288,8 +446,12 @@ CASES = (
     Case("plate_clamped", "clamped plate vs Ritz", True, plate_clamped),
     Case("nafems_fv12", "NAFEMS FV12", True, nafems_fv12),
     Case("isolator", "isolator modes vs the rigid body on legs", True, isolator),
+    Case("isolator_runup", "isolator run-up vs the spinning rigid body on legs", True,
+         isolator_runup),
     Case("cube_means", "cube means vs the shell FE", False, cube_means),
+    Case("cube_mesh", "cube modes and means against the mesh", False, cube_mesh),
     Case("main_job", "main job TD vs FD", False, main_job),
+    Case("jitter_map", "jitter-map figures and their speed resolution", False, jitter_map),
 )
 
 

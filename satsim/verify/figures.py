@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -33,7 +34,7 @@ def case_figure(path: Path, result: CaseResult) -> None:
     bottom.set_ylabel("satsim - reference (dB)" if db else "error (%)")
     bottom.set_xlabel(s.xlabel)
     verdict = "pass" if result.passed else "FAIL"
-    fig.suptitle(f"{result.case}: {result.title} ({verdict})", fontsize=9)
+    fig.suptitle(textwrap.fill(f"{result.case}: {result.title} ({verdict})", 95), fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

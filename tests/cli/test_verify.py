@@ -57,6 +57,9 @@ def test_every_tolerance_is_the_figure_its_claim_states(quick_report):
                ("cube reduction", cases.CUBE_REDUCTION_POINTS, "points", cases.README)]
     checks += [(f"main job {s}", t, "dB", cases.README)
                for s, t in cases.MAIN_JOB_TD_VS_FD_DB.items()]
+    checks += [(f"bare box {j}", t, "%", "docs/cube.md")
+               for j, t in cases.BOX_MODES_PERCENT.items()]
+    checks += [("jitter resolution", cases.JITTER_RESOLUTION_PERCENT, "%", "docs/speed_map.md")]
     for name, tol, unit, claim in checks:
         page = (ROOT / claim.split(" (")[0]).read_text()
         assert UNIT_TEXT[unit].format(tol) in page, (name, tol, unit, claim)
@@ -94,3 +97,54 @@ def test_results_tables_are_the_committed_full_verification(page):
         for printed, name in pairs:
             value = abs(values[name])
             assert _agrees(printed, value), (page, name, printed, value)
+
+
+MESH_ROW = re.compile(r"^\| (bare box, first 30 modes, (?:rigid|elastic) bottom|the four means "
+                      r"above, with the wheel units) \| ([0-9.]+) % \| ([0-9.]+) % \| "
+                      r"([0-9.]+) % \| ([0-9.]+) % \|$", re.MULTILINE)
+
+
+def test_mesh_table_is_the_committed_full_verification():
+    """README's table against the mesh (8 / 10 / 12 / 16 cells) is the committed report's."""
+    report = json.loads(REPORT.read_text())
+    values = {v["name"]: v["value"] for c in report["cases"] for v in c["values"]}
+    rows = MESH_ROW.findall((ROOT / "README.md").read_text())
+    assert len(rows) == 3, rows
+    for label, *cells in rows:
+        for c, printed in zip(cases.MESH_CELLS, cells):
+            if label.startswith("bare box"):
+                joint = "rigid" if "rigid" in label else "elastic"
+                name = f"bare box, first 30 modes, {joint} bottom, {c} cells"
+            else:
+                name = f"the four means, {c} cells"
+            assert _agrees(printed, values[name]), (name, printed, values[name])
+
+
+JITTER_ROW = re.compile(
+    r"^\| (top plate centre acceleration|side plate centre acceleration|payload acceleration|"
+    r"payload line of sight) \| ([0-9.]+) (mm/s²|µrad)(?: \([0-9.]+″\))? at ([0-9]+) rpm \| "
+    r"([0-9.]+) (?:mm/s²|µrad)(?: \([0-9.]+″\))? at ([0-9]+) rpm \| ([−+]?[0-9]+) % / "
+    r"([−+]?[0-9]+) % \|$", re.MULTILINE)
+
+
+def _signed(text: str) -> str:
+    return text.replace("−", "-")
+
+
+def test_jitter_table_is_the_committed_full_verification():
+    """README's jitter-map table (worst case and its speed per bottom, the elastic-vs-rigid
+    changes) is the committed report's."""
+    report = json.loads(REPORT.read_text())
+    values = {v["name"]: v["value"] for c in report["cases"] for v in c["values"]}
+    rows = JITTER_ROW.findall((ROOT / "README.md").read_text())
+    assert len(rows) == 4, rows
+    for label, rig, unit, rig_rpm, ela, ela_rpm, worst, mean in rows:
+        scale = 1e3 if unit == "mm/s²" else 1e6  # the table's mm/s^2 and urad, the report's SI
+        pairs = [(rig, f"{label}, rigid bottom, worst case", scale),
+                 (ela, f"{label}, elastic bottom, worst case", scale),
+                 (rig_rpm, f"{label}, rigid bottom, worst speed", 1.0),
+                 (ela_rpm, f"{label}, elastic bottom, worst speed", 1.0),
+                 (_signed(worst), f"{label}, elastic vs rigid, worst", 1.0),
+                 (_signed(mean), f"{label}, elastic vs rigid, mean over speed", 1.0)]
+        for printed, name, factor in pairs:
+            assert _agrees(printed, factor * values[name]), (name, printed, values[name])

@@ -32,7 +32,9 @@ from satsim.theory.wheel_unit import documented_mount_frame, documented_unit
 
 #: Issue acceptance: whirl frequencies of MuJoCo's spinning model vs the analytic one.
 WHIRL_REL_TOL = 0.01
-#: Issue acceptance: order-1 run-up response vs FRF x load, away from resonance.
+#: Issue acceptance: order-1 response of a short (6 s, 5x faster) run-up vs FRF x load, away
+#: from resonance; the shipped 30 s run-up's claim (0.05 dB vs the spinning rigid body on legs)
+#: lives in `satsim verify` (case isolator_runup).
 RUNUP_VS_FRF_TOL_DB = 1.0
 #: MuJoCo's linearisation about the spinning state vs the analytic model (both exact
 #: linear models of the same system: only finite-difference error remains).
@@ -193,7 +195,7 @@ def away_from_resonance(result) -> np.ndarray:
     return far
 
 
-def test_runup_at_rest_matches_unit_force_frf_times_imbalance():
+def test_short_runup_at_rest_matches_unit_force_frf_times_imbalance_within_1_db():
     """Wheel held at rest, static imbalance loads applied along the profile: the order-1
     response is the paper's unit-force FRF (the isolator model of the sine dwell, linearised
     by the existing pipeline) times the rotating load U_s Omega^2 (cos phi e1 + sin phi e2)."""
@@ -224,7 +226,7 @@ def spinning_applied():
     return run_runup(short_runup(control="prescribed"))
 
 
-def test_spinning_runup_matches_gyroscopic_model(spinning_applied):
+def test_short_spinning_runup_matches_gyroscopic_model_within_1_db(spinning_applied):
     """With the rotor spinning, the order-1 leg forces follow the analytic platform on legs
     with the gyroscopic matrix (and MuJoCo's linearisation about the spinning state), not
     the at-rest FRF: at the top speed the two differ by far more than the tolerance."""

@@ -75,8 +75,13 @@ def test_free_cube_has_six_rigid_body_modes_plus_wheel_spins():
     assert md.frequencies_hz[n_zero] > 1.0
 
 
+#: A coarse (6-cell) cube's short multisine against its FRF, for CI speed; the claim at the
+#: default mesh (the main job within 0.12 dB) lives in `satsim verify` (case main_job).
+COARSE_TD_VS_FD_DB = 1.0
+
+
 @pytest.mark.parametrize("joint", ["rigid", "elastic"])
-def test_time_domain_matches_frequency_domain(joint):
+def test_coarse_6_cell_cube_time_domain_matches_frequency_domain_within_1_db(joint):
     sc = small_cube(joint, method="multisine",
                     frequencies_hz={"spacing": "linear", "start_hz": 10.0, "stop_hz": 200.0,
                                     "count": 20},
@@ -89,7 +94,7 @@ def test_time_domain_matches_frequency_domain(joint):
         # Anti-resonances (local minima of the linear curve) excepted.
         minima = np.zeros_like(err, dtype=bool)
         minima[1:-1] = (lin_db[1:-1] < lin_db[:-2]) & (lin_db[1:-1] < lin_db[2:])
-        assert np.max(err[~minima]) < 1.0, (name, err)
+        assert np.max(err[~minima]) < COARSE_TD_VS_FD_DB, (name, err)
 
 
 def test_elastic_bottom_lowers_mean_acceleration():

@@ -29,7 +29,9 @@ from satsim.theory.convergence import richardson
 #: was 2.1-2.7 % low with area-lumped masses, within 0.7 % with the end-corrected ones,
 #: docs/cube.md).
 MODES_RTOL = 0.02
-#: Issue 13: mean accelerations within 5 %, reductions within 3 percentage points.
+#: Issue 13: mean accelerations within 5 %, reductions within 3 percentage points, on the
+#: shipped cube and a held-out one; the shipped cube's README claim (2.3 %, 0.6 points against
+#: the FE's Richardson value) lives in `satsim verify` (case cube_means).
 MEAN_RTOL = 0.05
 REDUCTION_POINTS = 3.0
 MODE_COUNT = 30
