@@ -420,9 +420,11 @@ def cmd_verify(args) -> int:
     report = verify(args.out, args.quick, only=args.cases, overrides=overrides,
                     progress=lambda c: print(f"verify: {c.name} ({c.title})", file=sys.stderr))
     for c in report["cases"]:
-        worst = max(c["checks"], key=lambda k: abs(k["measured"]) / k["tolerance"])
+        worst = max(c["checks"], key=lambda k: (k["tolerance"] / max(k["measured"], 1e-300)
+                                                if k["bound"] == "at least"
+                                                else abs(k["measured"]) / k["tolerance"]))
         print(f"{c['case']:<14} {'pass' if c['passed'] else 'FAIL'}  {worst['name']}: "
-              f"{worst['measured']:.3g} {worst['unit']} (tolerance {worst['tolerance']:g}) "
+              f"{worst['measured']:.3g} {worst['unit']} ({worst['bound']} {worst['tolerance']:g}) "
               f"[{c['wall_s']:.1f} s]")
     print(f"wrote {args.out}/verification.md, verification.json")
     if not report["passed"]:

@@ -65,7 +65,7 @@ def as_json(results: list[CaseResult], quick: bool, wall_s: float) -> dict:
             "case": r.case, "title": r.title, "reference": r.reference, "passed": r.passed,
             "wall_s": round(r.wall_s, 2), "figure": r.figure, "values": r.values,
             "checks": [{"name": c.name, "measured": c.measured, "tolerance": c.tolerance,
-                        "unit": c.unit, "claim": c.claim, "passed": c.passed}
+                        "bound": c.bound, "unit": c.unit, "claim": c.claim, "passed": c.passed}
                        for c in r.checks]} for r in results],
     }
 
@@ -94,12 +94,13 @@ def as_markdown(report: dict) -> str:
              (f"{'Quick' if report['quick'] else 'Full'} run: {verdict} ({report['wall_s']:.0f} "
               f"s; {report['machine']}; commit {report['commit']}; mujoco "
               f"{report['versions'].get('mujoco', '?')})."), "",
-             "| case | check | measured | tolerance | claimed in | result | wall (s) |",
+             "| case | check | measured | tolerance (at most, or ≥) | claimed in | result | wall (s) |",
              "|---|---|---|---|---|---|---|"]
     for c in report["cases"]:
         for i, k in enumerate(c["checks"]):
             lines.append(f"| {c['case'] if i == 0 else ''} | {_cell(k['name'])} | "
-                         f"{k['measured']:.3g} {k['unit']} | {k['tolerance']:g} {k['unit']} | "
+                         f"{k['measured']:.3g} {k['unit']} | "
+                         f"{'≥ ' if k['bound'] == 'at least' else ''}{k['tolerance']:g} {k['unit']} | "
                          f"{k['claim']} | "
                          f"{'pass' if k['passed'] else 'FAIL'} | "
                          f"{c['wall_s'] if i == 0 else ''} |")

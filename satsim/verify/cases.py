@@ -33,17 +33,23 @@ RIGID_HZ = 0.5
 
 @dataclass(frozen=True)
 class Check:
-    """One claimed figure: |measured| <= tolerance (both in ``unit``)."""
+    """One claimed figure: |measured| <= tolerance, or measured >= tolerance (``bound``)."""
 
     name: str
     measured: float
     tolerance: float
     unit: str
     claim: str  # where the README or docs state the figure
+    #: "at most": |measured| <= tolerance (an error); "at least": measured >= tolerance.
+    bound: str = "at most"
 
     @property
     def passed(self) -> bool:
-        return bool(np.isfinite(self.measured) and abs(self.measured) <= self.tolerance)
+        if not np.isfinite(self.measured):
+            return False
+        if self.bound == "at least":
+            return bool(self.measured >= self.tolerance)
+        return bool(abs(self.measured) <= self.tolerance)
 
 
 @dataclass(frozen=True)
@@ -55,6 +61,8 @@ class Series:
     reference: np.ndarray
     xlabel: str
     ylabel: str
+    model_label: str = "satsim"
+    reference_label: str = "reference"
 
 
 @dataclass
@@ -219,6 +227,41 @@ def isolator_runup(overrides: list[str]) -> CaseResult:
                "docs/runup.md (checks)")],
         Series(rpm, to_db(track[:, 0]), to_db(exact[:, 0]), "wheel speed (rpm)",
                f"{r.output_names[cols[0]]} order 1 (dB re 1 {r.output_units[cols[0]]})"))
+
+
+PLATE_GRID = "{spacing: linear, start_hz: 1.0, stop_hz: 200.0, count: 200}"
+#: The paper's claim, as docs/results.md states the check: the elastic edges lower the mean
+#: plate-normal (Y) transmissibility 30-200 Hz by more than 10 dB.
+PLATE_ISOLATION_DB = 10.0
+
+
+def plate_isolator(overrides: list[str]) -> CaseResult:
+    """docs/results.md's plate-isolator table: mean transmissibility 30-200 Hz, restrained vs
+    elastic edges, per direction; the paper's claim that the elastic edges isolate in Y."""
+    from satsim.analysis.frf import band_mean_db
+
+    means, curves = {}, {}
+    for edge, file in (("restrained", "plate_rigid.yaml"), ("elastic", "plate_elastic.yaml")):
+        case = run_case(_scenario(file, ["analysis.method=frequency_domain",
+                                         f"analysis.frequencies_hz={PLATE_GRID}", *overrides]))
+        curves[edge] = (case.frf.freqs_hz, to_db(case.frf.output("transmissibility_y").response))
+        means[edge] = {a: band_mean_db(case.frf.freqs_hz,
+                                       case.frf.output(f"transmissibility_{a}").response,
+                                       30.0, 200.0) for a in "xyz"}
+    values = [{"name": f"{a.upper()} mean transmissibility 30-200 Hz, {edge}",
+               "value": float(m[a]), "unit": "dB"} for edge, m in means.items() for a in "xyz"]
+    values += [{"name": f"{a.upper()} change elastic vs restrained", "unit": "dB",
+                "value": float(means["elastic"][a] - means["restrained"][a])} for a in "xyz"]
+    drop = means["restrained"]["y"] - means["elastic"]["y"]
+    return CaseResult(
+        "plate_isolator", "Flywheel on the isolator on the paper plate: restrained vs elastic edges",
+        "the paper's claim (Sec. 5): the elastic boundary lowers the transmissibility; the figures "
+        "themselves are the model's",
+        [Check("Y (plate normal): restrained minus elastic, mean 30-200 Hz", drop,
+               PLATE_ISOLATION_DB, "dB", "docs/results.md (plate-isolator)", bound="at least")],
+        Series(curves["elastic"][0], curves["elastic"][1], curves["restrained"][1],
+               "frequency (Hz)", "Y transmissibility (dB)", "elastic edges", "restrained edges"),
+        values=values)
 
 
 # -------------------------------------------------------------------------------------- cube
@@ -448,6 +491,8 @@ CASES = (
     Case("isolator", "isolator modes vs the rigid body on legs", True, isolator),
     Case("isolator_runup", "isolator run-up vs the spinning rigid body on legs", True,
          isolator_runup),
+    Case("plate_isolator", "plate-isolator transmissibility, restrained vs elastic", True,
+         plate_isolator),
     Case("cube_means", "cube means vs the shell FE", False, cube_means),
     Case("cube_mesh", "cube modes and means against the mesh", False, cube_mesh),
     Case("main_job", "main job TD vs FD", False, main_job),

@@ -22,8 +22,8 @@ def case_figure(path: Path, result: CaseResult) -> None:
     style = {"lw": 1.2} if many else {"marker": "o", "ls": "none"}
     ref_style = ({"lw": 2.5, "alpha": 0.4} if many
                  else {"marker": "s", "ls": "none", "mfc": "none", "ms": 9})
-    top.plot(s.x, s.reference, color="k", label="reference", **ref_style)
-    top.plot(s.x, s.model, color="C0", label="satsim", **style)
+    top.plot(s.x, s.reference, color="k", label=s.reference_label, **ref_style)
+    top.plot(s.x, s.model, color="C0", label=s.model_label, **style)
     top.set_ylabel(s.ylabel)
     top.legend(fontsize=8)
     db = "dB" in s.ylabel
@@ -31,7 +31,7 @@ def case_figure(path: Path, result: CaseResult) -> None:
            else 100 * (np.asarray(s.model) / np.asarray(s.reference) - 1))
     bottom.plot(s.x, err, color="C3", **style)
     bottom.axhline(0.0, color="k", lw=0.5)
-    bottom.set_ylabel("satsim - reference (dB)" if db else "error (%)")
+    bottom.set_ylabel(f"{s.model_label} - {s.reference_label} (dB)" if db else "error (%)")
     bottom.set_xlabel(s.xlabel)
     verdict = "pass" if result.passed else "FAIL"
     fig.suptitle(textwrap.fill(f"{result.case}: {result.title} ({verdict})", 95), fontsize=9)

@@ -148,3 +148,19 @@ def test_jitter_table_is_the_committed_full_verification():
                  (_signed(mean), f"{label}, elastic vs rigid, mean over speed", 1.0)]
         for printed, name, factor in pairs:
             assert _agrees(printed, factor * values[name]), (name, printed, values[name])
+
+
+PLATE_ROW = re.compile(r"^\| (X|Y|Z)(?: \(plate normal\))? \| (−[0-9.]+) dB \| (−[0-9.]+) dB \| "
+                       r"(−[0-9.]+) dB \|$", re.MULTILINE)
+
+
+def test_plate_isolator_table_is_the_committed_full_verification():
+    report = json.loads(REPORT.read_text())
+    values = {v["name"]: v["value"] for c in report["cases"] for v in c["values"]}
+    rows = PLATE_ROW.findall((ROOT / "docs" / "results.md").read_text())
+    assert [r[0] for r in rows] == ["Y", "X", "Z"], rows
+    for axis, restrained, elastic, change in rows:
+        for printed, name in ((restrained, f"{axis} mean transmissibility 30-200 Hz, restrained"),
+                              (elastic, f"{axis} mean transmissibility 30-200 Hz, elastic"),
+                              (change, f"{axis} change elastic vs restrained")):
+            assert _agrees(_signed(printed), values[name]), (name, printed, values[name])
