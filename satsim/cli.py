@@ -455,6 +455,13 @@ def _collect_mujoco_warnings() -> list[str]:
     return warned
 
 
+def _restore_mujoco_warnings() -> None:
+    """MuJoCo's own warning printer back (main() may run again in the same process)."""
+    import mujoco
+
+    mujoco.set_mju_user_warning(None)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     handler = {"run": cmd_run, "validate": cmd_validate, "modes": cmd_modes,
@@ -486,3 +493,5 @@ def main(argv: list[str] | None = None) -> int:
         what = "terminated (SIGTERM)" if isinstance(err, Terminated) else "interrupted"
         print(f"satsim {args.command}: {what}", file=sys.stderr)
         return err.code if isinstance(err, Terminated) else 130
+    finally:
+        _restore_mujoco_warnings()
