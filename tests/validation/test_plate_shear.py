@@ -33,9 +33,13 @@ EDGE_KINDS = {"simply_supported": "ss_hard", "clamped": "clamped", "free": "free
 #: within 0.45 %, the paper's edge springs included).
 SIX_MODES_RTOL = 0.01
 #: S -> infinity gives back the Kirchhoff plate (issue 27: within 1 %); the stabilised shear
-#: keeps the element free of locking there (measured within 0.88 %: the two elements' own
-#: discretisation errors, 0.4 % each at this mesh, differ).
+#: keeps the element free of locking there (measured within 0.69 / 0.75 / 0.89 % SS / clamped /
+#: free: the two elements' own discretisation errors, 0.4 % each at this mesh, differ).
 KIRCHHOFF_LIMIT_RTOL = 0.01
+#: "S -> infinity": the core's shear moduli x 1e4 put D k^2 / S below 1e-4 in the band. (x 1e6,
+#: used before 2026-12-22, made the finite-difference linearisation ill-conditioned: the free
+#: plate's fourth mode moved between 0.88 % and 1.07 % from run to run with the BLAS threads.)
+STIFF_CORE_FACTOR = 1e4
 
 
 def plate(boundary: str, shear: str = "first_order", laminate: Laminate | None = None,
@@ -91,8 +95,9 @@ def test_paper_edge_springs_match_the_shear_reference():
 
 @pytest.mark.parametrize("boundary,skip", [("simply_supported", 0), ("clamped", 0), ("free", 3)])
 def test_infinitely_stiff_core_gives_back_the_kirchhoff_plate(boundary, skip):
-    stiff = Laminate(core=Core.model_validate(  # 1e6 x the core's shear moduli: past the range
-        {"g13": Core().g13 * 1e6, "g23": Core().g23 * 1e6}, context={ALLOW_KEY: True}))
+    stiff = Laminate(core=Core.model_validate(  # past the plausible range on purpose
+        {"g13": Core().g13 * STIFF_CORE_FACTOR, "g23": Core().g23 * STIFF_CORE_FACTOR},
+        context={ALLOW_KEY: True}))
     with_shear = normal_modes(plate(boundary, laminate=stiff), skip=skip)
     without = normal_modes(plate(boundary, shear="kirchhoff", laminate=stiff), skip=skip)
     np.testing.assert_allclose(with_shear, without, rtol=KIRCHHOFF_LIMIT_RTOL)
