@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -409,7 +408,7 @@ def _compare_measured(args) -> int:
 
 
 def cmd_verify(args) -> int:
-    from satsim.verify import verify
+    from satsim.verify import tolerance_used, verify
 
     overrides: dict[str, list[str]] = {}
     for item in args.overrides:
@@ -420,9 +419,7 @@ def cmd_verify(args) -> int:
     report = verify(args.out, args.quick, only=args.cases, overrides=overrides,
                     progress=lambda c: print(f"verify: {c.name} ({c.title})", file=sys.stderr))
     for c in report["cases"]:
-        worst = max(c["checks"], key=lambda k: (k["tolerance"] / max(k["measured"], 1e-300)
-                                                if k["bound"] == "at least"
-                                                else abs(k["measured"]) / k["tolerance"]))
+        worst = max(c["checks"], key=tolerance_used)
         print(f"{c['case']:<14} {'pass' if c['passed'] else 'FAIL'}  {worst['name']}: "
               f"{worst['measured']:.3g} {worst['unit']} ({worst['bound']} {worst['tolerance']:g}) "
               f"[{c['wall_s']:.1f} s]")
@@ -476,9 +473,10 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"satsim {args.command}: MuJoCo warning: {w}", file=sys.stderr)
             return code
         except Exception as err:  # a library failure outside any stage: one line too
-            if os.environ.get("SATSIM_DEBUG") or not numerical.is_numerical(err):
+            failure = numerical.as_failure(err, "an unnamed stage")
+            if failure is None or failure is err:
                 raise
-            raise NumericalFailure("an unnamed stage", numerical.first_line(err)) from err
+            raise failure from err
     except NumericalFailure as err:
         scenario = getattr(args, "validated", None)
         if err.hint is None and scenario is not None:

@@ -44,6 +44,16 @@ def first_line(err: BaseException) -> str:
     return text.split(". ")[0].rstrip(".")
 
 
+def as_failure(err: Exception, name: str) -> NumericalFailure | None:
+    """``err`` as the NumericalFailure of stage ``name``; None where it is not a numerical
+    library's failure, or where SATSIM_DEBUG asks for the library's own error."""
+    if isinstance(err, NumericalFailure):
+        return err
+    if os.environ.get("SATSIM_DEBUG") or not is_numerical(err):
+        return None
+    return NumericalFailure(name, first_line(err))
+
+
 def stage(name: str) -> Callable[[F], F]:
     """Decorate a stage function: its numerical library failures become NumericalFailure."""
     def wrap(fn: F) -> F:
@@ -52,12 +62,13 @@ def stage(name: str) -> Callable[[F], F]:
             try:  # numpy's overflow warnings are noise here: a failure is reported in one line
                 with np.errstate(all="ignore"):
                     return fn(*args, **kwargs)
-            except NumericalFailure:
-                raise
             except Exception as err:
-                if os.environ.get("SATSIM_DEBUG") or not is_numerical(err):
+                failure = as_failure(err, name)
+                if failure is None:
                     raise
-                raise NumericalFailure(name, first_line(err)) from err
+                if failure is err:
+                    raise  # an inner stage's: its name stands
+                raise failure from err
         return inner  # type: ignore[return-value]
     return wrap
 

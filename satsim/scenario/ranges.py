@@ -39,9 +39,13 @@ class Plausible:
     zero: bool = False
     signed: bool = False  # a coordinate: |value| in the range (or 0)
 
-    def __call__(self, value: float, info: ValidationInfo) -> float:
+    def contains(self, value: float) -> bool:
+        """Whether ``value`` is plausible (0 where allowed; a coordinate's magnitude)."""
         size = abs(value) if self.signed else value
-        if (value == 0.0 and (self.zero or self.signed)) or self.low <= size <= self.high:
+        return (value == 0.0 and (self.zero or self.signed)) or self.low <= size <= self.high
+
+    def __call__(self, value: float, info: ValidationInfo) -> float:
+        if self.contains(value):
             return value
         if info.context and info.context.get(ALLOW_KEY):
             return value
@@ -177,8 +181,7 @@ def likely_cause(record: BaseModel) -> str | None:
     OUTLIER_ORDERS), or one past its plausible range: what a numerical failure most likely
     comes from, named by key path; None when nothing stands out."""
     values = [(path, v, p) for path, v, p in ranged_values(record) if v != 0.0]
-    outside = [(path, v, p) for path, v, p in values
-               if not p.low <= (abs(v) if p.signed else v) <= p.high]
+    outside = [(path, v, p) for path, v, p in values if not p.contains(v)]
     if outside:
         path, v, p = outside[0]
         return (f"{path} = {p.show(v)} is outside the plausible range {p.show(p.low)} to "

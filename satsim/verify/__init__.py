@@ -50,6 +50,13 @@ def run(quick: bool, *, only: list[str] | None = None,
     return results
 
 
+def tolerance_used(check: dict) -> float:
+    """How much of its tolerance a reported check uses (above 1: it fails)."""
+    if check["bound"] == "at least":
+        return check["tolerance"] / max(check["measured"], 1e-300)
+    return abs(check["measured"]) / check["tolerance"]
+
+
 def as_json(results: list[CaseResult], quick: bool, wall_s: float) -> dict:
     from satsim.outputs.provenance import versions
 

@@ -106,7 +106,7 @@ def _modes(sc: Scenario, count: int) -> np.ndarray:
 
 # ----------------------------------------------------------------------------- lumped chains
 def lumped_chain(overrides: list[str]) -> CaseResult:
-    """The paper's 3-stage chain (Y): sine dwell and the linearised FRF vs the exact solution."""
+    """The paper's 3-stage chain (Y): the sine dwell's transmissibility vs the exact solution."""
     ref_sc = _scenario("lumped_3stage_y.yaml", [])
     sc = _scenario("lumped_3stage_y.yaml", overrides)
     case = run_case(sc)

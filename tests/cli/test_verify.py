@@ -49,17 +49,13 @@ def test_a_broken_model_input_fails_its_case_and_names_it(tmp_path, capsys):
 
 
 def test_every_tolerance_is_the_figure_its_claim_states(quick_report):
-    """The quick cases' checks from the report, the full cases' from their constants: each
+    """Every check of this quick run and of the committed full report (every case): its
     tolerance appears, with its unit, on the page its claim names."""
+    full = json.loads(REPORT.read_text())
+    assert {c["case"] for c in full["cases"]} == {c.name for c in CASES}
     checks = [(k["name"], k["tolerance"], k["unit"], k["claim"])
-              for c in quick_report[1]["cases"] for k in c["checks"]]
-    checks += [("cube mean", cases.CUBE_MEAN_PERCENT, "%", cases.README),
-               ("cube reduction", cases.CUBE_REDUCTION_POINTS, "points", cases.README)]
-    checks += [(f"main job {s}", t, "dB", cases.README)
-               for s, t in cases.MAIN_JOB_TD_VS_FD_DB.items()]
-    checks += [(f"bare box {j}", t, "%", "docs/cube.md")
-               for j, t in cases.BOX_MODES_PERCENT.items()]
-    checks += [("jitter resolution", cases.JITTER_RESOLUTION_PERCENT, "%", "docs/speed_map.md")]
+              for report in (quick_report[1], full) for c in report["cases"]
+              for k in c["checks"]]
     for name, tol, unit, claim in checks:
         page = (ROOT / claim.split(" (")[0]).read_text()
         assert UNIT_TEXT[unit].format(tol) in page, (name, tol, unit, claim)

@@ -63,8 +63,7 @@ def test_shipped_scenarios_sit_inside_every_range(path):
     sc = validate(load_raw(path))
     assert not sc.allow_implausible
     for where, value, p in ranged_values(sc):
-        size = abs(value) if p.signed else value
-        assert (value == 0 and (p.zero or p.signed)) or p.low <= size <= p.high, (where, value)
+        assert p.contains(value), (where, value)
 
 
 # (override path, value just outside, value inside, range kind) on a lumped chain / cube.
