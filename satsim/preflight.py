@@ -55,7 +55,7 @@ def prepare(scenario: Scenario) -> Prepared:
         return Prepared(plant.source, plant=plant)
     if a.method in TIME_DOMAIN_FRF_METHODS:  # the step must be stable: needs the linear model
         built = build(scenario)
-        check_timestep(built[2], a)
+        check_timestep(built[2], a, scenario.model)
         return Prepared(built[0], built)
     plant = compile_plant(generate(scenario))  # MuJoCo's own refusals, as compile_model
     return Prepared(plant.source, plant=plant)

@@ -25,5 +25,5 @@ analysis:
   method: multisine
   frequencies_hz: {spacing: linear, start_hz: 1.0, stop_hz: 200.0, count: 200}
   multisine: {resolution_hz: 1.0, periods: 1, runs: 0}  # one period split between the cores (a run each), checked at the joins
-  timestep_s: 2.1739130434782608e-05   # 1/46000 s (whole steps per 1 s period); Euler limit 2.44e-5 s
+  timestep_s: 1.3333333333333333e-05   # 1/75000 s (whole steps per 1 s period); Euler limit 1.35e-5 s with the core's shear
   integrator: Euler

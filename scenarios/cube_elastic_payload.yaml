@@ -32,5 +32,5 @@ analysis:
   force_amplitude_n: 1.0e-3
   method: frequency_domain
   frequencies_hz: {spacing: linear, start_hz: 1.0, stop_hz: 200.0, count: 200}
-  timestep_s: 2.1739130434782608e-05   # used by time-domain variants only (Euler limit: satsim validate)
+  timestep_s: 1.3333333333333333e-05   # used by time-domain variants only (Euler limit: satsim validate)
   integrator: Euler

@@ -30,7 +30,7 @@ model:
     mounts: {count: 3, radius: 0.15, stiffness: 1.3e6, damping: 80.0}
 analysis:
   method: speed_map
-  timestep_s: 2.1739130434782608e-05   # as cube_elastic.yaml (a speed map does not step)
+  timestep_s: 1.3333333333333333e-05   # as cube_elastic.yaml (a speed map does not step)
   integrator: Euler
   speed_map: {start_rpm: 1000.0, stop_rpm: 8000.0, count: 200, spacing: linear}
   run_up:

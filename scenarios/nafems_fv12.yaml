@@ -19,6 +19,9 @@ model:
       face_layup_deg: [0.0]
       core: {thickness: 1.0e-9, density: 1.0e-6}
     damping: {ratio: 0.0, reference_hz: 1.0}
+    # shear: first_order (the default): a solid plate's rotary inertia per mass is 20x the
+    # paper sandwich's, so 4x (not the default 32x) keeps its modes within 0.4 % of Leissa
+    rotary_inertia_scale: 4.0
 analysis:
   method: frequency_domain
   frequencies_hz: {spacing: linear, start_hz: 0.5, stop_hz: 10.0, count: 96}

@@ -3,8 +3,8 @@ description: >
   The paper's honeycomb plate (1 m x 1 m x 30 mm, 50 kg) clamped on its four edges (edge
   vertices pinned, edge slopes held at zero by the bending model), on the default mesh (24
   cells across).
-  Kirchhoff theory (Leissa 35.99): 108.1 Hz fundamental, 24.4 kg effective mass; core shear
-  lowers it to ~97 Hz. A unit normal force at the centre; acceleration at the centre.
+  With the core's shear (the default) the reference gives 89.2 Hz (Kirchhoff theory, Leissa
+  35.99: 108.1 Hz fundamental, 24.4 kg effective mass). A unit normal force at the centre; acceleration at the centre.
 model:
   kind: plate
   plate:

@@ -1,9 +1,10 @@
 name: plate_modes_ss
 description: >
   The paper's honeycomb plate (1 m x 1 m x 30 mm, 50 kg, CFRP [0/45/-45/90/core]s on
-  aluminium honeycomb) simply supported on its four edges, as a MuJoCo flex membrane with satsim's
-  Kirchhoff bending on the default near-equilateral mesh (24 cells across). Kirchhoff theory (Navier): 59.29 Hz fundamental,
-  SS (1,1) effective mass 64/pi^4 x 50 = 32.85 kg; core shear lowers it to ~55.7 Hz.
+  aluminium honeycomb) simply supported (hard: w and the edge's tangential rotation held) on its four edges, as a
+  MuJoCo flex membrane with satsim's Mindlin triangles (the core's transverse shear) on the
+  default near-equilateral mesh (24 cells across). The shear reference: 55.73 Hz fundamental
+  (Kirchhoff theory, Navier: 59.29 Hz; SS (1,1) effective mass 64/pi^4 x 50 = 32.85 kg).
   A unit normal force at the centre; plate-normal acceleration at the centre.
 model:
   kind: plate
@@ -15,5 +16,5 @@ model:
 analysis:
   method: sine_dwell
   frequencies_hz: [20.0, 59.0, 100.0]
-  timestep_s: 8.0e-6
+  timestep_s: 7.0e-6
   integrator: RK4

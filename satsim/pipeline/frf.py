@@ -113,7 +113,7 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
     generated, plant, lin = built or build(scenario, plant)
     method = scenario.analysis.method
     if built is None and method in (Method.SINE_DWELL, Method.MULTISINE):
-        stability.check_timestep(lin, scenario.analysis)  # preflight checked what it built
+        stability.check_timestep(lin, scenario.analysis, scenario.model)  # preflight checked what it built
     freqs = run_frequencies(scenario)
     reports = generated.report_list()
     exact = exact_outputs(scenario, freqs)

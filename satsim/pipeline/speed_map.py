@@ -20,7 +20,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from satsim.analysis.speed_map import SpeedMapTable, quantities, quantity_units, speed_map_table
+from satsim.analysis.speed_map import (
+    SpeedMapTable,
+    peak_brackets,
+    quantities,
+    quantity_units,
+    speed_map_table,
+)
 from satsim.excitation.imbalance import (
     WheelDisturbance,
     disturbance_model,
@@ -105,13 +111,75 @@ def _columns(dist: WheelDisturbance, orders, phases: np.ndarray, group_of: list[
     return cols
 
 
+#: Peak refinement (``analysis.speed_map.refine_peaks``): a peak's bracket is bisected until it
+#: spans this fraction of the map (0.14 rpm of 1000-8000 rpm: a 24 Hz mode of damping ratio
+#: 0.1 % is 3 rpm wide at half power), in at most REFINE_ROUNDS rounds.
+REFINE_WIDTH = 2e-5
+REFINE_ROUNDS = 20
+#: Only peaks at least this fraction of their quantity's largest value on the grid are
+#: refined (the refinement is for the worst cases), one per grid point.
+PEAK_FRACTION = 0.3
+
+
+def _worst(Y: np.ndarray, cols: tuple[int, ...], delta: np.ndarray, coherent: bool
+           ) -> np.ndarray:
+    c = list(cols)
+    return speed_map_table(Y[:, :, :, 0][..., c], Y[:, :, :, 1][..., c], delta,
+                           coherent=coherent).worst
+
+
+def refine_peaks(rpm: np.ndarray, Y: np.ndarray, solve, qty: dict[str, tuple[int, ...]],
+                 delta: np.ndarray, coherent: bool, count: int
+                 ) -> tuple[np.ndarray, np.ndarray, int]:
+    """Bisect the ``count`` highest interior peaks of every quantity's worst case on the grid
+    until each bracket spans REFINE_WIDTH of the map.
+
+    ``rpm`` (n x n_wheels) and ``Y`` (n x n_wheels x n_orders x 2 x n_outputs: static and
+    dynamic parts) are the grid, in map order; ``solve(rows)`` gives Y at new rows. New
+    points lie on the map's path (each wheel's speed interpolated in the map parameter t,
+    0 at the first point, 1 at the last). Each round a peak moves to the best of its point
+    and its two neighbours and adds the midpoints of its bracket. Returns the merged map, in
+    order, and the number of points added."""
+    t = np.linspace(0.0, 1.0, len(rpm))
+    peaks: dict[int, tuple[int, ...]] = {}  # grid point -> the first quantity peaking there
+    for cols in qty.values():
+        worst = _worst(Y, cols, delta, coherent)
+        for _, k, _ in peak_brackets(worst, count):
+            if worst[k] >= PEAK_FRACTION * worst.max():
+                peaks.setdefault(k, cols)
+    peaks = [(cols, t[k]) for k, cols in sorted(peaks.items())]
+    added = 0
+    for _ in range(REFINE_ROUNDS):
+        new: set[float] = set()
+        moved = []
+        for cols, at in peaks:
+            worst = _worst(Y, cols, delta, coherent)
+            i = int(np.searchsorted(t, at))
+            i = i - 1 + int(np.argmax(worst[i - 1:i + 2]))  # climb to the best neighbour
+            i = min(max(i, 1), len(t) - 2)
+            moved.append((cols, t[i]))
+            if t[i + 1] - t[i - 1] > REFINE_WIDTH:
+                new.update((0.5 * (t[i - 1] + t[i]), 0.5 * (t[i] + t[i + 1])))
+        peaks = moved
+        new_t = np.array(sorted(new.difference(t.tolist())))
+        if not new_t.size:
+            break
+        rows = np.column_stack([np.interp(new_t, t, rpm[:, w]) for w in range(rpm.shape[1])])
+        order = np.argsort(np.concatenate([t, new_t]), kind="stable")
+        t = np.concatenate([t, new_t])[order]
+        rpm = np.vstack([rpm, rows])[order]
+        Y = np.concatenate([Y, solve(rows)])[order]
+        added += len(new_t)
+    return rpm, Y, added
+
+
 def run_speed_map(scenario: Scenario, *, speeds_rpm: np.ndarray | None = None,
                   plant: Plant | None = None, progress: Progress = SILENT) -> SpeedMapResult:
     """Run a ``speed_map`` scenario (see the module docstring).
 
     Args:
       speeds_rpm: (n_speeds x n_wheels) every wheel's speed at every point instead of
-        ``analysis.speed_map``'s (e.g. a run-up's tracked speeds).
+        ``analysis.speed_map``'s (e.g. a run-up's tracked speeds; not refined).
       plant: the compiled balanced run-up model of this scenario if the caller has it
         (``preflight.prepare``).
     Raises:
@@ -133,18 +201,26 @@ def run_speed_map(scenario: Scenario, *, speeds_rpm: np.ndarray | None = None,
     phases = wheel_phases(scenario)
     delta = dynamic_phases(scenario)
 
+    common = len(groups) == 1
+    qty = quantities(generated.report_list(), plant.output_names)
     clock.stage("linearising")
     with one_thread():  # sparse LUs: see pipeline.runup (BLAS threads on a loaded machine)
         smodel = sr.speed_model(plant, groups, float(np.max(speeds)), n_wheels=n_w)
         clock.stage("solving", len(rpm), "speeds")
         cols = _columns(dist, orders, phases, group_of, plant.G.shape[0])
         solved = sr.speed_responses(smodel, speeds, cols, progress=progress.advance)
+        Y = solved.values.reshape(len(rpm), n_w, len(orders), 2, -1)
+        added = 0
+        if speeds_rpm is None and sm.refine_peaks:
+            def solve(rows: np.ndarray) -> np.ndarray:
+                at = np.column_stack([rows[:, g[0]] for g in groups]) * RPM
+                return sr.speed_responses(smodel, at, cols, basis=solved.basis).values.reshape(
+                    len(rows), n_w, len(orders), 2, -1)
+
+            rpm, Y, added = refine_peaks(rpm, Y, solve, qty, delta, common, sm.refine_peaks)
     clock.stage("combining")
-    Y = solved.values.reshape(len(rpm), n_w, len(orders), 2, -1)
     fixed, dyn = Y[:, :, :, 0, :], Y[:, :, :, 1, :]
     units = plant.output_units
-    common = len(groups) == 1
-    qty = quantities(generated.report_list(), plant.output_names)
     tables = {name: speed_map_table(fixed[..., list(c)], dyn[..., list(c)], delta,
                                     coherent=common) for name, c in qty.items()}
     clock.done()
@@ -154,7 +230,8 @@ def run_speed_map(scenario: Scenario, *, speeds_rpm: np.ndarray | None = None,
              "loads": "applied at each wheel's mass centre (rotors balanced)",
              "solver": solved.method, "basis_size": str(solved.basis_size),
              "exact_solves": str(solved.exact_solves),
-             "max_relative_residual": f"{solved.max_residual:.3g}"}
+             "max_relative_residual": f"{solved.max_residual:.3g}",
+             "refined_points": str(added)}
     return SpeedMapResult(scenario=scenario, generated=generated, speeds_rpm=rpm,
                           orders=orders, output_names=plant.output_names, output_units=units,
                           static_part=fixed, dynamic_part=dyn, delta_rad=delta,

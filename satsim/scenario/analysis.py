@@ -237,6 +237,10 @@ class SpeedMap(Strict):
     wheel_ranges_rpm: list[Annotated[list[Speed], Field(min_length=2, max_length=2)]] \
         | None = None
     orders: Annotated[list[HarmonicNumber], Field(min_length=1, max_length=100)] | None = None
+    #: The ``refine_peaks`` highest interior peaks of every quantity's worst case are bisected
+    #: between their neighbours until each bracket spans 2e-5 of the map, so that a resonance
+    #: narrower than the grid is not missed (the points join the map); 0: the grid only.
+    refine_peaks: Annotated[int, Field(strict=True, ge=0, le=20)] = 3
 
     def speeds_rpm(self, n_wheels: int) -> np.ndarray:
         """(count x n_wheels) each wheel's speed (rpm) at every point of the map."""

@@ -127,8 +127,10 @@ class PlateDamping(Strict):
 #: Mass scaling of the rotation joints with ``shear: first_order``: their inertia is this times
 #: the laminate's rotary inertia (int rho y^2 dy per area). The explicit step limit grows in
 #: proportion (the rotations' damped modes set it) and the modes fall by about
-#: (s - 1) (I / rho_h) k^2 / 2; 4 moves the paper plate's and box's modes by under 0.2 %
-#: (docs/plate.md section 5, docs/cube.md). 1 is the physical section.
+#: (s - 1) (I / rho_h) k^2 / 2. The default 32 gives the main job's cube an Euler step of
+#: 1.35e-5 s and lowers the paper plate's and box's modes by 0.5-1 % up to 200-400 Hz
+#: (docs/plate.md section 5, docs/cube.md); 4 moves them by under 0.2 % at an 8x finer step.
+#: 1 is the physical section.
 RotaryInertiaScale = Annotated[float, Field(strict=True, ge=1.0, le=1000.0)]
 
 
@@ -155,15 +157,16 @@ class Plate(Strict):
     elastic: ElasticEdges = ElasticEdges()
     laminate: Laminate = Laminate()
     damping: PlateDamping = PlateDamping()
-    #: Transverse shear: "kirchhoff" leaves it out (the plate is rigid in shear);
-    #: "first_order" adds the laminate's transverse shear stiffness per plate direction
-    #: (for a sandwich the core's S = G_c d^2 / t_c; docs/plate.md).
-    shear: Literal["kirchhoff", "first_order"] = "kirchhoff"
+    #: Transverse shear: "first_order" (the default) adds the laminate's transverse shear
+    #: stiffness per plate direction (for a sandwich the core's S = G_c d^2 / t_c; Mindlin
+    #: triangles over deflection and rotation joints; docs/plate.md); "kirchhoff" leaves it
+    #: out (the plate rigid in shear, the model before 2026-12-22, kept for comparisons).
+    shear: Literal["kirchhoff", "first_order"] = "first_order"
     #: A simply supported edge holds w and the rotation about its normal ("hard", Navier's
     #: support, the Kirchhoff plate's only one) or w alone ("soft", a knife edge: needs
     #: ``shear: first_order``, whose rotations are free).
     support: Literal["hard", "soft"] = "hard"
-    rotary_inertia_scale: RotaryInertiaScale = 4.0
+    rotary_inertia_scale: RotaryInertiaScale = 32.0
 
     @model_validator(mode="after")
     def _rotary_with_shear(self) -> Plate:
@@ -328,9 +331,9 @@ class Cube(Strict):
     damping: PlateDamping = PlateDamping()
     #: As Plate.shear: "first_order" models the core's transverse shear (Mindlin triangles,
     #: rotations shared at the folds); the laminate's x runs along ``ribbon`` on every face.
-    shear: Literal["kirchhoff", "first_order"] = "kirchhoff"
+    shear: Literal["kirchhoff", "first_order"] = "first_order"
     ribbon: CubeRibbon = CubeRibbon()
-    rotary_inertia_scale: RotaryInertiaScale = 4.0  # as Plate's
+    rotary_inertia_scale: RotaryInertiaScale = 32.0  # as Plate's
 
     @model_validator(mode="after")
     def _rotary_with_shear(self) -> Cube:

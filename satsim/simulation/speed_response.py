@@ -261,13 +261,16 @@ class Responses:
     basis_size: int = 0
     exact_solves: int = 0
     max_residual: float = 0.0
+    #: The reduced basis (n x basis_size), to start a later call at more speeds from.
+    basis: np.ndarray | None = None
 
 
 @numerical.stage("speed-map solve")
 @single_threaded
 def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column], *,
                     rtol: float = RTOL, direct: bool | None = None,
-                    progress: Callable[[int], None] | None = None) -> Responses:
+                    progress: Callable[[int], None] | None = None,
+                    basis: np.ndarray | None = None) -> Responses:
     """The responses to every column at every speed point (see Responses).
 
     Large models are solved in a reduced basis: the modes at rest below MODE_CUT_FACTOR
@@ -281,6 +284,9 @@ def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column]
       speeds: (n_speeds x n_groups) each group's speed (rad/s) at every speed point.
       columns: the disturbances (see Column).
       progress: hears 1 per speed point.
+      basis: a reduced basis of an earlier call on this model (``Responses.basis``) to start
+        from instead of the modes at rest and quasi-static shapes; every point's residual is
+        checked and the basis extended as always.
     """
     speeds = np.asarray(speeds, dtype=float)
     n_k = speeds.shape[0]
@@ -299,11 +305,14 @@ def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column]
         return Responses(out, "one sparse factorisation per speed point and (group, order)")
     f_top = max(h * speeds[:, g].max() for g, h in families) / (2 * np.pi)
     b_all = model.B @ U
-    lu = scipy.sparse.linalg.splu((model.K0 + (2 * np.pi * 0.1) ** 2 * model.M).tocsc())
-    static = lu.solve(b_all.real) + 1j * lu.solve(b_all.imag)
-    V = krylov.extend_basis(np.zeros((b_all.shape[0], 0)),
-                            np.hstack([_rest_modes(model, MODE_CUT_FACTOR * f_top),
-                                       static.real, static.imag]))
+    if basis is not None:
+        V = basis
+    else:
+        lu = scipy.sparse.linalg.splu((model.K0 + (2 * np.pi * 0.1) ** 2 * model.M).tocsc())
+        static = lu.solve(b_all.real) + 1j * lu.solve(b_all.imag)
+        V = krylov.extend_basis(np.zeros((b_all.shape[0], 0)),
+                                np.hstack([_rest_modes(model, MODE_CUT_FACTOR * f_top),
+                                           static.real, static.imag]))
     exact: set[tuple[tuple[int, float], int]] = set()
     psi = np.random.default_rng(0).standard_normal((SKETCH_ROWS, V.shape[0])) / np.sqrt(SKETCH_ROWS)
     final = False  # the pass that checks every point exactly
@@ -360,4 +369,4 @@ def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column]
     if progress:
         progress(n_k)
     return Responses(out, "reduced basis: modes at rest, quasi-static shapes, exact solves; "
-                          f"every point's residual <= {rtol:g}", V.shape[1], len(exact), top)
+                          f"every point's residual <= {rtol:g}", V.shape[1], len(exact), top, V)

@@ -161,8 +161,10 @@ def step_limit(lin: LinearModel, integrator: Integrator) -> StepLimit:
 
 
 @numerical.stage("time step limit")
-def check_timestep(lin: LinearModel, analysis: Analysis) -> StepLimit:
+def check_timestep(lin: LinearModel, analysis: Analysis, model=None) -> StepLimit:
     """Refuse a time step above the model's stability limit (before any stepping).
+
+    ``model`` (the scenario's model section) adds what to change in it to the message.
 
     Raises:
       ScenarioError: naming analysis.timestep_s, the limit and what to change.
@@ -175,5 +177,16 @@ def check_timestep(lin: LinearModel, analysis: Analysis) -> StepLimit:
             f"{analysis.integrator.value} stability limit of this model, {allowed:.3g} s "
             f"(highest natural frequency {lim.omega_max / (2 * np.pi):.4g} Hz, largest damping "
             f"rate {lim.damping_rate_max:.3g} 1/s, margin {STABILITY_MARGIN:g}); lower the "
-            f"timestep or coarsen the mesh")
+            f"timestep or coarsen the mesh{shear_hint(model)}")
     return lim
+
+
+def shear_hint(model) -> str:
+    """What raises the step limit of a plate or cube with the core's shear (for messages)."""
+    for key in ("cube", "plate"):
+        owner = getattr(model, key, None)
+        if getattr(owner, "shear", None) == "first_order":
+            return (f", or raise model.{key}.rotary_inertia_scale (now "
+                    f"{owner.rotary_inertia_scale:g}; the limit grows about in proportion, the "
+                    f"band's modes fall slightly), or set model.{key}.shear: kirchhoff")
+    return ""

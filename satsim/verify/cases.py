@@ -22,6 +22,7 @@ from satsim.scenario.schema import Scenario
 from satsim.simulation import linear
 from satsim.theory import chain, cube_fe, hexapod, shell_fe
 from satsim.theory import laminate_clt as clt
+from satsim.theory import mindlin_plate as mindlin
 from satsim.theory import plate as plate_theory
 from satsim.theory.convergence import richardson
 from satsim.theory.wheel_unit import documented_unit
@@ -128,33 +129,51 @@ def lumped_chain(overrides: list[str]) -> CaseResult:
 
 
 # ------------------------------------------------------------------------------------ plates
-def _plate_reference(sc: Scenario, count: int = 6) -> np.ndarray:
+#: The shear reference's edges for each (boundary, support) the plate cases use.
+MINDLIN_EDGES = {("simply_supported", "hard"): "ss_hard", ("simply_supported", "soft"): "ss_soft",
+                 ("clamped", "hard"): "clamped", ("free", "hard"): "free"}
+
+
+def _plate_reference(sc: Scenario, count: int = 6) -> tuple[np.ndarray, str]:
+    """The plate's first modes by the theory of its own ``shear`` choice, and where from."""
     p = sc.model.plate
-    shell = clt.equivalent_shell(p.laminate)
-    return plate_theory.kirchhoff_frequencies(p.size[0], p.size[1], shell.bending, shell.poisson,
-                                              p.mass / (p.size[0] * p.size[1]),
-                                              boundary=p.boundary.value, count=count)
+    a, b = p.size
+    shell = clt.equivalent_shell(p.laminate)  # the references' own lamination theory
+    rho_h = p.mass / (a * b)
+    if p.shear == "first_order":
+        sx, sz = clt.transverse_shear(p.laminate)
+        plate = mindlin.MindlinPlate(a, b, mindlin.isotropic_d(shell.bending, shell.poisson),
+                                     sx, sz, rho_h, rotary=clt.rotary_inertia(p.laminate))
+        edges = (MINDLIN_EDGES[(p.boundary.value, p.support)],) * 4
+        source = ("shear-deformable (Mindlin) plate with the section's rotary inertia, MITC4 "
+                  "elements of its own, Richardson of 32/48 (satsim/theory/mindlin_plate.py); "
+                  "D, S from the references' own CLT")
+        return mindlin.converged_frequencies(plate, edges, count=count), source
+    source = "Navier (exact)" if p.boundary.value == "simply_supported" else \
+        "Rayleigh-Ritz, 14^2 terms"
+    return (plate_theory.kirchhoff_frequencies(a, b, shell.bending, shell.poisson, rho_h,
+                                               boundary=p.boundary.value, count=count),
+            f"Kirchhoff plate theory, {source}, D from the references' own CLT (satsim/theory)")
 
 
 def _plate_case(name: str, file: str, boundary: str, tol: float, overrides: list[str]
                 ) -> CaseResult:
-    ref = _plate_reference(_scenario(file, []))
+    ref, source = _plate_reference(_scenario(file, []))
     got = _modes(_scenario(file, overrides), len(ref))
-    source = "Navier (exact)" if boundary == "simply_supported" else "Rayleigh-Ritz, 14^2 terms"
     return CaseResult(
         name, f"1 m paper plate, {boundary.replace('_', ' ')}, default mesh: first six modes",
-        f"Kirchhoff plate theory, {source}, D from the references' own CLT (satsim/theory)",
+        source,
         [Check("first six modes, largest |error|", _max_rel_percent(got, ref), tol, "%",
                "docs/plate.md (Mesh)")],
         Series(np.arange(1, len(ref) + 1), got, ref, "mode", "frequency (Hz)"))
 
 
 def plate_ss(overrides: list[str]) -> CaseResult:
-    return _plate_case("plate_ss", "plate_modes_ss.yaml", "simply_supported", 0.3, overrides)
+    return _plate_case("plate_ss", "plate_modes_ss.yaml", "simply_supported", 1.0, overrides)
 
 
 def plate_clamped(overrides: list[str]) -> CaseResult:
-    return _plate_case("plate_clamped", "plate_modes_clamped.yaml", "clamped", 0.6, overrides)
+    return _plate_case("plate_clamped", "plate_modes_clamped.yaml", "clamped", 1.0, overrides)
 
 
 #: NAFEMS FV12 (R0015) after the three rigid-body modes, and Leissa's Kirchhoff values.
@@ -169,7 +188,7 @@ def nafems_fv12(overrides: list[str]) -> CaseResult:
         "NAFEMS R0015 benchmark values; Leissa's Kirchhoff values",
         [Check("vs Kirchhoff (Leissa), largest |error|", _max_rel_percent(got, LEISSA_FV12_HZ),
                0.4, "%", "docs/plate.md (Mesh)"),
-         Check("vs NAFEMS, largest |error|", _max_rel_percent(got, NAFEMS_FV12_HZ), 1.0, "%",
+         Check("vs NAFEMS, largest |error|", _max_rel_percent(got, NAFEMS_FV12_HZ), 1.5, "%",
                "docs/plate.md (Mesh)")],
         Series(np.arange(1, 7), got, LEISSA_FV12_HZ, "mode", "frequency (Hz)"))
 
@@ -267,11 +286,12 @@ def plate_isolator(overrides: list[str]) -> CaseResult:
 # -------------------------------------------------------------------------------------- cube
 #: FE meshes (quads per edge) of the cube reference's Richardson value (README's table).
 CUBE_FE_MESHES = (16, 24, 32)
-#: README's claims on the cube: means within 2.3 %, reductions within 0.6 points, the main
-#: job's time domain within 0.12 dB of its FRF at both sensors.
+#: README's claims on the cube (with the core's shear, model and reference alike): means
+#: within 1 %, reductions within 0.2 points, the main job's time domain within 0.12 dB of its
+#: FRF at both sensors.
 README = "README.md (Results beside the paper and the reference)"
-CUBE_MEAN_PERCENT = 2.3
-CUBE_REDUCTION_POINTS = 0.6
+CUBE_MEAN_PERCENT = 1.0
+CUBE_REDUCTION_POINTS = 0.2
 MAIN_JOB_TD_VS_FD_DB = {"top": 0.12, "side": 0.12}
 BAND = "{spacing: linear, start_hz: 1.0, stop_hz: 100.0, count: 100}"
 
@@ -282,9 +302,12 @@ def _cube(joint: str, sets: list[str]) -> Scenario:
 
 
 def _fe_shell(model) -> shell_fe.Shell:
-    es = clt.equivalent_shell(model.cube.laminate)
+    """The cube's faces for the FE reference, with the core's shear where the model has it."""
+    c = model.cube
+    es = clt.equivalent_shell(c.laminate)
+    shear = clt.transverse_shear(c.laminate) if c.shear == "first_order" else None
     return shell_fe.Shell(bending=es.bending, poisson=es.poisson, membrane=es.membrane,
-                          mass_per_area=model.cube.plate_mass / model.cube.size**2)
+                          mass_per_area=c.plate_mass / c.size**2, shear=shear)
 
 
 @functools.cache
@@ -346,12 +369,12 @@ def cube_means(overrides: list[str]) -> CaseResult:
 
 
 #: README's mesh table: MuJoCo cells per edge, FE quads of the modes' Richardson value, the
-#: claims at the default mesh (docs/cube.md: rigid 0.91 %, elastic 1.66 %; means 2.3 %).
+#: claims at the default mesh (docs/cube.md: rigid 1.1 %, elastic 1.7 %; means 1 %).
 MESH_CELLS = (8, 10, 12, 16)
 DEFAULT_CELLS = 12
 CUBE_FE_MODE_MESHES = (32, 40, 48)
 BOX_MODES = 30
-BOX_MODES_PERCENT = {"rigid": 0.91, "elastic": 1.66}
+BOX_MODES_PERCENT = {"rigid": 1.1, "elastic": 1.7}
 
 
 def _box_modes_reference(joint: str) -> np.ndarray:
@@ -406,13 +429,13 @@ def cube_mesh(overrides: list[str]) -> CaseResult:
                        "frequency (Hz)"), values=values)
 
 
-#: README's jitter-map table: the quantities, and the finer map that shows how well the
-#: shipped 200 speeds resolve the payload's narrow 24 Hz peak.
+#: README's jitter-map table: the quantities, and the 10x finer map that shows how well the
+#: shipped 200 speeds (and their refined peaks) resolve the payload's narrow 22 Hz peak.
 JITTER_QUANTITIES = {"accel_top": "top plate centre acceleration",
                      "accel_side": "side plate centre acceleration",
                      "accel_payload": "payload acceleration", "los_payload": "payload line of sight"}
 FINE_SPEEDS = 2000
-JITTER_RESOLUTION_PERCENT = 2.5
+JITTER_RESOLUTION_PERCENT = 0.1
 
 
 def jitter_map(overrides: list[str]) -> CaseResult:
@@ -485,8 +508,8 @@ def main_job(overrides: list[str]) -> CaseResult:
 
 CASES = (
     Case("lumped_chain", "3-stage chain vs the exact solution", True, lumped_chain),
-    Case("plate_ss", "SS plate vs Navier", True, plate_ss),
-    Case("plate_clamped", "clamped plate vs Ritz", True, plate_clamped),
+    Case("plate_ss", "SS plate vs its plate theory", True, plate_ss),
+    Case("plate_clamped", "clamped plate vs its plate theory", True, plate_clamped),
     Case("nafems_fv12", "NAFEMS FV12", True, nafems_fv12),
     Case("isolator", "isolator modes vs the rigid body on legs", True, isolator),
     Case("isolator_runup", "isolator run-up vs the spinning rigid body on legs", True,

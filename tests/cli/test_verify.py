@@ -37,7 +37,7 @@ def test_quick_run_passes_every_quick_case_and_writes_the_report(quick_report):
 
 
 def test_a_broken_model_input_fails_its_case_and_names_it(tmp_path, capsys):
-    """The plate 4 % heavier on the model side only: its modes fall ~2 %, past the 0.3 %."""
+    """The plate 4 % heavier on the model side only: its modes fall ~2 %, past the 1 %."""
     out = tmp_path / "report"
     assert main(["verify", "--case", "plate_ss", "--set", "plate_ss:model.plate.mass=52.0",
                  "--out", str(out)]) == 1
@@ -45,7 +45,7 @@ def test_a_broken_model_input_fails_its_case_and_names_it(tmp_path, capsys):
     report = json.loads((out / "verification.json").read_text())
     assert report["failed_cases"] == ["plate_ss"]
     measured = report["cases"][0]["checks"][0]["measured"]
-    assert 1.5 < measured < 2.5  # sqrt(52 / 50) - 1 = 1.98 %, on top of the mesh's 0.3 %
+    assert 2.0 < measured < 3.5  # sqrt(52 / 50) - 1 = 1.98 %, on top of the model's -0.8 %
 
 
 def test_every_tolerance_is_the_figure_its_claim_states(quick_report):

@@ -4,7 +4,9 @@ rotating imbalance loads, with its phase), the wheels' phases matter, the elasti
 lowers the response, applied vs physical imbalance, run folder files, bad input.
 
 Coarse cube (4 cells, Euler 5e-5 s, within the explicit limit there) so the whole file stays
-fast.
+fast; the Kirchhoff option (``shear: kirchhoff``), whose sparse modes leave this short sweep
+windows away from resonance (these check the run-up, not the plate model: the default cube
+with the core's shear is checked against its reference in tests/validation/test_cube_shear.py).
 """
 
 from __future__ import annotations
@@ -60,6 +62,7 @@ def coarse(joint: str, profile: dict, *, phases=None, method="applied", settle_s
            dynamic_phases=None):
     raw = copy.deepcopy(load_raw(SCENARIOS / f"cube_{joint}_runup.yaml"))
     raw["model"]["cube"]["cells"] = CELLS
+    raw["model"]["cube"]["shear"] = "kirchhoff"
     a = raw["analysis"]
     a["timestep_s"] = TIMESTEP
     a["settle"] = {"initial_state": "linear_steady_state", "cycles": 0.0, "min_time_s": settle_s}

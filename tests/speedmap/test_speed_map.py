@@ -63,9 +63,11 @@ def runup_of(raw: dict) -> dict:
 
 def test_order1_matches_the_runup_order_track():
     """Without the payload: its lightly damped mount modes (24-148 Hz) put every window of
-    this short sweep in a sweep transient (the run-up flags them all)."""
+    this short sweep in a sweep transient (the run-up flags them all). The Kirchhoff option, whose
+    sparser modes leave this sweep its steady windows (the speed map's check, not the plate's)."""
     raw = cube()
     raw["model"].pop("payload")
+    raw["model"]["cube"]["shear"] = "kirchhoff"
     runup = run_runup(validate(runup_of(raw)))
     steady = ~runup.sweep_transient[:, 0]
     assert steady.sum() >= 15, "enough windows outside sweep transients to compare"
@@ -103,6 +105,7 @@ def test_combinations_equal_a_direct_sum_over_wheel_frfs():
     dynamic_phase_deg delta_w: times e^{i delta_w}; wheel w turned by its angle theta_w:
     times e^{i theta_w}."""
     raw = cube(start_rpm=2500.0, stop_rpm=5500.0, count=3)
+    raw["analysis"]["speed_map"]["refine_peaks"] = 0  # the grid's points only
     delta_deg = [0.0, 30.0, 95.0, 180.0, -120.0, 300.0]  # each wheel's dynamic imbalance turned
     raw["excitation"]["imbalance"]["dynamic_phase_deg"] = delta_deg
     scenario = validate(raw)

@@ -24,8 +24,9 @@ from satsim.scenario.load import set_path
 from satsim.study.spec import MapCombination
 
 #: The same speed map run twice (the study's worker at one BLAS thread, the test at the
-#: default): equal to rounding.
-SAME_MAP_RTOL = 1e-9
+#: default): equal to rounding, which the peak refinement's bisection can carry to a
+#: neighbouring point of a flat peak top (measured 4e-9).
+SAME_MAP_RTOL = 1e-7
 #: A tiny cube speed map: ~1-2 s a case.
 TINY = {"model.cube.cells": 4, "analysis.speed_map.count": 5, "outputs.plot": False}
 K_N = [2.0e5, 6.0e5]  # the cases' total plate-normal boundary stiffness (N/m)
@@ -138,7 +139,9 @@ def test_optimize_the_shipped_study_on_a_tiny_cube(tmp_path, capsys):
     assert list(rows[0]) == ["evaluation", "k_n", "c_n", "worst", "worst_mean", "error",
                              "feasible"]
     assert len(rows) == result["search"]["evaluations"] and not any(r["error"] for r in rows)
-    assert result["optimum"]["outputs"]["worst"] == min(float(r["worst"]) for r in rows)
+    # the CSV's text keeps 15 significant digits
+    assert result["optimum"]["outputs"]["worst"] == pytest.approx(
+        min(float(r["worst"]) for r in rows), rel=1e-13)
     # the optimum's outputs are the speed map's at its values, run here without the study
     raw = load_raw(data["scenarios"]["cube"])
     for path, value in {**data["set"],

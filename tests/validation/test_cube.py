@@ -113,7 +113,8 @@ def test_local_plate_modes_lie_between_simply_supported_and_clamped():
     """The first mode dominated by the top plate, and by the +x side plate, of the (rigidly
     joined) cube lies between the single plate's SS and clamped fundamentals (its edges are
     held by the neighbouring plates: in-plane stiff, rotationally elastic)."""
-    sc = validate(load_raw(SCENARIOS / "cube_rigid.yaml"))
+    # the Kirchhoff option, as the two plate-theory bounds
+    sc = validate(load_raw(SCENARIOS / "cube_rigid.yaml", ["model.cube.shear=kirchhoff"]))
     generated, plant, lin = build(sc)
     md = linear.modes(lin, 80)
     shares = linear.participation(plant.model, lin, md.shapes, generated.groups)

@@ -1,4 +1,6 @@
-"""The MuJoCo cube at its default mesh against the independent shell FE reference (issue 13).
+"""The MuJoCo cube at its default mesh against the independent shell FE reference (issue 13):
+the Kirchhoff option (``model.cube.shear: kirchhoff``) against the Kirchhoff (DKQ) reference;
+the default cube with the core's shear is checked in test_cube_shear.py.
 
 The reference (satsim.theory.cube_fe: DKQ/QM6 flat shells, no MuJoCo, its own geometry) is
 itself checked against plate theory and the two-span L-plate in tests/theory/test_cube_fe.py; here
@@ -45,7 +47,9 @@ BAND = "{spacing: linear, start_hz: 1.0, stop_hz: 100.0, count: 100}"
 
 
 def cube(joint: str, *, wheels: bool, size: float | None = None, mass: float | None = None):
-    sets = ["analysis.method=frequency_domain", f"analysis.frequencies_hz={BAND}"]
+    # the Kirchhoff option, as this reference (the default shear cube: test_cube_shear.py)
+    sets = ["model.cube.shear=kirchhoff", "analysis.method=frequency_domain",
+            f"analysis.frequencies_hz={BAND}"]
     if not wheels:
         sets.append("model.wheels=[]")
     if size is not None:

@@ -20,7 +20,7 @@ RIGID_MODE_HZ = 0.1
 @pytest.mark.parametrize("joint", ["rigid", "elastic"])
 def test_folded_flex_box_is_at_rest_and_moves_rigidly(joint):
     sc = validate(load_raw(f"scenarios/cube_{joint}.yaml",
-                           ["model.wheels=[]", "model.cube.cells=5", "model.cube.size=0.9",
+                           ["model.cube.shear=kirchhoff", "model.wheels=[]", "model.cube.cells=5", "model.cube.size=0.9",
                             "model.cube.plate_mass=30.0", "analysis.method=frequency_domain"]))
     generated = cube_mjcf(sc.model, sc.analysis, name="cr1", native_bending=True)
     plant = compile_plant(generated)

@@ -82,8 +82,10 @@ CASES = {
 
 @pytest.mark.parametrize("case", CASES)
 def test_mount_modes_match_rigid_body_on_springs(case):
+    # the Kirchhoff cube: no rotation joints, whose light high modes would top the spectrum
     sc = scenario(model__wheels=[], model__cube__cells=4, allow_implausible=True,  # 1e9 kg
-                  model__cube__plate_mass=HEAVY_PLATE_KG, **CASES[case])
+                  model__cube__plate_mass=HEAVY_PLATE_KG, model__cube__shear="kirchhoff",
+                  **CASES[case])
     p, L = sc.model.payload, sc.model.cube.size
     _, lin = linearised(sc)
     lam = scipy.linalg.eigh(0.5 * (lin.K + lin.K.T), 0.5 * (lin.M + lin.M.T), eigvals_only=True)
@@ -159,7 +161,8 @@ def test_rigid_mounts_are_the_limit_of_stiff_mounts(monkeypatch):
     H = {}
     for label, mounts in (("rigid", {"radius": 0.15, "rigid": True}),
                           ("stiff", {"radius": 0.15, "stiffness": 1e10, "damping": 80.0})):
-        plant, lin = linearised(scenario(model__cube__cells=cells,
+        # rigid mounts carry vertices: offered on the Kirchhoff cube only
+        plant, lin = linearised(scenario(model__cube__cells=cells, model__cube__shear="kirchhoff",
                                          model__payload__mounts=mounts))
         assert lin.method.startswith("coloured")  # no equality constraint, no fallback
         H[label] = linear.frf(lin, f)
@@ -171,11 +174,14 @@ def test_payload_free_cube_is_unchanged():
     """The generated MJCF of the shipped cubes without a payload, byte for byte as before the
     payload existed (sha256 at 7a8ee87; change these only with a deliberate cube change: the
     elastic cube's since its free edges' end-corrected vertex masses and its joint springs at
-    their points, interpolated between vertices)."""
+    their points, interpolated between vertices). The Kirchhoff option (``shear: kirchhoff``),
+which these digests pinned before the core's shear became the default."""
     want = {"cube_elastic": "9218e9ebbfe32a12ae2cdc58c740f8a17ca819975998881fc9a8a48648c205fb",
             "cube_rigid": "72fbf55fdf71b14be72bdd25f3e4efd0f47ba4e8a02225ede958ee3c7818ec2a"}
     for name, digest in want.items():
-        xml = generate(validate(load_raw(SCENARIOS / f"{name}.yaml"))).xml
+        raw = load_raw(SCENARIOS / f"{name}.yaml", ["model.cube.shear=kirchhoff",
+                                                    "analysis.timestep_s=2.1739130434782608e-05"])
+        xml = generate(validate(raw)).xml
         assert hashlib.sha256(xml.encode()).hexdigest() == digest, name
 
 
@@ -186,6 +192,7 @@ def test_cube_runup_with_payload_tracks_its_linear_prediction():
     raw = copy.deepcopy(load_raw(SCENARIOS / "cube_rigid_runup.yaml"))
     raw["model"]["payload"] = copy.deepcopy(BASE["model"]["payload"])
     raw["model"]["cube"]["cells"] = 4
+    raw["model"]["cube"]["shear"] = "kirchhoff"  # the run-up's check, as test_cube_runup.py
     a = raw["analysis"]
     a["timestep_s"] = 5e-5
     a["settle"] = {"initial_state": "linear_steady_state", "cycles": 0.0, "min_time_s": 0.25}

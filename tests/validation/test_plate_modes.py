@@ -1,5 +1,9 @@
 """MuJoCo plate (flex membrane + satsim bending) against Kirchhoff plate theory and rigid-body oracles.
 
+The plates here are the Kirchhoff option (``shear: kirchhoff``: no transverse shear, no rotation
+joints), which these references share; the default plate with the core's shear is checked
+against the shear-deformable reference in tests/validation/test_plate_shear.py.
+
 Plates here differ in size and mass from the shipped scenarios on purpose. Each model is
 built, compiled (MuJoCo warnings are errors), linearised with satsim.simulation.linear and
 cached for the module.
@@ -77,7 +81,8 @@ def plate_model(size, mass, boundary, *, cells=DEFAULT_CELLS, mesh=None, laminat
         mesh = recommended_mesh(size[0], size[1], boundary, cells=cells)
     return PlateModel(kind="plate", drive_point=drive_point,
                       plate=Plate(size=list(size), mass=mass, mesh=list(mesh), boundary=boundary,
-                                  laminate=laminate, elastic=elastic, damping=damping))
+                                  laminate=laminate, elastic=elastic, damping=damping,
+                                  shear="kirchhoff"))
 
 
 def analysis(integrator="Euler", timestep=1e-7, method="frequency_domain") -> Analysis:

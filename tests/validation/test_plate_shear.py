@@ -28,10 +28,16 @@ SIZE, MASS = (0.8, 0.6), 20.0
 ANALYSIS = Analysis(method="frequency_domain", frequencies_hz=[10.0], timestep_s=1e-7,
                     integrator="Euler")
 EDGE_KINDS = {"simply_supported": "ss_hard", "clamped": "clamped", "free": "free"}
-#: First six modes at the default mesh against the reference (issue 27 asks 2 %): measured on
-#: this plate within 0.5 % for every boundary (bench/plate_shear.py: 1 m and 0.7 x 0.5 m plates
-#: within 0.45 %, the paper's edge springs included).
-SIX_MODES_RTOL = 0.01
+#: First six modes at the default mesh and rotary-inertia scale (32) against the reference with
+#: the section's own rotary inertia (issue 27 asks 2 %). Measured on this plate 2026-12-22:
+#: SS 1.04 %, clamped 0.95 %, free 1.86 %, soft SS 1.10 %, all of them low: the 32x rotary
+#: inertia lowers a mode by about 31 (I / rho_h) k^2 / 2 (the element's own error at scale 4:
+#: within 0.48 %, ELEMENT_RTOL).
+SIX_MODES_RTOL = 0.02
+#: The same at rotary_inertia_scale 4, where the scaling moves the modes by under 0.2 %: what is
+#: left is the triangles' discretisation (measured within 0.48 % for every boundary).
+ELEMENT_RTOL = 0.01
+ELEMENT_SCALE = 4.0
 #: S -> infinity gives back the Kirchhoff plate (issue 27: within 1 %); the stabilised shear
 #: keeps the element free of locking there (measured within 0.69 / 0.75 / 0.89 % SS / clamped /
 #: free: the two elements' own discretisation errors, 0.4 % each at this mesh, differ).
@@ -64,7 +70,12 @@ def normal_modes(model: PlateModel, count: int = 6, skip: int = 0) -> np.ndarray
     return md.frequencies_hz[normal][skip:skip + count]
 
 
-def reference(edges: str, count: int = 6, springs=(), rotary: float = 0.0) -> np.ndarray:
+#: The section's own rotary inertia per area (kg): the structure's, which the reference keeps.
+SECTION_ROTARY = clt.rotary_inertia(Laminate())
+
+
+def reference(edges: str, count: int = 6, springs=(), rotary: float = SECTION_ROTARY
+              ) -> np.ndarray:
     shell = clt.equivalent_shell(Laminate())  # the references' own lamination theory
     sx, sz = clt.transverse_shear(Laminate())
     p = mp.MindlinPlate(*SIZE, mp.isotropic_d(shell.bending, shell.poisson), sx, sz,
@@ -79,6 +90,9 @@ def test_sandwich_plate_matches_the_shear_reference(boundary):
     f = normal_modes(plate(boundary), skip=3 if boundary == "free" else 0)
     ref = reference(EDGE_KINDS[boundary])
     np.testing.assert_allclose(f, ref, rtol=SIX_MODES_RTOL)
+    element = normal_modes(plate(boundary, rotary_inertia_scale=ELEMENT_SCALE),
+                           skip=3 if boundary == "free" else 0)
+    np.testing.assert_allclose(element, ref, rtol=ELEMENT_RTOL)
     kirchhoff = normal_modes(plate(boundary, shear="kirchhoff"),
                              skip=3 if boundary == "free" else 0)
     assert np.max(kirchhoff / ref) > 1.05  # the core's shear matters on these modes
@@ -98,13 +112,15 @@ def test_infinitely_stiff_core_gives_back_the_kirchhoff_plate(boundary, skip):
     stiff = Laminate(core=Core.model_validate(  # past the plausible range on purpose
         {"g13": Core().g13 * STIFF_CORE_FACTOR, "g23": Core().g23 * STIFF_CORE_FACTOR},
         context={ALLOW_KEY: True}))
-    with_shear = normal_modes(plate(boundary, laminate=stiff), skip=skip)
+    # at the section's own rotary inertia (scale 1): the scaled one is a mass, not a stiffness
+    with_shear = normal_modes(plate(boundary, laminate=stiff, rotary_inertia_scale=1.0),
+                              skip=skip)
     without = normal_modes(plate(boundary, shear="kirchhoff", laminate=stiff), skip=skip)
     np.testing.assert_allclose(with_shear, without, rtol=KIRCHHOFF_LIMIT_RTOL)
 
 
 #: A rotary-inertia scale large enough to move the first six modes by percents (measured: 5.3 %
-#: below the reference without rotary inertia, within 0.37 % of the one with it).
+#: below the reference with the section's rotary inertia, within 0.37 % of the one with 256x).
 HEAVY_ROTATIONS = 256.0
 
 
@@ -114,8 +130,8 @@ def test_rotary_inertia_scale_is_rotary_inertia():
     within the shear plate's tolerance (the one without does not)."""
     heavy = HEAVY_ROTATIONS * clt.rotary_inertia(Laminate())
     f = normal_modes(plate("clamped", rotary_inertia_scale=HEAVY_ROTATIONS))
-    np.testing.assert_allclose(f, reference("clamped", rotary=heavy), rtol=SIX_MODES_RTOL)
-    assert np.max(np.abs(f / reference("clamped") - 1)) > 3 * SIX_MODES_RTOL
+    np.testing.assert_allclose(f, reference("clamped", rotary=heavy), rtol=ELEMENT_RTOL)
+    assert np.max(np.abs(f / reference("clamped") - 1)) > 3 * ELEMENT_RTOL
 
 
 def test_the_step_limit_grows_with_the_rotary_inertia_scale():
@@ -131,7 +147,7 @@ def test_the_step_limit_grows_with_the_rotary_inertia_scale():
 
 
 @pytest.mark.parametrize("sets,message", [
-    (["model.plate.rotary_inertia_scale=8"],
+    (["model.plate.shear=kirchhoff", "model.plate.rotary_inertia_scale=8"],
      r"model\.plate\.rotary_inertia_scale: only used with shear: first_order"),
     (["model.plate.shear=first_order", "model.plate.rotary_inertia_scale=0.5"],
      r"model\.plate\.rotary_inertia_scale"),
@@ -236,7 +252,7 @@ def test_soft_simple_support_matches_the_shear_reference():
     assert np.all(f < normal_modes(plate("simply_supported")))
 
 
-@pytest.mark.parametrize("sets", [["model.plate.support=soft"],
+@pytest.mark.parametrize("sets", [["model.plate.support=soft", "model.plate.shear=kirchhoff"],
                                   ["model.plate.support=soft", "model.plate.shear=first_order",
                                    "model.plate.boundary=clamped"]])
 def test_soft_support_needs_shear_and_simple_support(sets):
