@@ -52,10 +52,13 @@ def main() -> None:
                   f"{f * tb.worst_any_phase.max():9.4g}  {shown}")
         rigid, elastic = (maps[j].tables[q].worst for j in JOINTS)
         peak = 100 * (elastic.max() / rigid.max() - 1)
-        mean = 100 * (mean_over_speed(rpm, elastic) / mean_over_speed(rpm, rigid) - 1)
+        means = {j: mean_over_speed(maps[j].speeds_rpm[:, 0], maps[j].tables[q].worst)
+                 for j in JOINTS}  # each map on its own points (peaks refined)
+        mean = 100 * (means["elastic"] / means["rigid"] - 1)
         print(f"{'':<14} elastic vs rigid: worst {peak:+.0f} %, mean {mean:+.0f} %")
-    rigid, elastic = (maps[j].tables["los_payload"].worst for j in JOINTS)
-    rpm = maps["rigid"].speeds_rpm[:, 0]
+    rpm = np.linspace(1000.0, 8000.0, 2001)  # both maps on one grid (their points differ)
+    rigid, elastic = (np.interp(rpm, maps[j].speeds_rpm[:, 0], maps[j].tables["los_payload"].worst)
+                      for j in JOINTS)
     high = rpm > 4000.0
     ratio = rigid / elastic
     print(f"los_payload worst case, rigid / elastic above 4000 rpm: {ratio[high].min():.2g} to "

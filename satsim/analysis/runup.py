@@ -174,6 +174,8 @@ def resultant_groups(names, units) -> dict[str, tuple[int, ...]]:
 def mean_over_speed(rpm: np.ndarray, values: np.ndarray) -> float:
     """Mean of ``values`` over the speed range (trapezoid rule in rpm, so it does not depend
     on where the windows fall); the plain mean where the speed does not vary."""
+    if np.shape(rpm) != np.shape(values):
+        raise ValueError(f"mean_over_speed: {np.shape(values)} values at {np.shape(rpm)} speeds")
     order = np.argsort(rpm)
     x, y = np.asarray(rpm, float)[order], np.asarray(values, float)[order]
     if x[-1] - x[0] <= 1e-9 * max(abs(x[-1]), 1.0):

@@ -455,13 +455,13 @@ def jitter_map(overrides: list[str]) -> CaseResult:
                         "unit": r.quantity_units[q]},
                        {"name": f"{label}, {j} bottom, worst speed", "value": float(rpm[k]),
                         "unit": "rpm"}]
-        rigid, elastic = (maps[j].tables[q].worst for j in ("rigid", "elastic"))
-        rpm = maps["rigid"].speeds_rpm[:, 0]
+        worst = {j: r.tables[q].worst.max() for j, r in maps.items()}
+        mean = {j: mean_over_speed(r.speeds_rpm[:, 0], r.tables[q].worst)  # each on its points
+                for j, r in maps.items()}
         values += [{"name": f"{label}, elastic vs rigid, worst", "unit": "%",
-                    "value": float(100 * (elastic.max() / rigid.max() - 1))},
+                    "value": float(100 * (worst["elastic"] / worst["rigid"] - 1))},
                    {"name": f"{label}, elastic vs rigid, mean over speed", "unit": "%",
-                    "value": float(100 * (mean_over_speed(rpm, elastic)
-                                          / mean_over_speed(rpm, rigid) - 1))}]
+                    "value": float(100 * (mean["elastic"] / mean["rigid"] - 1))}]
     series = None
     for j, r in maps.items():
         fine = run_speed_map(_scenario(f"cube_{j}_speedmap.yaml",
