@@ -16,7 +16,7 @@ model:
   cube:
     size: 1.145
     plate_mass: 50.0
-    cells: 12             # default mesh; bare-box modes vs the FE reference: rigid within 0.9 %, elastic within 2.7 % (two free-edge bottom-plate modes above 2 %); mean accelerations within 2.3 % (docs/cube.md)
+    cells: 12             # default mesh; with the core's shear, bare-box modes vs the shell FE: rigid within 1.0 %, elastic within 1.6 %; mean accelerations within 0.5 % (docs/cube.md)
     bottom_joint: elastic
     damping: {ratio: 0.005, reference_hz: 50.0}
   isolator: {leg_stiffness: 50000.0, leg_damping: 100.0, base_radius: 0.16, platform_radius: 0.10,
