@@ -6,7 +6,8 @@ lowers the response, applied vs physical imbalance, run folder files, bad input.
 Coarse cube (4 cells, Euler 5e-5 s, within the explicit limit there) so the whole file stays
 fast; the Kirchhoff option (``shear: kirchhoff``), whose sparse modes leave this short sweep
 windows away from resonance (these check the run-up, not the plate model: the default cube
-with the core's shear is checked against its reference in tests/validation/test_cube_shear.py).
+with the core's shear is checked against its reference in tests/validation/test_cube_shear.py;
+one test here runs it, on nine plateaus).
 """
 
 from __future__ import annotations
@@ -59,10 +60,10 @@ SWEEP = {"kind": "linear", "start_rpm": 1000.0, "stop_rpm": 6000.0, "duration_s"
 
 
 def coarse(joint: str, profile: dict, *, phases=None, method="applied", settle_s=0.25,
-           dynamic_phases=None):
+           dynamic_phases=None, shear="kirchhoff"):
     raw = copy.deepcopy(load_raw(SCENARIOS / f"cube_{joint}_runup.yaml"))
     raw["model"]["cube"]["cells"] = CELLS
-    raw["model"]["cube"]["shear"] = "kirchhoff"
+    raw["model"]["cube"]["shear"] = shear
     a = raw["analysis"]
     a["timestep_s"] = TIMESTEP
     a["settle"] = {"initial_state": "linear_steady_state", "cycles": 0.0, "min_time_s": settle_s}
@@ -151,6 +152,23 @@ def test_default_phases_are_seeded_and_wheel_zero_is_the_reference(stepped):
     assert seeded.phases_rad[0] == 0.0
     np.testing.assert_array_equal(equal.phases_rad, np.zeros(6))
     assert len(set(np.round(seeded.phases_rad, 6))) == 6
+
+
+#: Nine plateaus for the cube with the core's shear (its denser modes leave two of them away
+#: from resonance on the coarse cube).
+SHEAR_STEPPED = {"kind": "stepped", "start_rpm": 1200.0, "stop_rpm": 6000.0, "steps": 9,
+                 "duration_s": 4.5, "control": "prescribed"}
+
+
+def test_shear_cube_order1_matches_sum_of_wheel_frfs_times_loads():
+    """The default cube (the core's shear): order 1 at the plate centres on the plateaus away
+    from resonance vs the independent prediction, within 1 dB (measured 0.74 top, 0.27 side;
+    the run's own spinning linearisation: within 0.19 dB)."""
+    result = run_runup(coarse("rigid", SHEAR_STEPPED, shear="first_order"))
+    assert (~result.near_resonance[:, 0]).sum() >= 2, result.near_resonance
+    want = independent_order1(result.scenario, result.track.speed, result.phases_rad)
+    errs = compare(result, want)
+    assert max(errs.values()) < RUNUP_VS_LINEAR_TOL_DB, errs
 
 
 @pytest.mark.parametrize("case", ["seeded", "equal"])
