@@ -94,13 +94,12 @@ def quantity_units(reports) -> dict[str, str]:
     return {r.name: r.unit for r in reports}
 
 
-def peak_brackets(values: np.ndarray, count: int) -> list[tuple[int, int, int]]:
-    """(k - 1, k, k + 1) around the ``count`` largest interior local maxima of ``values`` (a
-    quantity over map points in order), largest first: where a finer map can find more."""
+def peak_points(values: np.ndarray, count: int) -> list[int]:
+    """Indices of the ``count`` largest interior local maxima of ``values`` (a quantity over
+    map points in order), largest first: where a finer map can find more."""
     y = np.asarray(values, dtype=float)
     k = np.flatnonzero((y[1:-1] >= y[:-2]) & (y[1:-1] >= y[2:])) + 1
-    k = k[np.argsort(-y[k], kind="stable")][:count]
-    return [(int(i) - 1, int(i), int(i) + 1) for i in k]
+    return [int(i) for i in k[np.argsort(-y[k], kind="stable")][:count]]
 
 
 def worst_point(values: np.ndarray) -> int:

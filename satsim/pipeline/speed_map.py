@@ -22,7 +22,7 @@ import numpy as np
 
 from satsim.analysis.speed_map import (
     SpeedMapTable,
-    peak_brackets,
+    peak_points,
     quantities,
     quantity_units,
     speed_map_table,
@@ -144,7 +144,7 @@ def refine_peaks(rpm: np.ndarray, Y: np.ndarray, solve, qty: dict[str, tuple[int
     peaks: dict[int, tuple[int, ...]] = {}  # grid point -> the first quantity peaking there
     for cols in qty.values():
         worst = _worst(Y, cols, delta, coherent)
-        for _, k, _ in peak_brackets(worst, count):
+        for k in peak_points(worst, count):
             if worst[k] >= PEAK_FRACTION * worst.max():
                 peaks.setdefault(k, cols)
     peaks = [(cols, t[k]) for k, cols in sorted(peaks.items())]
@@ -152,8 +152,11 @@ def refine_peaks(rpm: np.ndarray, Y: np.ndarray, solve, qty: dict[str, tuple[int
     for _ in range(REFINE_ROUNDS):
         new: set[float] = set()
         moved = []
+        worst_of: dict[tuple[int, ...], np.ndarray] = {}  # this round's, per quantity
         for cols, at in peaks:
-            worst = _worst(Y, cols, delta, coherent)
+            if cols not in worst_of:
+                worst_of[cols] = _worst(Y, cols, delta, coherent)
+            worst = worst_of[cols]
             i = int(np.searchsorted(t, at))
             i = i - 1 + int(np.argmax(worst[i - 1:i + 2]))  # climb to the best neighbour
             i = min(max(i, 1), len(t) - 2)

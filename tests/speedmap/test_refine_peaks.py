@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from satsim.analysis.speed_map import peak_brackets
+from satsim.analysis.speed_map import peak_points
 from satsim.pipeline.speed_map import REFINE_WIDTH, refine_peaks
 
 F0_RPM, HALF_WIDTH_RPM = 1337.77, 1.5  # 35 rpm grid: the peak falls between two points
@@ -41,12 +41,12 @@ def test_a_monotone_map_has_no_peak_to_refine():
     rpm = np.linspace(1000.0, 8000.0, 50)[:, None]
     Y = np.zeros((50, 1, 1, 2, 1), dtype=complex)
     Y[:, 0, 0, 0, 0] = rpm[:, 0]
-    assert peak_brackets(np.abs(Y[:, 0, 0, 0, 0]), 3) == []
+    assert peak_points(np.abs(Y[:, 0, 0, 0, 0]), 3) == []
     _, _, added = refine_peaks(rpm, Y, response, {"q": (0,)}, np.zeros(1), coherent=True,
                                count=3)
     assert added == 0
 
 
-def test_peak_brackets_are_the_highest_interior_maxima_first():
+def test_peak_points_are_the_highest_interior_maxima_first():
     y = np.array([5.0, 1.0, 3.0, 1.0, 4.0, 2.0, 2.5, 0.0])
-    assert peak_brackets(y, 2) == [(3, 4, 5), (1, 2, 3)]
+    assert peak_points(y, 2) == [4, 2]
