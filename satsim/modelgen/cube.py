@@ -307,7 +307,7 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
     carrier = None
     if payload is not None:
         top_free = np.setdiff1d(mesh.face_vertices["top"], mesh.face_edge["top"])
-        body, payload_geo = add_payload_body(parts, payload, L, rigid=payload.mounts.rigid)
+        body, payload_geo = add_payload_body(parts, payload, L)
         if payload.mounts.rigid:
             pick = vertex_picker(mesh, top_free)
             carrier = Carrier(body, payload_geo.com,
@@ -360,7 +360,9 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
 
     if payload is not None and not payload.mounts.rigid:
         add_mount_springs(parts, payload_geo, payload.mounts,
-                          anchor=vertex_anchor(mesh, bodies, top_free))
+                          plate_point=lambda p, axis: [
+                              (f"v{v}_{axis}", w)
+                              for v, w in sorted(point_weights(mesh, "top", p).items())])
 
     outputs, reports = [], []
     for sensor, face in SENSOR_FACES.items():

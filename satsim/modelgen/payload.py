@@ -1,20 +1,19 @@
 """MJCF for a rigid payload on the cube's top plate: its body, its mounts and its sensors.
 
-Frame: the cube's (y up, the top plate at y = L). The payload is one body on a free joint,
-mass centre ``height`` above the footprint centre; mount point k lies on a circle of
+Frame: the cube's (y up, the top plate at y = L). The payload is one body with slides along
+and hinges about x, y and z at its mass centre; mount point k lies on a circle of
 ``mounts.radius`` around the footprint centre in the plate's mid-surface, at the angle
-360 k / count deg from +x towards +z. Each mount point is tied to the nearest top-plate vertex
-by three spatial tendons, one per world axis, from a site on the payload at the mount point
-to a site on the vertex body ``LEVER`` further along that axis: rest length LEVER, so the
-spring acts along its axis with k and, unloaded, not at all across it (its transverse
-stiffness is its tension over LEVER, zero at rest).
+360 k / count deg from +x towards +z. Spring mounts: per mount point and axis, one fixed tendon
+of the mount's stiffness and damping whose length is the payload's displacement at the mount
+point (t + theta x r over its joints, exact to first order) minus the top plate's there (the
+vertex slides of the plate triangle holding the point, at their barycentric weights: the plates
+are linear between vertices), so the spring acts at the mount point itself whatever the mesh.
 
 A rigid payload (``mounts.rigid``) carries the nearest top-plate vertex of each mount point
 instead: those vertices become child bodies of the payload without joints of their own, so
 they move with it exactly (no constraint, no stiff spring: the explicit step and the
 linearisation are those of an ordinary tree). The box's bending tendons over such a vertex
-run over the payload's slide and hinge joints (its displacement t + theta x r, exact to first
-order), which is why a rigid payload has six scalar joints instead of a free joint.
+run over the payload's slide and hinge joints in the same way.
 """
 
 from __future__ import annotations
@@ -30,10 +29,6 @@ from satsim.modelgen.mjcf import fmt
 from satsim.modelgen.types import OutputSpec, Report, SensorTerm
 from satsim.scenario.schema import Payload, PayloadMounts
 
-#: Rest length of each mount spring (m). Only the direction matters to the linear model; a
-#: transverse displacement u shortens nothing to first order and lengthens it by u^2 / (2 LEVER)
-#: (1e-11 m for a 1 um motion).
-LEVER = 0.05
 BODY, SITE = "payload", "payload_com"
 ACC, GYRO, QUAT = "payload_acc", "payload_gyro", "payload_quat"
 _UNIT = np.eye(3)
@@ -85,28 +80,30 @@ class Carrier:
     vertices: frozenset[int]
 
     def joints(self, point: np.ndarray, axis: str) -> list[tuple[str, float]]:
-        """Displacement along ``axis`` of the carried ``point`` (3,), u = t + theta x r, as
-        [(joint, weight)] over the payload's joints (exact to first order in theta)."""
-        c = AXES.index(axis)
-        r = np.asarray(point, float) - self.origin
-        rot = [(f"{BODY}_r{b}", float(np.cross(_UNIT[k], r)[c])) for k, b in enumerate(AXES)]
-        return [(f"{BODY}_{axis}", 1.0)] + [(j, w) for j, w in rot if w != 0.0]
+        """Displacement along ``axis`` of the carried ``point`` (3,): :func:`point_joints`."""
+        return point_joints(self.origin, point, axis)
 
 
-def add_payload_body(parts, payload: Payload, L: float, *,
-                     rigid: bool) -> tuple[ET.Element, PayloadGeometry]:
-    """The payload body with its sensors: a free joint (on spring mounts), or slides and
-    hinges along x, y, z (rigid: a Carrier, whose vertices' bending tendons need scalar
-    joints). Returns the body and its geometry."""
+def point_joints(origin: np.ndarray, point: np.ndarray, axis: str) -> list[tuple[str, float]]:
+    """Displacement along ``axis`` of the payload's ``point`` (3,), u = t + theta x r with r
+    = point - origin (the mass centre), as [(joint, weight)] over the payload's slides and
+    hinges (exact to first order in theta)."""
+    c = AXES.index(axis)
+    r = np.asarray(point, float) - np.asarray(origin, float)
+    rot = [(f"{BODY}_r{b}", float(np.cross(_UNIT[k], r)[c])) for k, b in enumerate(AXES)]
+    return [(f"{BODY}_{axis}", 1.0)] + [(j, w) for j, w in rot if w != 0.0]
+
+
+def add_payload_body(parts, payload: Payload, L: float) -> tuple[ET.Element, PayloadGeometry]:
+    """The payload body with its sensors: slides along and hinges about x, y, z at its mass
+    centre (scalar joints: the mounts' fixed tendons, or a rigid payload's carried vertices'
+    bending tendons, are linear combinations of them). Returns the body and its geometry."""
     geo = payload_geometry(payload, L)
     body = ET.SubElement(parts.worldbody, "body", name=BODY, pos=fmt(geo.com))
-    if rigid:
-        for c, axis in enumerate(AXES):
-            ET.SubElement(body, "joint", name=f"{BODY}_{axis}", type="slide", axis=fmt(_UNIT[c]))
-        for c, axis in enumerate(AXES):
-            ET.SubElement(body, "joint", name=f"{BODY}_r{axis}", type="hinge", axis=fmt(_UNIT[c]))
-    else:
-        ET.SubElement(body, "freejoint", name=f"{BODY}_free")
+    for c, axis in enumerate(AXES):
+        ET.SubElement(body, "joint", name=f"{BODY}_{axis}", type="slide", axis=fmt(_UNIT[c]))
+    for c, axis in enumerate(AXES):
+        ET.SubElement(body, "joint", name=f"{BODY}_r{axis}", type="hinge", axis=fmt(_UNIT[c]))
     ET.SubElement(body, "inertial", pos="0 0 0", mass=fmt(payload.mass),
                   diaginertia=fmt(geo.inertia))
     ET.SubElement(body, "geom", type="box", size=fmt(0.5 * geo.box), mass="0", contype="0",
@@ -119,27 +116,31 @@ def add_payload_body(parts, payload: Payload, L: float, *,
 
 
 def add_mount_springs(parts, geo: PayloadGeometry, mounts: PayloadMounts, *,
-                      anchor: Callable[[np.ndarray, dict[str, np.ndarray]], int]) -> None:
-    """Three spring-dashpot tendons per mount point (x, y, z), payload site to vertex site.
+                      plate_point: Callable[[np.ndarray, str], list[tuple[str, float]]]
+                      ) -> None:
+    """Three spring-dashpots per mount point (x, y, z): fixed tendons of length payload
+    displacement minus plate displacement at the mount point, rest length 0.
 
     Args:
       parts: MJCF sections to fill (isolator.Parts); the payload body must be in them.
       geo: the payload's geometry; mounts: the scenario record (not rigid).
-      anchor: called with (mount point (3,), {site name: world point}) puts those sites on
-        the top-plate vertex that carries the mount (cube.vertex_anchor).
+      plate_point: called with (mount point (3,), axis) gives the top plate's displacement
+        there along the axis as [(joint, weight)] (cube.py: the holding triangle's vertex
+        slides at their barycentric weights).
     """
     body = parts.worldbody.find(f"body[@name='{BODY}']")
     for k, point in enumerate(geo.mounts):
         top = f"{BODY}_m{k}"
-        ET.SubElement(body, "site", name=top, pos=fmt(point - geo.com), size="0.006")
-        anchor(point, {f"{top}_{axis}": point + LEVER * _UNIT[c] for c, axis in enumerate(AXES)})
+        ET.SubElement(body, "site", name=top, pos=fmt(point - geo.com), size="0.006",
+                      rgba="0.6 0.3 0.1 1")
         for axis in AXES:
-            tendon = ET.SubElement(parts.tendon, "spatial", name=f"{top}_{axis}",
+            tendon = ET.SubElement(parts.tendon, "fixed", name=f"{top}_{axis}",
                                    stiffness=fmt(mounts.stiffness),
-                                   damping=fmt(mounts.damping or 0.0), width="0.003",
-                                   rgba="0.6 0.3 0.1 1")
-            ET.SubElement(tendon, "site", site=top)
-            ET.SubElement(tendon, "site", site=f"{top}_{axis}")
+                                   damping=fmt(mounts.damping or 0.0), springlength="0")
+            terms = point_joints(geo.com, point, axis) + [
+                (j, -w) for j, w in plate_point(point, axis)]
+            for joint, w in terms:
+                ET.SubElement(tendon, "joint", joint=joint, coef=fmt(w))
 
 
 def payload_outputs(drive: str) -> tuple[list[OutputSpec], list[Report]]:

@@ -350,8 +350,9 @@ class Cube(Strict):
 
 class PayloadMounts(Strict):
     """Mount points of a payload: ``count`` points on a circle of ``radius`` around its
-    footprint centre in the top plate's plane, each tied to the nearest top-plate vertex by
-    spring-dashpots of ``stiffness`` and ``damping`` along x, y and z, or rigidly (``rigid``).
+    footprint centre in the top plate's plane, each tied to the top plate at that point by
+    spring-dashpots of ``stiffness`` and ``damping`` along x, y and z, or rigidly to the
+    nearest top-plate vertex (``rigid``).
     """
 
     count: Annotated[int, Field(strict=True, ge=3, le=24)] = 3

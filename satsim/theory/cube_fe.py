@@ -9,6 +9,8 @@ import scipy.sparse as sp
 
 from satsim.theory import fe_solve
 from satsim.theory import shell_fe as fe
+from satsim.theory.hexapod import rigid_mass_matrix, skew
+from satsim.theory.wheel_unit import documented_mount_frame, spin_axis
 from satsim.theory.wheel_unit_fe import (
     Flywheel,
     Hexapod,
@@ -59,6 +61,38 @@ class WheelUnit:
 
 
 @dataclass(frozen=True)
+class PayloadUnit:
+    """A rigid payload on the top plate (SI units; docs/payload.md's geometry).
+
+    Mass centre ``height`` above the top plate's mid-surface over the footprint centre
+    ``position`` = (x / L, z / L); ``inertia`` (3,) principal moments about the mass centre
+    along x, y, z. Mount k at angle 360 k / mount_count deg from +x towards +z on a circle of
+    ``mount_radius`` in the plate's mid-surface, tied to the plate at that point (shape
+    functions) by a spring-dashpot along each of x, y, z.
+    """
+
+    mass: float
+    inertia: tuple[float, float, float]
+    position: tuple[float, float]
+    height: float
+    mount_count: int
+    mount_radius: float
+    mount_stiffness: float
+    mount_damping: float = 0.0
+
+    def centre(self, size: float) -> np.ndarray:
+        """(3,) mass centre (m) on the cube of edge ``size``."""
+        return np.array([self.position[0] * size, size + self.height, self.position[1] * size])
+
+    def mount_points(self, size: float) -> np.ndarray:
+        """(mount_count, 3) mount points (m) in the top plate's mid-surface."""
+        a = 2 * np.pi * np.arange(self.mount_count) / self.mount_count
+        x0, z0 = self.position[0] * size, self.position[1] * size
+        r = self.mount_radius
+        return np.column_stack([x0 + r * np.cos(a), np.full_like(a, size), z0 + r * np.sin(a)])
+
+
+@dataclass(frozen=True)
 class CubeSpec:
     """Everything that defines the FE cube (SI units).
 
@@ -69,6 +103,7 @@ class CubeSpec:
         the bending stiffness. isolator, wheels: the wheel units (empty: bare box).
       ribbon: {face: world axis 'x' | 'y' | 'z'} along which ``shell.shear[0]`` runs on that
         face (``shell.shear[1]`` across it); None: along each face's edge1 (FACES).
+      payload: a rigid payload on the top plate, or None.
     """
 
     size: float
@@ -82,10 +117,34 @@ class CubeSpec:
     isolator: Hexapod = field(default_factory=Hexapod)
     wheels: tuple[WheelUnit, ...] = field(default_factory=tuple)
     ribbon: dict[str, str] | None = None
+    payload: PayloadUnit | None = None
 
     @property
     def rho_h(self) -> float:
         return self.plate_mass / self.size**2
+
+
+def payload_from_model(payload) -> PayloadUnit | None:
+    """PayloadUnit from a scenario's ``model.payload`` (read by attribute), None for None.
+
+    Raises:
+      ValueError: rigid mounts (the reference models spring mounts only).
+    """
+    if payload is None:
+        return None
+    mounts = payload.mounts
+    if mounts.rigid:
+        raise ValueError("the FE reference models spring mounts only, not mounts.rigid: true")
+    if payload.inertia is not None:
+        inertia = tuple(float(v) for v in payload.inertia)
+    else:
+        a, b, c = payload.size
+        inertia = tuple(payload.mass / 12.0 * v for v in (b * b + c * c, a * a + c * c,
+                                                          a * a + b * b))
+    return PayloadUnit(mass=payload.mass, inertia=inertia, position=tuple(payload.position),
+                       height=payload.height, mount_count=mounts.count,
+                       mount_radius=mounts.radius, mount_stiffness=mounts.stiffness,
+                       mount_damping=mounts.damping or 0.0)
 
 
 def spec_from_model(model, shell: fe.Shell, cells: int, wheels: bool = True) -> CubeSpec:
@@ -93,7 +152,8 @@ def spec_from_model(model, shell: fe.Shell, cells: int, wheels: bool = True) -> 
 
     Args:
       model: the scenario's model (kind 'cube'). shell: the equivalent shell (the caller
-        builds it from the laminate). cells: quads per edge. wheels: False for the bare box.
+        builds it from the laminate). cells: quads per edge. wheels: False for the bare box
+        (and no payload).
     """
     c, iso, el = model.cube, model.isolator, model.cube.elastic
     units = tuple(WheelUnit(position=tuple(w.position), flywheel=Flywheel(
@@ -111,7 +171,8 @@ def spec_from_model(model, shell: fe.Shell, cells: int, wheels: bool = True) -> 
                          iso.platform_radius, iso.height, iso.base_pair_angle_deg,
                          iso.platform_pair_angle_deg, iso.platform_mass,
                          iso.platform_thickness),
-        wheels=units, ribbon=dict(c.ribbon.model_dump()))
+        wheels=units, ribbon=dict(c.ribbon.model_dump()),
+        payload=payload_from_model(getattr(model, "payload", None)) if wheels else None)
 
 
 # -------------------------------------------------------------------------------- geometry
@@ -184,16 +245,21 @@ def _spring_matrix(rows: list[sp.csr_matrix], coefficients: list[float]) -> sp.c
 
 @dataclass(frozen=True)
 class CubeSystem:
-    """Assembled linear model (DOFs: 6 per shell node, then 6 per wheel unit; SI).
+    """Assembled linear model (DOFs: 6 per shell node, 6 per wheel unit, then 6 of the payload
+    if any; SI).
 
     Attributes:
       stiffness, mass, damping: (n, n) K, M, C.
       bending: (n, n) the plates' bending stiffness (C_plate = beta * bending).
       load: (n,) the 'all_wheels' drive: (1, 1, 1) N at every wheel centre.
       outputs: (6, n) displacement at the top centre (x, y, z) then the +x side centre.
-      part_names: face names, then 'wheel_0', ...
+      part_names: face names, then 'wheel_0', ..., then 'payload'.
       part_mass: list of (n, n) mass matrices of each part (sums to ``mass``).
       mesh: the shell mesh.
+      gyroscopic: per wheel unit, (n, n) G_u per rad/s of that wheel's spin: the spinning rotor
+        adds Omega_u G_u to the damping matrix (``imbalance_loads``' docstring).
+      payload_outputs: (6, n) the payload's mass-centre translation (x, y, z) then rotation
+        (x, y, z), or None without a payload.
     """
 
     stiffness: sp.csr_matrix
@@ -205,6 +271,12 @@ class CubeSystem:
     part_names: tuple[str, ...]
     part_mass: tuple[sp.csr_matrix, ...]
     mesh: fe.ShellMesh
+    gyroscopic: tuple[sp.csr_matrix, ...] = ()
+    payload_outputs: sp.csr_matrix | None = None
+
+    @property
+    def first_unit_dof(self) -> int:
+        return self.mesh.dof_count
 
 
 def stiffness_damping_beta(spec: CubeSpec) -> float:
@@ -232,6 +304,14 @@ def _elastic_joint(spec: CubeSpec, mesh: fe.ShellMesh, ndof: int):
     return _spring_matrix(rows, ks), _spring_matrix(rows, cs)
 
 
+def _body_point_row(body_dof: int, arm: np.ndarray, axis: np.ndarray, ndof: int
+                    ) -> sp.csr_matrix:
+    """(1, ndof) displacement along ``axis`` of a rigid body's point at ``arm`` from its
+    reference point: axis . (u + theta x arm) = [axis, arm x axis] . [u, theta]."""
+    return sp.csr_matrix((np.concatenate([axis, np.cross(arm, axis)]),
+                          (np.zeros(6, int), body_dof + np.arange(6))), shape=(1, ndof))
+
+
 def _legs(spec: CubeSpec, mesh: fe.ShellMesh, ndof: int, first_body_dof: int):
     """(K, C) of all wheel units' legs (plate base point to body)."""
     iso, L = spec.isolator, spec.size
@@ -242,12 +322,33 @@ def _legs(spec: CubeSpec, mesh: fe.ShellMesh, ndof: int, first_body_dof: int):
         arms = platform_points(iso) - wheel_centre(iso, unit.flywheel)
         body = first_body_dof + 6 * u
         for b, ni, ai in zip(base_points(iso) + origin, n, arms):
-            body_row = sp.csr_matrix((np.concatenate([ni, np.cross(ai, ni)]),
-                                      (np.zeros(6, int), body + np.arange(6))), shape=(1, ndof))
-            rows.append(body_row - _point_row(mesh, "bottom", b, ni, ndof))
+            rows.append(_body_point_row(body, ai, ni, ndof)
+                        - _point_row(mesh, "bottom", b, ni, ndof))
     count = len(rows)
     return (_spring_matrix(rows, [iso.leg_stiffness] * count),
             _spring_matrix(rows, [iso.leg_damping] * count))
+
+
+def _payload_mounts(spec: CubeSpec, mesh: fe.ShellMesh, ndof: int, body: int):
+    """(K, C) of the payload's mounts: along x, y, z between its mount points and the top
+    plate at the same points."""
+    pl, L = spec.payload, spec.size
+    centre = pl.centre(L)
+    rows = [_body_point_row(body, p - centre, axis, ndof) - _point_row(mesh, "top", p, axis, ndof)
+            for p in pl.mount_points(L) for axis in np.eye(3)]
+    return (_spring_matrix(rows, [pl.mount_stiffness] * len(rows)),
+            _spring_matrix(rows, [pl.mount_damping] * len(rows)))
+
+
+def _block(matrix: np.ndarray, first: int, ndof: int) -> sp.csr_matrix:
+    """A dense square block placed at DOFs first.. of an (ndof, ndof) sparse matrix."""
+    b = sp.coo_matrix(matrix)
+    return sp.coo_matrix((b.data, (b.row + first, b.col + first)), shape=(ndof, ndof)).tocsr()
+
+
+def wheel_polar_inertia(wheel: Flywheel) -> float:
+    """The solid-cylinder wheel's polar moment of inertia (kg m^2)."""
+    return 0.5 * wheel.mass * wheel.radius**2
 
 
 def build_system(spec: CubeSpec) -> CubeSystem:
@@ -262,12 +363,12 @@ def build_system(spec: CubeSpec) -> CubeSystem:
     mats = fe.assemble(mesh, shell, face_shells(spec, shell))
     nshell = mesh.dof_count
     nunits = len(spec.wheels)
-    ndof = nshell + 6 * nunits
+    nbodies = 6 * nunits + (6 if spec.payload is not None else 0)
+    ndof = nshell + nbodies
 
     def pad(a):
         a = sp.csr_matrix(a)
-        return sp.block_diag([a, sp.csr_matrix((6 * nunits, 6 * nunits))]).tocsr() \
-            if nunits else a
+        return sp.block_diag([a, sp.csr_matrix((nbodies, nbodies))]).tocsr() if nbodies else a
 
     bending = pad(mats.bending)
     stiffness = pad(mats.stiffness)
@@ -280,20 +381,64 @@ def build_system(spec: CubeSpec) -> CubeSystem:
         stiffness, damping = stiffness + k, damping + c
     part_mass = [pad(sp.diags(pm)) for pm in mats.part_mass]
     load = np.zeros(ndof)
+    gyro = []
     for u, unit in enumerate(spec.wheels):
         body = nshell + 6 * u
-        block = sp.coo_matrix(body_mass_matrix(spec.isolator, unit.flywheel))
-        part_mass.append(sp.coo_matrix((block.data, (block.row + body, block.col + body)),
-                                       shape=(ndof, ndof)).tocsr())
+        part_mass.append(_block(body_mass_matrix(spec.isolator, unit.flywheel), body, ndof))
         load[body:body + 3] = 1.0
+        g = np.zeros((6, 6))
+        g[3:, 3:] = -wheel_polar_inertia(unit.flywheel) * skew(spin_axis(unit.flywheel))
+        gyro.append(_block(g, body, ndof))
+    names = mesh.part_names + tuple(f"wheel_{u}" for u in range(nunits))
+    payload_outputs = None
+    if spec.payload is not None:
+        pl, body = spec.payload, nshell + 6 * nunits
+        c0 = pl.centre(L)
+        part_mass.append(_block(rigid_mass_matrix(pl.mass, c0, np.diag(pl.inertia), c0),
+                                body, ndof))
+        k, c = _payload_mounts(spec, mesh, ndof, body)
+        stiffness, damping = stiffness + k, damping + c
+        payload_outputs = sp.csr_matrix((np.ones(6), (np.arange(6), body + np.arange(6))),
+                                        shape=(6, ndof))
+        names += ("payload",)
     mass = sum(part_mass[1:], part_mass[0]).tocsr()
     axes = np.eye(3)
     sensors = [("top", np.array([L / 2, L, L / 2])), ("side_x1", np.array([L, L / 2, L / 2]))]
     outputs = sp.vstack([_point_row(mesh, face, p, axes[i], ndof)
                          for face, p in sensors for i in range(3)]).tocsr()
-    names = mesh.part_names + tuple(f"wheel_{u}" for u in range(nunits))
     return CubeSystem(stiffness.tocsr(), mass, damping.tocsr(), bending, load, outputs, names,
-                      tuple(p.tocsr() for p in part_mass), mesh)
+                      tuple(p.tocsr() for p in part_mass), mesh, tuple(gyro), payload_outputs)
+
+
+def imbalance_loads(spec: CubeSpec, system: CubeSystem) -> np.ndarray:
+    """(n_units, 2, n) complex load phasors of each wheel's imbalance per (rad/s)^2 of spin:
+    [static per kg m, dynamic per kg m^2], for loads Re(phasor e^{i Omega t}).
+
+    A wheel spins at Omega about its axis a (``wheel_unit.spin_axis``); e1, e2 = a x e1 is its
+    mount frame (``wheel_unit.documented_mount_frame``) and r(t) = e1 cos(Omega t) + e2
+    sin(Omega t) the direction that turns with it, at the wheel's angle 0:
+
+    - static imbalance U_s (a mass offset along r): the force U_s Omega^2 r(t) on the housing
+      at the wheel centre, phasor U_s Omega^2 (e1 - i e2);
+    - dynamic imbalance U_d (a product of inertia): a couple of U_d Omega^2 turning with the
+      wheel in the plane normal to a; at relative phase 0 the moment on the housing is
+      U_d Omega^2 a x r(t), phasor U_d Omega^2 (e2 + i e1) (docs/runup.md's convention: Im of
+      U_s Omega^2 (i, 1) and U_d Omega^2 (-1, i) along (e1, e2)). A relative phase delta
+      multiplies it by e^{i delta}; a wheel angle theta both by e^{i theta}.
+
+    The gyroscopic coupling: the rotor's angular momentum I_p Omega a turns with the housing's
+    rotation theta, so the housing takes the moment -I_p Omega theta' x a: G = -I_p [a x] per
+    rad/s on the unit's rotations (``CubeSystem.gyroscopic``; the rotor's polar inertia is not
+    in the unit's mass: a free hinge).
+    """
+    n = system.stiffness.shape[0]
+    out = np.zeros((len(spec.wheels), 2, n), complex)
+    for u, unit in enumerate(spec.wheels):
+        e1, e2, _ = documented_mount_frame(spin_axis(unit.flywheel)).T
+        body = system.first_unit_dof + 6 * u
+        out[u, 0, body:body + 3] = e1 - 1j * e2
+        out[u, 1, body + 3:body + 6] = e2 + 1j * e1
+    return out
 
 
 # ----------------------------------------------------------------------------------- modes
@@ -420,10 +565,11 @@ MODE_COUNT_MARGIN = 1.25
 
 
 def expected_mode_count(spec: CubeSpec, cutoff_hz: float) -> int:
-    """Modes below ``cutoff_hz``, estimated: 6 rigid, 6 per wheel unit, and the plates'
+    """Modes below ``cutoff_hz``, estimated: 6 rigid, 6 per wheel unit and payload, the plates'
     asymptotic count N(f) = area f / 2 sqrt(rho_h / D) for all six faces, with a margin."""
     plates = 6 * spec.size**2 * cutoff_hz / 2 * np.sqrt(spec.rho_h / spec.shell.bending)
-    return int(MODE_COUNT_MARGIN * plates) + 6 + 6 * len(spec.wheels) + 10
+    bodies = len(spec.wheels) + (spec.payload is not None)
+    return int(MODE_COUNT_MARGIN * plates) + 6 + 6 * bodies + 10
 
 
 def reduced_basis(spec: CubeSpec, system: CubeSystem, max_hz: float,

@@ -238,7 +238,8 @@ def frf_direct(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
 @one_blas_thread
 def ritz_basis(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
                load: np.ndarray, cutoff_hz: float, first_count: int = 60,
-               shift_hz: float = -1.0) -> tuple[np.ndarray, np.ndarray]:
+               shift_hz: float = -1.0, couplings: tuple[sp.spmatrix, ...] = ()
+               ) -> tuple[np.ndarray, np.ndarray]:
     """Orthonormal Ritz basis for FRFs below ~cutoff_hz / 2.5 of a non-proportionally damped model.
 
     Columns: every mode up to ``cutoff_hz`` (Phi), the load's static residual
@@ -250,8 +251,11 @@ def ritz_basis(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
     3.6e-6.
 
     Args:
-      stiffness, mass, damping: (n, n) K, M, C. load: (n,) f. cutoff_hz: highest mode kept
-        (Hz). first_count: modes tried first (grown by 1.5x until the cutoff is passed).
+      stiffness, mass, damping: (n, n) K, M, C. load: (n,) f, or (n, m) several loads (real;
+        a complex load's real and imaginary parts). cutoff_hz: highest mode kept (Hz).
+        first_count: modes tried first (grown by 1.5x until the cutoff is passed).
+      couplings: further velocity couplings treated like the damping (e.g. gyroscopic
+        matrices): their residuals (K - sigma M)^-1 G [Phi, r] join the basis.
 
     Returns:
       (basis (n, r) orthonormal, mode frequencies kept (Hz)).
@@ -269,10 +273,10 @@ def ritz_basis(stiffness: sp.spmatrix, mass: sp.spmatrix, damping: sp.spmatrix,
         count = min(max(int(1.2 * count * cutoff_hz / max(freq[-1], 1e-9)), count + 10), most)
     keep = freq <= cutoff_hz
     phi, freq = phi[:, keep], freq[keep]
-    r = lu.solve(np.asarray(load, float))[:, None]
+    r = lu.solve(np.asarray(load, float))
     primary = np.column_stack([phi, r])
-    damped = lu.solve(np.asarray(c @ primary))
-    q, _ = np.linalg.qr(np.column_stack([primary, damped]))
+    residuals = [lu.solve(np.asarray(g @ primary)) for g in (c, *couplings)]
+    q, _ = np.linalg.qr(np.column_stack([primary, *residuals]))
     return q, freq
 
 

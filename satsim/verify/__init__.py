@@ -57,7 +57,8 @@ def tolerance_used(check: dict) -> float:
     return abs(check["measured"]) / check["tolerance"]
 
 
-def as_json(results: list[CaseResult], quick: bool, wall_s: float) -> dict:
+def as_json(results: list[CaseResult], quick: bool, wall_s: float, commit: str | None = None
+            ) -> dict:
     from satsim.outputs.provenance import versions
 
     return {
@@ -66,7 +67,7 @@ def as_json(results: list[CaseResult], quick: bool, wall_s: float) -> dict:
         "failed_cases": [r.case for r in results if not r.passed],
         "wall_s": wall_s,
         "machine": f"{platform.machine()}, {platform.system()}, {os.cpu_count()} cores",
-        "commit": _commit(),
+        "commit": commit or _commit(),
         "versions": versions("scipy"),
         "cases": [{
             "case": r.case, "title": r.title, "reference": r.reference, "passed": r.passed,
@@ -123,8 +124,10 @@ def as_markdown(report: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write(out: Path, results: list[CaseResult], quick: bool, wall_s: float) -> dict:
-    """verification.json, verification.md and the figures into ``out`` (atomic)."""
+def write(out: Path, results: list[CaseResult], quick: bool, wall_s: float,
+          commit: str | None = None) -> dict:
+    """verification.json, verification.md and the figures into ``out`` (atomic); ``commit``:
+    the source tree's when the cases started (default: now)."""
     from satsim.outputs.run_folder import atomic_directory
     from satsim.verify.figures import case_figure
 
@@ -133,7 +136,7 @@ def write(out: Path, results: list[CaseResult], quick: bool, wall_s: float) -> d
             if r.series is not None:
                 r.figure = f"{r.case}.png"
                 case_figure(tmp / r.figure, r)
-        report = as_json(results, quick, wall_s)
+        report = as_json(results, quick, wall_s, commit)
         (tmp / "verification.json").write_text(json.dumps(report, indent=2) + "\n")
         (tmp / "verification.md").write_text(as_markdown(report))
     return report
@@ -141,5 +144,6 @@ def write(out: Path, results: list[CaseResult], quick: bool, wall_s: float) -> d
 
 def verify(out: Path, quick: bool, *, only=None, overrides=None, progress=None) -> dict:
     t0 = time.perf_counter()
+    commit = _commit()  # the code that runs: later edits of the tree do not change it
     results = run(quick, only=only, overrides=overrides, progress=progress)
-    return write(out, results, quick, time.perf_counter() - t0)
+    return write(out, results, quick, time.perf_counter() - t0, commit)

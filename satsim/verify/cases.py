@@ -21,6 +21,7 @@ from satsim.scenario import load_raw, validate
 from satsim.scenario.schema import Scenario
 from satsim.simulation import linear
 from satsim.theory import chain, cube_fe, hexapod, shell_fe
+from satsim.theory import cube_speed_map as spinning_fe
 from satsim.theory import laminate_clt as clt
 from satsim.theory import mindlin_plate as mindlin
 from satsim.theory import plate as plate_theory
@@ -438,14 +439,21 @@ FINE_SPEEDS = 2000
 JITTER_RESOLUTION_PERCENT = 0.1
 
 
+@functools.cache
+def _map(joint: str, overrides: tuple[str, ...], count: int | None = None):
+    """The shipped speed map of the cube (``count`` speeds instead of the scenario's)."""
+    from satsim.pipeline.speed_map import run_speed_map
+
+    sets = [f"analysis.speed_map.count={count}"] if count else []
+    return run_speed_map(_scenario(f"cube_{joint}_speedmap.yaml", [*sets, *overrides]))
+
+
 def jitter_map(overrides: list[str]) -> CaseResult:
     """README's jitter map: worst cases at their worst speeds, rigid and elastic bottom, and the
     payload's worst line of sight on a 10x finer speed grid."""
     from satsim.analysis.runup import mean_over_speed
-    from satsim.pipeline.speed_map import run_speed_map
 
-    maps = {j: run_speed_map(_scenario(f"cube_{j}_speedmap.yaml", overrides))
-            for j in ("rigid", "elastic")}
+    maps = {j: _map(j, tuple(overrides)) for j in ("rigid", "elastic")}
     values, checks = [], []
     for q, label in JITTER_QUANTITIES.items():
         for j, r in maps.items():
@@ -464,8 +472,7 @@ def jitter_map(overrides: list[str]) -> CaseResult:
                     "value": float(100 * (mean["elastic"] / mean["rigid"] - 1))}]
     series = None
     for j, r in maps.items():
-        fine = run_speed_map(_scenario(f"cube_{j}_speedmap.yaml",
-                                       [f"analysis.speed_map.count={FINE_SPEEDS}", *overrides]))
+        fine = _map(j, tuple(overrides), FINE_SPEEDS)
         coarse_los, fine_los = r.tables["los_payload"].worst, fine.tables["los_payload"].worst
         values.append({"name": f"payload line of sight, {j} bottom, worst case at "
                        f"{FINE_SPEEDS} speeds", "value": float(fine_los.max()), "unit": "rad"})
@@ -479,8 +486,168 @@ def jitter_map(overrides: list[str]) -> CaseResult:
                             f"{j} bottom: worst line of sight (urad; reference: {FINE_SPEEDS} speeds)")
     return CaseResult(
         "jitter_map", "Jitter map (payload on the cube, six HR12 wheels): README's worst cases",
-        f"the same speed map on {FINE_SPEEDS} speeds (the figures themselves are the model's; "
-        "their physical reference is issue 30's open item)", checks, series, values=values)
+        f"the same speed map on {FINE_SPEEDS} speeds (resolution); the physical reference of "
+        "the figures: case speed_map_fe", checks, series, values=values)
+
+
+#: The spinning FE cube's meshes (quads per edge) of the speed map's Richardson values.
+SPEED_MAP_FE_MESHES = (16, 24, 32)
+#: Claims of docs/speed_map.md (Checks), against the spinning FE cube: every quantity's worst
+#: case over speed (mean over the map), the plate centres' peak (largest over speed) and its
+#: speed; the payload's rocking peak on the Kirchhoff cube (below).
+SPEED_MAP_MEAN_PERCENT = 5.0
+SPEED_MAP_PEAK_PERCENT = 6.0
+SPEED_MAP_PEAK_RPM_PERCENT = 2.0
+SPEED_MAP_CLAIM = "docs/speed_map.md (Checks)"
+#: The payload's rocking peak (~1400 rpm) is compared on the Kirchhoff cube, in this window:
+#: with the core's shear a point mount's local plate compliance is logarithmically singular
+#: (Mindlin), so neither the FE nor satsim converges there with the mesh (FE 12-48 quads:
+#: 1345-1394 rpm, 6.9-8.6 urad; Kirchhoff: 1466-1470 rpm, 7.52-7.54 urad).
+ROCKING_WINDOW_RPM = (1000.0, 2000.0)
+ROCKING_SPEEDS = 501
+PLATE_QUANTITIES = ("accel_top", "accel_side")
+PAYLOAD_QUANTITIES = ("accel_payload", "los_payload")
+
+
+def _rocking_sets() -> list[str]:
+    lo, hi = ROCKING_WINDOW_RPM
+    return ["model.cube.shear=kirchhoff", f"analysis.speed_map.start_rpm={lo}",
+            f"analysis.speed_map.stop_rpm={hi}", f"analysis.speed_map.count={ROCKING_SPEEDS}"]
+
+
+@functools.cache
+def _spinning_fe(joint: str, kirchhoff: bool) -> dict[str, dict[str, float]]:
+    """The spinning FE cube's worst cases (the shipped scenario's wheels, loads and phases):
+    per quantity, the mean over the map's speeds (FINE_SPEEDS, or the rocking window), the
+    peak and its speed (refined to 1e-3 rpm), Richardson values over SPEED_MAP_FE_MESHES (the
+    finest where not monotone)."""
+    sc = _scenario(f"cube_{joint}_speedmap.yaml", _rocking_sets() if kirchhoff else [])
+    sm, imb = sc.analysis.speed_map, sc.excitation.imbalance
+    delta = _map(joint, ()).delta_rad  # the configured relative phases (an input)
+    rpm = np.linspace(sm.start_rpm, sm.stop_rpm, ROCKING_SPEEDS if kirchhoff else FINE_SPEEDS)
+    runs = []
+    for cells in SPEED_MAP_FE_MESHES:
+        cube = spinning_fe.SpinningCube(cube_fe.spec_from_model(sc.model, _fe_shell(sc.model),
+                                                                cells),
+                                        sm.stop_rpm, imb.static, imb.dynamic)
+        ref = cube.responses(rpm)
+        run = {}
+        for q in JITTER_QUANTITIES:
+            worst = ref.worst(q, delta)
+            at, top = spinning_fe.peak(cube, rpm, worst, lambda r, q=q: r.worst(q, delta))
+            run[q] = {"mean": float(np.trapezoid(worst, rpm) / (rpm[-1] - rpm[0])),
+                      "peak": top, "peak_rpm": at}
+        runs.append(run)
+    h = 1.0 / np.array(SPEED_MAP_FE_MESHES, float)
+    out = {}
+    for q in JITTER_QUANTITIES:
+        out[q] = {}
+        for key in ("mean", "peak", "peak_rpm"):
+            r = richardson(h, [run[q][key] for run in runs])
+            out[q][key] = r.value if np.isfinite(r.value) else runs[-1][q][key]
+    return out
+
+
+def _worst_figures(result, q: str) -> dict[str, float]:
+    from satsim.analysis.runup import mean_over_speed
+
+    rpm, worst = result.speeds_rpm[:, 0], result.tables[q].worst
+    k = int(np.argmax(worst))
+    return {"mean": mean_over_speed(rpm, worst), "peak": float(worst[k]),
+            "peak_rpm": float(rpm[k])}
+
+
+def speed_map_fe(overrides: list[str]) -> CaseResult:
+    """The jitter map's worst cases against the spinning FE cube (gyroscopic coupling, each
+    wheel's static and dynamic imbalance at the configured relative phases)."""
+    what = {"mean": ("mean over speed", SPEED_MAP_MEAN_PERCENT),
+            "peak": ("peak", SPEED_MAP_PEAK_PERCENT),
+            "peak_rpm": ("speed of the peak", SPEED_MAP_PEAK_RPM_PERCENT)}
+    plan = [(False, q, ("mean", "peak", "peak_rpm") if q in PLATE_QUANTITIES else ("mean",))
+            for q in JITTER_QUANTITIES]
+    plan += [(True, q, ("peak", "peak_rpm")) for q in PAYLOAD_QUANTITIES]
+    checks, values, labels, ratio = [], [], [], []
+    for joint in ("rigid", "elastic"):
+        for kirchhoff, q, keys in plan:
+            sets = [*_rocking_sets(), *overrides] if kirchhoff else list(overrides)
+            got = _worst_figures(_map(joint, tuple(sets), None if kirchhoff else FINE_SPEEDS),
+                                 q)
+            ref = _spinning_fe(joint, kirchhoff)[q]
+            where = (f"{joint} bottom, {JITTER_QUANTITIES[q]}"
+                     + (" (Kirchhoff cube, rocking peak)" if kirchhoff else ""))
+            unit = "rad" if q == "los_payload" else "m/s^2"
+            for key in keys:
+                name, tol = what[key]
+                checks.append(Check(f"{where}: worst case, {name}",
+                                    100 * (got[key] / ref[key] - 1), tol, "%", SPEED_MAP_CLAIM))
+                values += [{"name": f"{where}: worst case, {name}, {who}", "value": float(v[key]),
+                            "unit": "rpm" if key == "peak_rpm" else unit}
+                           for who, v in (("satsim", got), ("reference", ref))]
+                labels.append(f"{joint} {q} {key}{' K' if kirchhoff else ''}")
+                ratio.append(got[key] / ref[key])
+    return CaseResult(
+        "speed_map_fe", "Speed map (jitter map) vs the spinning FE cube: worst cases",
+        "independent shell FE of the cube with the payload and the six wheel units spinning "
+        "(satsim/theory/cube_speed_map.py: gyroscopic coupling, imbalance loads), Richardson "
+        f"value of {'/'.join(map(str, SPEED_MAP_FE_MESHES))} quads, {FINE_SPEEDS} speeds, "
+        "peaks refined; the payload's rocking peak on the Kirchhoff cube", checks,
+        Series(np.arange(1, len(labels) + 1), np.array(ratio), np.ones(len(ratio)),
+               "check (" + ", ".join(labels) + ")", "satsim / reference"),
+        values=values)
+
+
+#: docs/runup.md (Checks): the cube run-up's order-1 resultants against the spinning FE cube's
+#: steady state (the wheels at the run's angles and relative phases), in every window outside
+#: the run's flagged sweep transients, at the FE cube's finest mesh.
+CUBE_RUNUP_FE_DB = 1.5
+CUBE_RUNUP_FE_CELLS = 32
+
+
+def cube_runup_fe(overrides: list[str]) -> CaseResult:
+    """The shipped rigid-bottom cube run-up (all six wheels, 1000-8000 rpm in 6 s): its
+    time-domain order-1 tracks against the spinning FE cube where the sweep follows the
+    steady state."""
+    from satsim.pipeline.runup import run_runup
+
+    r = run_runup(_scenario("cube_rigid_runup.yaml", overrides))
+    sc = _scenario("cube_rigid_runup.yaml", [])  # the reference side: never overridden
+    imb = sc.excitation.imbalance
+    rpm = r.track.speed * 60 / (2 * np.pi)
+    cube = spinning_fe.SpinningCube(
+        cube_fe.spec_from_model(sc.model, _fe_shell(sc.model), CUBE_RUNUP_FE_CELLS),
+        float(rpm.max()), imb.static, imb.dynamic)
+    ref = cube.responses(rpm)
+    order = int(np.flatnonzero(np.isclose(r.track.orders, 1.0))[0])
+    quiet = ~r.sweep_transient[:, order]
+    names = list(r.output_names)
+    checks, values, series = [], [], None
+    for q in PLATE_QUANTITIES:
+        cols = [names.index(f"{q}_{a}") for a in "xyz"]
+        td = np.linalg.norm(r.track.amplitude[:, order][:, cols], axis=1)
+        fe = ref.coherent(q, r.phases_rad, r.dynamic_phases_rad)
+        err = np.abs(to_db(td) - to_db(fe))
+        checks.append(Check(f"order 1, {JITTER_QUANTITIES[q]} resultant, {int(quiet.sum())} of "
+                            f"{len(quiet)} windows outside the sweep transients, largest |dB "
+                            f"error|", float(err[quiet].max()) if quiet.any() else np.nan,
+                            CUBE_RUNUP_FE_DB, "dB",
+                            "docs/runup.md (Checks)"))
+        values += [{"name": f"{JITTER_QUANTITIES[q]}, median |dB error| outside the sweep "
+                    "transients", "value": float(np.median(err[quiet])) if quiet.any() else np.nan,
+                    "unit": "dB"},
+                   {"name": f"{JITTER_QUANTITIES[q]}, linear prediction vs reference, median "
+                    "|dB| over every window", "unit": "dB",
+                    "value": float(np.median(np.abs(to_db(np.linalg.norm(
+                        r.linear[:, order][:, cols], axis=1)) - to_db(fe))))}]
+        if series is None:
+            series = Series(rpm, to_db(td), to_db(fe), "wheel speed (rpm)",
+                            f"{JITTER_QUANTITIES[q]}, order 1 (dB re 1 m/s^2)")
+    return CaseResult(
+        "cube_runup_fe", "Cube run-up 1000-8000 rpm (rigid bottom, six wheels): order 1 vs the "
+        "spinning FE cube",
+        "independent shell FE of the cube with the six wheel units spinning "
+        f"(satsim/theory/cube_speed_map.py), {CUBE_RUNUP_FE_CELLS} quads per edge, the wheels "
+        "at the run's angles and relative phases (docs/runup.md's convention)", checks, series,
+        values=values)
 
 
 def main_job(overrides: list[str]) -> CaseResult:
@@ -520,6 +687,8 @@ CASES = (
     Case("cube_mesh", "cube modes and means against the mesh", False, cube_mesh),
     Case("main_job", "main job TD vs FD", False, main_job),
     Case("jitter_map", "jitter-map figures and their speed resolution", False, jitter_map),
+    Case("speed_map_fe", "speed map vs the spinning FE cube", False, speed_map_fe),
+    Case("cube_runup_fe", "cube run-up vs the spinning FE cube", False, cube_runup_fe),
 )
 
 

@@ -128,15 +128,15 @@ def test_rotation_is_the_integral_of_the_angular_velocity(coarse_payload):
 
 
 def test_quaternion_vector_part_times_two_is_the_small_rotation(coarse_payload):
-    """Sq of the framequat rows: 2 x (x, y, z) is the identity on the free joint's rotation
-    DOFs and zero on every other DOF."""
+    """Sq of the framequat rows: 2 x (x, y, z) is the identity on the payload's hinges about
+    x, y, z and zero on every other DOF."""
     _, plant, lin = coarse_payload
     m = plant.model
     adr = int(m.sensor("payload_quat").adr[0])
-    dof = int(m.jnt_dofadr[m.joint("payload_free").id])
+    dofs = [int(m.jnt_dofadr[m.joint(f"payload_r{a}").id]) for a in "xyz"]
     S = 2 * lin.Sq[adr + 1:adr + 4]
-    np.testing.assert_allclose(S[:, dof + 3:dof + 6], np.eye(3), atol=1e-9)
-    rest = np.delete(S, np.arange(dof + 3, dof + 6), axis=1)
+    np.testing.assert_allclose(S[:, dofs], np.eye(3), atol=1e-9)
+    rest = np.delete(S, dofs, axis=1)
     assert np.abs(rest).max() < 1e-9
     np.testing.assert_allclose(lin.Sq[adr], 0.0, atol=1e-9)  # the scalar part is second order
 
@@ -196,8 +196,10 @@ def test_cube_runup_with_payload_tracks_its_linear_prediction():
     a = raw["analysis"]
     a["timestep_s"] = 5e-5
     a["settle"] = {"initial_state": "linear_steady_state", "cycles": 0.0, "min_time_s": 0.25}
+    # 1 s plateaus: with 0.5 s the coarse cube's lightly damped payload-plate modes near
+    # 40 Hz still rang into the 50 Hz plateau (2.7 dB; 0.4 dB at 1 s)
     a["run_up"]["profile"] = {"kind": "stepped", "start_rpm": 1200.0, "stop_rpm": 6000.0,
-                              "steps": 9, "duration_s": 4.5, "control": "prescribed"}
+                              "steps": 9, "duration_s": 9.0, "control": "prescribed"}
     raw["outputs"] = {"plot": False, "log": {"mcap": False, "rerun": False}}
     result = run_runup(validate(raw))
     names = list(result.output_names)
