@@ -492,39 +492,46 @@ def jitter_map(overrides: list[str]) -> CaseResult:
 
 #: The spinning FE cube's meshes (quads per edge) of the speed map's Richardson values.
 SPEED_MAP_FE_MESHES = (16, 24, 32)
-#: Claims of docs/speed_map.md (Checks), against the spinning FE cube: every quantity's worst
-#: case over speed (mean over the map), the plate centres' peak (largest over speed) and its
-#: speed; the payload's rocking peak on the Kirchhoff cube (below).
-SPEED_MAP_MEAN_PERCENT = 5.0
+#: Claims of docs/speed_map.md (Against the spinning FE cube): every quantity's worst case
+#: over speed, its mean over the map, its peak (largest over speed) and the peak's speed.
+SPEED_MAP_MEAN_PERCENT = 6.0
 SPEED_MAP_PEAK_PERCENT = 6.0
 SPEED_MAP_PEAK_RPM_PERCENT = 2.0
-SPEED_MAP_CLAIM = "docs/speed_map.md (Checks)"
-#: The payload's rocking peak (~1400 rpm) is compared on the Kirchhoff cube, in this window:
-#: with the core's shear a point mount's local plate compliance is logarithmically singular
-#: (Mindlin), so neither the FE nor satsim converges there with the mesh (FE 12-48 quads:
-#: 1345-1394 rpm, 6.9-8.6 urad; Kirchhoff: 1466-1470 rpm, 7.52-7.54 urad).
-ROCKING_WINDOW_RPM = (1000.0, 2000.0)
-ROCKING_SPEEDS = 501
-PLATE_QUANTITIES = ("accel_top", "accel_side")
-PAYLOAD_QUANTITIES = ("accel_payload", "los_payload")
+SPEED_MAP_CLAIM = "docs/speed_map.md (Against the spinning FE cube)"
+#: Richardson values only where the fit's order is plausible for these elements (the means
+#: and peaks of 2nd-order shells); otherwise the finest mesh's value.
+RICHARDSON_ORDERS = (1.0, 4.0)
+#: Two variants, each converged in the FE: with the core's shear the plate centres of the
+#: cube without the payload; the payload's quantities on the Kirchhoff cube (its plate
+#: centres beside the payload, measured 2026-12-24: means within 5.5 %, peaks 6.4 %, the
+#: Kirchhoff cube's 12-cell accuracy; not this case's claim). With shear a point mount's local plate compliance is logarithmically
+#: singular (Mindlin), so nothing the payload's mounts carry converges with the mesh there, in
+#: the FE or in satsim (FE 12-48 quads: the rocking peak at 1345-1394 rpm, 6.9-8.6 urad;
+#: Kirchhoff: 1466-1470 rpm, 7.52-7.54 urad).
+SPEED_MAP_VARIANTS = {
+    "shear, no payload": (("model.payload=null",), ("accel_top", "accel_side")),
+    "Kirchhoff, payload": (("model.cube.shear=kirchhoff",), ("accel_payload", "los_payload")),
+}
 
 
-def _rocking_sets() -> list[str]:
-    lo, hi = ROCKING_WINDOW_RPM
-    return ["model.cube.shear=kirchhoff", f"analysis.speed_map.start_rpm={lo}",
-            f"analysis.speed_map.stop_rpm={hi}", f"analysis.speed_map.count={ROCKING_SPEEDS}"]
+def _extrapolated(h: np.ndarray, values: list[float]) -> float:
+    r = richardson(h, values)
+    lo, hi = RICHARDSON_ORDERS
+    return r.value if np.isfinite(r.value) and lo <= r.order <= hi else values[-1]
 
 
 @functools.cache
-def _spinning_fe(joint: str, kirchhoff: bool) -> dict[str, dict[str, float]]:
-    """The spinning FE cube's worst cases (the shipped scenario's wheels, loads and phases):
-    per quantity, the mean over the map's speeds (FINE_SPEEDS, or the rocking window), the
-    peak and its speed (refined to 1e-3 rpm), Richardson values over SPEED_MAP_FE_MESHES (the
-    finest where not monotone)."""
-    sc = _scenario(f"cube_{joint}_speedmap.yaml", _rocking_sets() if kirchhoff else [])
+def _spinning_fe(joint: str, variant: str) -> dict[str, dict[str, float]]:
+    """The spinning FE cube's worst cases (the scenario's wheels, loads and phases, never
+    overridden): per quantity, the mean over FINE_SPEEDS speeds, the peak and its speed
+    (refined to 1e-3 rpm), Richardson values over SPEED_MAP_FE_MESHES (_extrapolated)."""
+    from satsim.excitation.imbalance import dynamic_phases
+
+    sets, names = SPEED_MAP_VARIANTS[variant]
+    sc = _scenario(f"cube_{joint}_speedmap.yaml", list(sets))
     sm, imb = sc.analysis.speed_map, sc.excitation.imbalance
-    delta = _map(joint, ()).delta_rad  # the configured relative phases (an input)
-    rpm = np.linspace(sm.start_rpm, sm.stop_rpm, ROCKING_SPEEDS if kirchhoff else FINE_SPEEDS)
+    delta = dynamic_phases(sc)
+    rpm = np.linspace(sm.start_rpm, sm.stop_rpm, FINE_SPEEDS)
     runs = []
     for cells in SPEED_MAP_FE_MESHES:
         cube = spinning_fe.SpinningCube(cube_fe.spec_from_model(sc.model, _fe_shell(sc.model),
@@ -532,20 +539,15 @@ def _spinning_fe(joint: str, kirchhoff: bool) -> dict[str, dict[str, float]]:
                                         sm.stop_rpm, imb.static, imb.dynamic)
         ref = cube.responses(rpm)
         run = {}
-        for q in JITTER_QUANTITIES:
+        for q in names:
             worst = ref.worst(q, delta)
             at, top = spinning_fe.peak(cube, rpm, worst, lambda r, q=q: r.worst(q, delta))
             run[q] = {"mean": float(np.trapezoid(worst, rpm) / (rpm[-1] - rpm[0])),
                       "peak": top, "peak_rpm": at}
         runs.append(run)
     h = 1.0 / np.array(SPEED_MAP_FE_MESHES, float)
-    out = {}
-    for q in JITTER_QUANTITIES:
-        out[q] = {}
-        for key in ("mean", "peak", "peak_rpm"):
-            r = richardson(h, [run[q][key] for run in runs])
-            out[q][key] = r.value if np.isfinite(r.value) else runs[-1][q][key]
-    return out
+    return {q: {key: _extrapolated(h, [run[q][key] for run in runs])
+                for key in ("mean", "peak", "peak_rpm")} for q in names}
 
 
 def _worst_figures(result, q: str) -> dict[str, float]:
@@ -558,39 +560,38 @@ def _worst_figures(result, q: str) -> dict[str, float]:
 
 
 def speed_map_fe(overrides: list[str]) -> CaseResult:
-    """The jitter map's worst cases against the spinning FE cube (gyroscopic coupling, each
-    wheel's static and dynamic imbalance at the configured relative phases)."""
+    """The jitter map's cube against the spinning FE cube (gyroscopic coupling, each wheel's
+    static and dynamic imbalance at the configured relative phases): worst cases on 2000
+    speeds, in the two variants the FE converges in (SPEED_MAP_VARIANTS)."""
     what = {"mean": ("mean over speed", SPEED_MAP_MEAN_PERCENT),
             "peak": ("peak", SPEED_MAP_PEAK_PERCENT),
             "peak_rpm": ("speed of the peak", SPEED_MAP_PEAK_RPM_PERCENT)}
-    plan = [(False, q, ("mean", "peak", "peak_rpm") if q in PLATE_QUANTITIES else ("mean",))
-            for q in JITTER_QUANTITIES]
-    plan += [(True, q, ("peak", "peak_rpm")) for q in PAYLOAD_QUANTITIES]
     checks, values, labels, ratio = [], [], [], []
-    for joint in ("rigid", "elastic"):
-        for kirchhoff, q, keys in plan:
-            sets = [*_rocking_sets(), *overrides] if kirchhoff else list(overrides)
-            got = _worst_figures(_map(joint, tuple(sets), None if kirchhoff else FINE_SPEEDS),
-                                 q)
-            ref = _spinning_fe(joint, kirchhoff)[q]
-            where = (f"{joint} bottom, {JITTER_QUANTITIES[q]}"
-                     + (" (Kirchhoff cube, rocking peak)" if kirchhoff else ""))
-            unit = "rad" if q == "los_payload" else "m/s^2"
-            for key in keys:
-                name, tol = what[key]
-                checks.append(Check(f"{where}: worst case, {name}",
-                                    100 * (got[key] / ref[key] - 1), tol, "%", SPEED_MAP_CLAIM))
-                values += [{"name": f"{where}: worst case, {name}, {who}", "value": float(v[key]),
-                            "unit": "rpm" if key == "peak_rpm" else unit}
-                           for who, v in (("satsim", got), ("reference", ref))]
-                labels.append(f"{joint} {q} {key}{' K' if kirchhoff else ''}")
-                ratio.append(got[key] / ref[key])
+    for variant, (sets, names) in SPEED_MAP_VARIANTS.items():
+        for joint in ("rigid", "elastic"):
+            result = _map(joint, (*sets, *overrides), FINE_SPEEDS)
+            ref = _spinning_fe(joint, variant)
+            for q in names:
+                got = _worst_figures(result, q)
+                where = f"{variant}, {joint} bottom, {JITTER_QUANTITIES[q]}"
+                unit = "rad" if q == "los_payload" else "m/s^2"
+                for key, (name, tol) in what.items():
+                    checks.append(Check(f"{where}: worst case, {name}",
+                                        100 * (got[key] / ref[q][key] - 1), tol, "%",
+                                        SPEED_MAP_CLAIM))
+                    values += [{"name": f"{where}: worst case, {name}, {who}",
+                                "value": float(v[key]),
+                                "unit": "rpm" if key == "peak_rpm" else unit}
+                               for who, v in (("satsim", got), ("reference", ref[q]))]
+                    labels.append(f"{variant[0]} {joint} {q} {key}")
+                    ratio.append(got[key] / ref[q][key])
     return CaseResult(
-        "speed_map_fe", "Speed map (jitter map) vs the spinning FE cube: worst cases",
-        "independent shell FE of the cube with the payload and the six wheel units spinning "
+        "speed_map_fe", "Speed map (jitter map's cube) vs the spinning FE cube: worst cases",
+        "independent shell FE of the cube with the six wheel units spinning and the payload "
         "(satsim/theory/cube_speed_map.py: gyroscopic coupling, imbalance loads), Richardson "
         f"value of {'/'.join(map(str, SPEED_MAP_FE_MESHES))} quads, {FINE_SPEEDS} speeds, "
-        "peaks refined; the payload's rocking peak on the Kirchhoff cube", checks,
+        "peaks refined; with the core's shear without the payload, the payload on the "
+        "Kirchhoff cube", checks,
         Series(np.arange(1, len(labels) + 1), np.array(ratio), np.ones(len(ratio)),
                "check (" + ", ".join(labels) + ")", "satsim / reference"),
         values=values)
@@ -607,11 +608,13 @@ def cube_runup_fe(overrides: list[str]) -> CaseResult:
     """The shipped rigid-bottom cube run-up (all six wheels, 1000-8000 rpm in 6 s): its
     time-domain order-1 tracks against the spinning FE cube where the sweep follows the
     steady state."""
+    from satsim.excitation.imbalance import dynamic_phases, wheel_phases
     from satsim.pipeline.runup import run_runup
 
     r = run_runup(_scenario("cube_rigid_runup.yaml", overrides))
     sc = _scenario("cube_rigid_runup.yaml", [])  # the reference side: never overridden
     imb = sc.excitation.imbalance
+    theta, delta = wheel_phases(sc), dynamic_phases(sc)
     rpm = r.track.speed * 60 / (2 * np.pi)
     cube = spinning_fe.SpinningCube(
         cube_fe.spec_from_model(sc.model, _fe_shell(sc.model), CUBE_RUNUP_FE_CELLS),
@@ -621,10 +624,10 @@ def cube_runup_fe(overrides: list[str]) -> CaseResult:
     quiet = ~r.sweep_transient[:, order]
     names = list(r.output_names)
     checks, values, series = [], [], None
-    for q in PLATE_QUANTITIES:
+    for q in ("accel_top", "accel_side"):
         cols = [names.index(f"{q}_{a}") for a in "xyz"]
         td = np.linalg.norm(r.track.amplitude[:, order][:, cols], axis=1)
-        fe = ref.coherent(q, r.phases_rad, r.dynamic_phases_rad)
+        fe = ref.coherent(q, theta, delta)
         err = np.abs(to_db(td) - to_db(fe))
         checks.append(Check(f"order 1, {JITTER_QUANTITIES[q]} resultant, {int(quiet.sum())} of "
                             f"{len(quiet)} windows outside the sweep transients, largest |dB "

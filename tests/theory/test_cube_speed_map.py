@@ -73,17 +73,26 @@ def test_spinning_unit_on_rigid_ground_matches_the_spinning_platform(rpm):
         np.testing.assert_allclose(x, want, rtol=0, atol=RIGID_GROUND_RTOL * np.abs(want).max())
 
 
-def test_gyroscopic_sign_matters():
-    """The check above fails for the wrong spin sense: G flipped moves the response."""
+def test_the_wrong_spin_sense_fails_the_check_above():
+    """The same comparison with G flipped (the rotor spinning the other way) misses the
+    spinning platform by far more than the tolerance: the check can fail."""
     spec = stiff_box([C.WheelUnit(position=(0.5, 0.5), flywheel=TILTED)])
     system = C.build_system(spec)
     load = C.imbalance_loads(spec, system)[0, 0]
     w = 4200 * S.RAD_S_PER_RPM
-    base = system.stiffness - w**2 * system.mass + 1j * w * system.damping
-    body = slice(system.first_unit_dof, system.first_unit_dof + 6)
-    plus, minus = (np.linalg.solve((base + s * 1j * w**2 * system.gyroscopic[0]).toarray(),
-                                   load)[body] for s in (1, -1))
-    assert np.abs(plus - minus).max() > 1e-2 * np.abs(plus).max()
+    a = system.stiffness - w**2 * system.mass + 1j * w * (system.damping - w * system.gyroscopic[0])
+    x = np.linalg.solve(a.toarray(), load)[system.first_unit_dof:system.first_unit_dof + 6]
+    iso = spec.isolator
+    geo = documented_unit(iso, TILTED)
+    plat = sh.SpinningPlatform(geo.base, geo.platform, iso.leg_stiffness, iso.leg_damping,
+                               iso.platform_mass, geo.platform_com, geo.platform_inertia,
+                               TILTED.mass, geo.wheel_center, geo.spin_axis, geo.wheel_polar,
+                               geo.wheel_transverse)
+    e1, e2, _ = documented_mount_frame(spin_axis(TILTED)).T
+    X, _ = sh.forced_response(plat, w, w / (2 * np.pi), geo.wheel_center, e1 - 1j * e2,
+                              np.zeros(3))
+    want = np.concatenate([X[:3] + np.cross(X[3:6], geo.wheel_center - plat.origin), X[3:6]])
+    assert np.abs(x - want).max() > 100 * RIGID_GROUND_RTOL * np.abs(want).max()
 
 
 def test_payload_on_rigid_ground_has_the_rigid_body_on_springs_modes():
@@ -134,3 +143,26 @@ def test_reduced_matches_direct_and_worst_any_phase_is_the_closed_form():
         inner = np.sum(np.conj(F) * D, axis=-1)
         closed = np.sqrt(np.sum(abs(F) ** 2 + abs(D) ** 2, axis=-1) + 2 * abs(inner)).sum(axis=1)
         np.testing.assert_allclose(direct.worst_any_phase(q), closed, rtol=1e-6)
+
+
+def test_imbalance_loads_follow_satsims_documented_phasors():
+    """The reference's load phasors are docs/runup.md's (satsim.excitation.imbalance's
+    order_phasors, Im convention in the mount frame e1, e2, a): Re phasor = -i R L, so the
+    coherent sums over wheel angles and relative phases compare like with like."""
+    from conftest import SCENARIOS
+
+    from satsim.excitation.imbalance import disturbance_model, order_phasors
+    from satsim.scenario import load_scenario
+
+    imb = load_scenario(SCENARIOS / "cube_elastic_speedmap.yaml").excitation.imbalance
+    dist = disturbance_model(imb)
+    spec = stiff_box([C.WheelUnit(position=(0.5, 0.5), flywheel=TILTED)])
+    system = C.build_system(spec)
+    loads = C.imbalance_loads(spec, system)[0]
+    body = slice(system.first_unit_dof, system.first_unit_dof + 6)
+    R = documented_mount_frame(spin_axis(TILTED))
+    for delta in (0.0, 1.3):
+        L = order_phasors(dist, 1.0, 1.0, dynamic_phase=delta)
+        want = np.concatenate([-1j * R @ L[:3], -1j * R @ L[3:]])
+        got = imb.static * loads[0, body] + np.exp(1j * delta) * imb.dynamic * loads[1, body]
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
