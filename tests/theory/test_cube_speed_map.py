@@ -45,6 +45,15 @@ def stiff_box(wheels=(), payload=None, cells=4) -> C.CubeSpec:
 TILTED = Flywheel(mount_angle_deg=35.0, mount_axis="z")
 
 
+def spinning_platform(iso, wheel):
+    """docs/wheel_unit.md's geometry (theory/wheel_unit.py) as the analytic spinning platform."""
+    geo = documented_unit(iso, wheel)
+    return geo, sh.SpinningPlatform(geo.base, geo.platform, iso.leg_stiffness, iso.leg_damping,
+                                    iso.platform_mass, geo.platform_com, geo.platform_inertia,
+                                    wheel.mass, geo.wheel_center, geo.spin_axis,
+                                    geo.wheel_polar, geo.wheel_transverse)
+
+
 @pytest.mark.parametrize("rpm", [1500.0, 4200.0, 7900.0])
 def test_spinning_unit_on_rigid_ground_matches_the_spinning_platform(rpm):
     """Gyroscopic matrix and imbalance loads of the FE cube against theory/spinning_hexapod
@@ -56,12 +65,7 @@ def test_spinning_unit_on_rigid_ground_matches_the_spinning_platform(rpm):
     G = system.gyroscopic[0]
     a = (system.stiffness - w**2 * system.mass + 1j * w * (system.damping + w * G)).toarray()
     body = system.first_unit_dof
-    iso = spec.isolator
-    geo = documented_unit(iso, TILTED)
-    plat = sh.SpinningPlatform(geo.base, geo.platform, iso.leg_stiffness, iso.leg_damping,
-                               iso.platform_mass, geo.platform_com, geo.platform_inertia,
-                               TILTED.mass, geo.wheel_center, geo.spin_axis, geo.wheel_polar,
-                               geo.wheel_transverse)
+    geo, plat = spinning_platform(spec.isolator, TILTED)
     e1, e2, _ = documented_mount_frame(spin_axis(TILTED)).T
     for load, force, torque in ((loads[0], e1 - 1j * e2, np.zeros(3)),
                                 (loads[1], np.zeros(3), e2 + 1j * e1)):
@@ -82,12 +86,7 @@ def test_the_wrong_spin_sense_fails_the_check_above():
     w = 4200 * S.RAD_S_PER_RPM
     a = system.stiffness - w**2 * system.mass + 1j * w * (system.damping - w * system.gyroscopic[0])
     x = np.linalg.solve(a.toarray(), load)[system.first_unit_dof:system.first_unit_dof + 6]
-    iso = spec.isolator
-    geo = documented_unit(iso, TILTED)
-    plat = sh.SpinningPlatform(geo.base, geo.platform, iso.leg_stiffness, iso.leg_damping,
-                               iso.platform_mass, geo.platform_com, geo.platform_inertia,
-                               TILTED.mass, geo.wheel_center, geo.spin_axis, geo.wheel_polar,
-                               geo.wheel_transverse)
+    geo, plat = spinning_platform(spec.isolator, TILTED)
     e1, e2, _ = documented_mount_frame(spin_axis(TILTED)).T
     X, _ = sh.forced_response(plat, w, w / (2 * np.pi), geo.wheel_center, e1 - 1j * e2,
                               np.zeros(3))
