@@ -137,7 +137,7 @@ def payload_from_model(payload) -> PayloadUnit | None:
         raise ValueError("the FE reference models spring mounts only, not mounts.rigid: true")
     if payload.inertia is not None:
         inertia = tuple(float(v) for v in payload.inertia)
-    else:
+    else:  # the uniform box's, written here (the reference's own, not the schema's)
         a, b, c = payload.size
         inertia = tuple(payload.mass / 12.0 * v for v in (b * b + c * c, a * a + c * c,
                                                           a * a + b * b))
@@ -277,6 +277,11 @@ class CubeSystem:
     @property
     def first_unit_dof(self) -> int:
         return self.mesh.dof_count
+
+    @property
+    def gyroscopic_common(self) -> sp.csr_matrix:
+        """sum_u G_u: every wheel at one speed."""
+        return sum(self.gyroscopic[1:], self.gyroscopic[0])
 
 
 def stiffness_damping_beta(spec: CubeSpec) -> float:

@@ -113,7 +113,7 @@ def basis(spec: cube_fe.CubeSpec, system: cube_fe.CubeSystem, max_hz: float,
     q, _ = fe_solve.ritz_basis(system.stiffness, system.mass, system.damping,
                                np.column_stack([loads.real, loads.imag]), cutoff,
                                cube_fe.expected_mode_count(spec, cutoff),
-                               couplings=(sum(system.gyroscopic[1:], system.gyroscopic[0]),))
+                               couplings=(system.gyroscopic_common,))
     return q
 
 
@@ -144,8 +144,7 @@ class SpinningCube:
         self.n_wheels = loads.shape[0]
         f = loads.reshape(-1, n).T  # (n, 2 w): wheel-major, static then dynamic
         outs = {q: _output_map(system, QUANTITIES[q]) for q in self.names}
-        G = sum(system.gyroscopic[1:], system.gyroscopic[0])
-        mats = (system.stiffness, system.mass, system.damping, G)
+        mats = (system.stiffness, system.mass, system.damping, system.gyroscopic_common)
         if method == "reduced":
             v = basis(spec, system, max_rpm * RAD_S_PER_RPM / (2 * np.pi))
             mats = tuple(v.T @ (a @ v) for a in mats)

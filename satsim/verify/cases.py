@@ -504,9 +504,9 @@ RICHARDSON_ORDERS = (1.0, 4.0)
 #: Two variants, each converged in the FE: with the core's shear the plate centres of the
 #: cube without the payload; the payload's quantities on the Kirchhoff cube (its plate
 #: centres beside the payload, measured 2026-12-24: means within 5.5 %, peaks 6.4 %, the
-#: Kirchhoff cube's 12-cell accuracy; not this case's claim). With shear a point mount's local plate compliance is logarithmically
-#: singular (Mindlin), so nothing the payload's mounts carry converges with the mesh there, in
-#: the FE or in satsim (FE 12-48 quads: the rocking peak at 1345-1394 rpm, 6.9-8.6 urad;
+#: Kirchhoff cube's 12-cell accuracy; not this case's claim). With shear a point mount's
+#: local plate compliance is logarithmically singular (Mindlin), so nothing the payload's
+#: mounts carry converges with the mesh there, in the FE or in satsim (FE 12-48 quads: the rocking peak at 1345-1394 rpm, 6.9-8.6 urad;
 #: Kirchhoff: 1466-1470 rpm, 7.52-7.54 urad).
 SPEED_MAP_VARIANTS = {
     "shear, no payload": (("model.payload=null",), ("accel_top", "accel_side")),
