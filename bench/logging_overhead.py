@@ -69,7 +69,7 @@ def in_process(scenario: Path, sets: list[str], out: Path) -> dict:
         raw = load_raw(scenario, [*sets, *extra])
         sc = validate(raw, source=str(scenario))
         t0, c0 = time.perf_counter(), time.process_time()
-        if sc.analysis.method is Method.RUN_UP:
+        if sc.analysis.method == Method.RUN_UP:
             results = run_runup(sc)
         else:
             results = [run_case(case, study_value=v) for v, case in study_cases(raw, sc)]
@@ -80,7 +80,7 @@ def in_process(scenario: Path, sets: list[str], out: Path) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     text = yaml.safe_dump(raw, sort_keys=False)
     t0, c0 = time.perf_counter(), time.process_time()
-    if sc.analysis.method is Method.RUN_UP:
+    if sc.analysis.method == Method.RUN_UP:
         summary = write_runup_logs(out, scenario_text=text, result=results)
     else:
         summary = write_logs(out, scenario_text=text, scenario=sc, results=results)

@@ -16,7 +16,6 @@ from satsim.errors import NumericalFailure, SatsimError, ScenarioError, Terminat
 from satsim.outputs.progress import StageBars
 from satsim.scenario import load_raw, study_cases, validate
 from satsim.scenario.ranges import likely_cause
-from satsim.scenario.schema import Method
 from satsim.study.spec import Backend
 
 
@@ -102,26 +101,21 @@ def _load(args):
 
 
 def _checked(cases) -> list:
-    """Each case checked as the run checks it before stepping (preflight.Prepared: the model
-    it steps; what the check built is kept for a single case only, to bound memory)."""
-    from satsim.preflight import Prepared, prepare
+    """Each case checked as the run checks it before stepping (``preflight.prepare``: the
+    model it steps; what the check built is kept for a single case only, to bound memory)."""
+    from satsim.methods import Checked
+    from satsim.preflight import prepare
 
     out = [prepare(case) for _, case in cases]
-    return out if len(out) == 1 else [Prepared(p.generated) for p in out]
+    return out if len(out) == 1 else [Checked(p.generated) for p in out]
 
 
 def cmd_validate(args) -> int:
+    from satsim.methods import method_of
+
     _, scenario, cases = _load(args)
     _checked(cases)
-    a = scenario.analysis
-    if a.method is Method.RUN_UP:
-        p = a.run_up.profile
-        what = f"run-up {p.start_rpm:g} -> {p.stop_rpm:g} rpm in {p.duration_s:g} s"
-    elif a.method is Method.SPEED_MAP:
-        sm = a.speed_map
-        what = (f"speed map, {sm.count} speeds up to {sm.top_speed_rpm():g} rpm")
-    else:
-        what = f"{len(a.frequencies())} frequencies"
+    what = method_of(scenario).describe(scenario)
     print(f"{args.scenario}: ok ({scenario.name}, {len(cases)} case(s), {what})")
     return 0
 
@@ -198,111 +192,29 @@ def cmd_generate(args) -> int:
     return 0
 
 
-def _write_run(out: Path, raw: dict, run, write_products) -> int:
+def cmd_run(args) -> int:
     """The one run-folder assembly of ``satsim run``, every method: in a scratch folder that
-    becomes ``out`` only when everything is written (``atomic_directory``), the scenario as
-    run (``scenario.yaml``), then ``run()`` -> (generated model, result) whose MJCF goes to
-    ``model.xml``, then ``write_products(folder, result, scenario_text, t0)`` -> the summary
-    (its product files and logs written), then ``summary.json``."""
+    becomes the run folder only when everything is written (``atomic_directory``), the
+    scenario as run (``scenario.yaml``), the method's run, the generated model's MJCF
+    (``model.xml``), the method's products, then ``summary.json``."""
+    from satsim.methods import method_of
     from satsim.outputs.run_folder import atomic_directory, write_summary
 
+    raw, scenario, cases = _load(args)
+    prepared = _checked(cases)  # every case, before any runs
+    method = method_of(scenario)
+    out = args.out or Path("runs") / scenario.name
     t0 = time.perf_counter()
     with atomic_directory(out) as tmp:
         scenario_text = yaml.safe_dump(raw, sort_keys=False)
         (tmp / "scenario.yaml").write_text(scenario_text)
-        generated, result = run()
-        (tmp / "model.xml").write_text(generated.xml)
-        summary = write_products(tmp, result, scenario_text, t0)
+        with StageBars(scenario.name, disable=args.quiet) as bars:
+            result = method.run(cases, prepared, bars)
+        (tmp / "model.xml").write_text(prepared[0].generated.xml)
+        summary = method.write(tmp, scenario, result, scenario_text, t0)
         write_summary(tmp / "summary.json", summary)
     print(f"wrote {out}/ ({summary['wall_time_s']:.1f} s)")
     return 0
-
-
-def _logs_on(scenario) -> bool:
-    return scenario.outputs.log.mcap or scenario.outputs.log.rerun
-
-
-def cmd_run(args) -> int:
-    raw, scenario, cases = _load(args)
-    prepared = _checked(cases)  # every case, before any runs
-    out = args.out or Path("runs") / scenario.name
-    if scenario.analysis.method is Method.RUN_UP:
-        return _write_run(out, raw, lambda: _run_runup(args, scenario), _write_runup)
-    if scenario.analysis.method is Method.SPEED_MAP:
-        return _write_run(out, raw, lambda: _run_speed_map(args, scenario, prepared[0].plant),
-                          _write_speed_map)
-    return _write_run(out, raw, lambda: _run_frf(args, scenario, cases, prepared),
-                      lambda tmp, results, text, t0: _write_frf(tmp, scenario, results, text, t0))
-
-
-def _run_frf(args, scenario, cases, prepared):
-    from satsim.pipeline.frf import run_case
-
-    with StageBars(disable=args.quiet) as bars:
-        results = []
-        for k, (value, case) in enumerate(cases):  # a bar per stage, named after the case
-            bars.prefix = scenario.name + (f" case {k + 1}/{len(cases)} "
-                                           f"({scenario.study.parameter} = {value})"
-                                           if scenario.study else "")
-            results.append(run_case(case, study_value=value, progress=bars,
-                                    built=prepared[k].built, plant=prepared[k].plant))
-    return results[0].generated, results
-
-
-def _write_frf(tmp: Path, scenario, results, scenario_text: str, t0: float) -> dict:
-    from satsim.outputs.frf.plots import plot_frf
-    from satsim.outputs.frf.summary import build_summary
-    from satsim.outputs.frf.tables import write_frf_csv
-    from satsim.outputs.frf.uff import write_frf_uff
-
-    sweeps = [(r.study_value, r.frf) for r in results]
-    study_col = scenario.study.parameter if scenario.study else None
-    write_frf_csv(tmp / "frf.csv", sweeps, study_col)
-    write_frf_uff(tmp, results, study_parameter=study_col)
-    if scenario.outputs.plot:
-        label = (scenario.study.label or scenario.study.parameter) if scenario.study else None
-        plot_frf(tmp / "frf.png", sweeps, title=scenario.name, study_label=label)
-    if _logs_on(scenario):
-        from satsim.outputs.logs import write_logs
-
-        write_logs(tmp, scenario_text=scenario_text, scenario=scenario, results=results)
-    return build_summary(scenario, results, wall_time_s=time.perf_counter() - t0)
-
-
-def _run_runup(args, scenario):
-    """analysis.method: run_up (one case; studies are not supported yet)."""
-    from satsim.pipeline.runup import run_runup
-
-    with StageBars(scenario.name, disable=args.quiet) as bars:
-        result = run_runup(scenario, progress=bars)
-    return result.generated, result
-
-
-def _write_runup(tmp: Path, result, scenario_text: str, t0: float) -> dict:
-    from satsim.outputs.runup.files import write_runup
-
-    if _logs_on(result.scenario):
-        from satsim.outputs.logs.runup import write_runup_logs
-
-        write_runup_logs(tmp, scenario_text=scenario_text, result=result)
-    return write_runup(tmp, result, plot=result.scenario.outputs.plot,
-                       wall_time_s=time.perf_counter() - t0)
-
-
-def _run_speed_map(args, scenario, plant):
-    """analysis.method: speed_map (one case; ``plant`` compiled by preflight)."""
-    from satsim.pipeline.speed_map import run_speed_map
-
-    with StageBars(scenario.name, disable=args.quiet) as bars:
-        result = run_speed_map(scenario, plant=plant, progress=bars)
-    return result.generated, result
-
-
-def _write_speed_map(tmp: Path, result, scenario_text: str, t0: float) -> dict:
-    from satsim.outputs.speed_map.write import write_speed_map
-
-    return write_speed_map(tmp, result, plot=result.scenario.outputs.plot,
-                           wall_time_s=time.perf_counter() - t0)
 
 
 def _load_study(args, purpose: str):

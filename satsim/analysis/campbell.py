@@ -11,10 +11,9 @@ import mujoco
 import numpy as np
 
 from satsim.analysis.whirl import mode_whirl
-from satsim.excitation.schedule import RPM, SpeedSchedule
+from satsim.excitation.schedule import RAD_S_PER_RPM, SpeedSchedule
 from satsim.scenario.schema import ProfileKind
-from satsim.simulation import linear
-from satsim.simulation import spinning as sp
+from satsim.simulation import linear, spinning
 
 #: Wheel speeds of the Campbell diagram (from rest to the top speed), and most DOFs for it
 #: (dense eigenvalues of the state-space matrix at every speed). Larger models, and models
@@ -73,7 +72,7 @@ class Crossing:
         return self.ratio >= QUASI_STEADY_MIN_RATIO
 
 
-def _spinning_campbell(slin: sp.SpinningLinearization, top_speed: float,
+def _spinning_campbell(slin: spinning.SpinningLinearization, top_speed: float,
                        rot_dofs: np.ndarray, axis: np.ndarray) -> Campbell | None:
     """Modes of the spinning model at CAMPBELL_SPEEDS speeds from rest to ``top_speed``.
 
@@ -90,7 +89,7 @@ def _spinning_campbell(slin: sp.SpinningLinearization, top_speed: float,
     z = np.array([-r[0][:n].real / np.abs(r[0][:n]) for r in rows])
     wh = np.array([mode_whirl(r[1][:, :n], lin.M, rot_dofs, axis)
                    for r, lin in zip(rows, lins)])
-    return Campbell(rpm=speeds / RPM, freqs_hz=f, damping_ratios=z, whirl=wh)
+    return Campbell(rpm=speeds / RAD_S_PER_RPM, freqs_hz=f, damping_ratios=z, whirl=wh)
 
 
 def _resting_campbell(lin: linear.LinearModel, top_speed: float,
@@ -112,16 +111,16 @@ def _resting_campbell(lin: linear.LinearModel, top_speed: float,
         return None
     rows = np.array([f[keep], f[keep]])
     damp = np.array([z[keep], z[keep]])
-    return Campbell(rpm=np.array([0.0, top_speed / RPM]), freqs_hz=rows,
+    return Campbell(rpm=np.array([0.0, top_speed / RAD_S_PER_RPM]), freqs_hz=rows,
                     damping_ratios=damp, whirl=np.zeros(rows.shape, dtype=int), spinning=False)
 
 
-def campbell(plant, slin: sp.SpinningLinearization, top_speed: float,
+def campbell(plant, slin: spinning.SpinningLinearization, top_speed: float,
              fmax_hz: float) -> Campbell | None:
     """Modes against speed: the spinning model's at every speed for one wheel on a free
     platform and nv <= CAMPBELL_MAX_NV, else the modes at rest (see CAMPBELL_MAX_NV)."""
     rot_dofs, axis = _platform_rotation(plant)
-    if len(sp.wheel_names(plant.model)) == 1 and slin.rest.nv <= CAMPBELL_MAX_NV \
+    if len(spinning.wheel_names(plant.model)) == 1 and slin.rest.nv <= CAMPBELL_MAX_NV \
             and len(rot_dofs) == 3:
         return _spinning_campbell(slin, top_speed, rot_dofs, axis)
     return _resting_campbell(slin.rest, top_speed, fmax_hz)
@@ -131,7 +130,7 @@ def _platform_rotation(plant) -> tuple[np.ndarray, np.ndarray]:
     """Rotation DOFs of the first wheel's platform free joint (empty if fixed) and its world
     spin axis."""
     m = plant.model
-    names = sp.wheel_names(m)[0]
+    names = spinning.wheel_names(m)[0]
     body = m.body(names.platform).id
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
@@ -161,7 +160,7 @@ def crossings(camp: Campbell | None, schedule: SpeedSchedule, orders,
     t = np.linspace(0.0, schedule.duration, 4001)
     _, omega, alpha = schedule(t)
     lo, hi = float(omega.min()), float(omega.max())
-    speeds = camp.rpm * RPM
+    speeds = camp.rpm * RAD_S_PER_RPM
     out = []
     for h in orders:
         for j in range(camp.freqs_hz.shape[1]):
@@ -182,7 +181,7 @@ def crossings(camp: Campbell | None, schedule: SpeedSchedule, orders,
                 rate = abs((h / (2 * np.pi) - dfdw) * alpha[i]) if ramp else 0.0
                 ratio = np.inf if rate == 0 else 4 * np.pi * zeta**2 * f**2 / rate
                 cycles = np.inf if rate == 0 else f * 2 * zeta * f / rate
-                out.append(Crossing(float(h), j, w / RPM, f, zeta, int(camp.whirl[k, j]),
+                out.append(Crossing(float(h), j, w / RAD_S_PER_RPM, f, zeta, int(camp.whirl[k, j]),
                                     rate, float(ratio), float(cycles)))
     return tuple(sorted(out, key=lambda c: (c.order, c.rpm)))
 

@@ -65,7 +65,7 @@ def over_dynamic_phase(total: np.ndarray, dynamic: np.ndarray, cols: tuple[int, 
     Args:
       total: (n_win x n_out) complex prediction of one order at the configured deltas.
       dynamic: (n_win x n_out) its dynamic-imbalance part (RunUpResult.linear_dynamic).
-      cols: the x, y, z outputs of the resultant (analysis.runup.resultant_groups).
+      cols: the outputs of the resultant (analysis.runup.resultant_groups).
       shifts_deg: Delta values (deg), 0 first.
     """
     return PhaseSpread(np.asarray(shifts_deg, dtype=float),

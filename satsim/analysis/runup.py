@@ -9,8 +9,9 @@ import numpy as np
 
 from satsim.analysis import order_tracking as ot
 from satsim.analysis.campbell import Campbell, Crossing
+from satsim.analysis.speed_map import quantities
 from satsim.errors import ScenarioError
-from satsim.excitation.schedule import RPM, SpeedSchedule, speed_schedule
+from satsim.excitation.schedule import RAD_S_PER_RPM, SpeedSchedule, speed_schedule
 from satsim.scenario.schema import ProfileKind, Scenario
 from satsim.simulation.runup import RunUpRecord
 
@@ -47,7 +48,7 @@ def settling_time(scenario: Scenario) -> float:
     """Time (s) before order tracking starts: the larger of ``analysis.settle.min_time_s``
     and ``analysis.settle.cycles`` revolutions at the start speed."""
     a = scenario.analysis
-    w0 = a.run_up.profile.start_rpm * RPM
+    w0 = a.run_up.profile.start_rpm * RAD_S_PER_RPM
     return max(a.settle.min_time_s, a.settle.cycles * 2 * np.pi / w0)
 
 
@@ -78,7 +79,8 @@ def window_problems(scenario: Scenario) -> list[str]:
                     f"analysis.run_up.profile.duration_s, lower analysis.run_up.profile.steps "
                     f"or shorten analysis.settle.min_time_s"]
         if level * steady < 2 * np.pi:
-            return [f"analysis.run_up.profile.duration_s: the plateau at {level / RPM:g} rpm "
+            return [f"analysis.run_up.profile.duration_s: the plateau at "
+                    f"{level / RAD_S_PER_RPM:g} rpm "
                     f"turns the wheel {level * steady / (2 * np.pi):.3g} revolutions after "
                     f"settling; allowed: at least 1; lengthen duration_s, lower "
                     f"analysis.run_up.profile.steps or shorten analysis.settle"]
@@ -156,19 +158,11 @@ def waterfalls(record: RunUpRecord, schedule: SpeedSchedule, names, low_speed: f
             for c, name in enumerate(names)}
 
 
-def resultant_groups(names, units) -> dict[str, tuple[int, ...]]:
-    """Outputs that are the x, y, z components of one quantity, {base name: (ix, iy, iz)}
-    (``accel_top_x/y/z`` -> ``accel_top``), same unit."""
-    index = {n: i for i, n in enumerate(names)}
-    out = {}
-    for n in names:
-        if not n.endswith("_x"):
-            continue
-        base = n[:-2]
-        cols = [index.get(f"{base}_{a}") for a in "xyz"]
-        if None not in cols and len({units[c] for c in cols}) == 1:
-            out[base] = tuple(cols)
-    return out
+def resultant_groups(reports, names: tuple[str, ...]) -> dict[str, tuple[int, ...]]:
+    """The resultants among a wheel-driven model's quantities (``GeneratedModel.report_list()``,
+    modelgen.types.wheel_quantities: x/y/z triples such as ``accel_top``, a payload's line of
+    sight), {name: output columns}: the speed map's ``quantities`` of several outputs."""
+    return {q: cols for q, cols in quantities(reports, names).items() if len(cols) > 1}
 
 
 def mean_over_speed(rpm: np.ndarray, values: np.ndarray) -> float:

@@ -10,7 +10,7 @@ import numpy as np
 
 from satsim.scenario.schema import ProfileKind, SpeedProfile
 
-RPM = 2 * np.pi / 60.0  # rad/s per rpm
+RAD_S_PER_RPM = 2 * np.pi / 60.0  # rad/s per rpm
 
 #: Fraction of each plateau of a stepped profile spent changing speed (raised-cosine
 #: acceleration: speed, acceleration and torque are continuous).
@@ -82,7 +82,8 @@ def speed_schedule(profile: SpeedProfile) -> SpeedSchedule:
     duration_s / steps long; each after the first begins with a raised-cosine speed change
     over STEP_TRANSITION_FRACTION of it.
     """
-    w0, w1, T = profile.start_rpm * RPM, profile.stop_rpm * RPM, profile.duration_s
+    w0, w1 = profile.start_rpm * RAD_S_PER_RPM, profile.stop_rpm * RAD_S_PER_RPM
+    T = profile.duration_s
     if profile.kind == ProfileKind.LINEAR:
         return _schedule([0.0], [T], [w0], [w1 - w0], [False], np.zeros((0, 3)))
     n = profile.steps

@@ -2,7 +2,6 @@
 (``generate``; a run-up's driven rotors on top: ``runup_model``)."""
 
 from satsim import numerical
-from satsim.errors import ScenarioError
 from satsim.excitation.imbalance import dynamic_phases
 from satsim.modelgen.cube import cube_mjcf
 from satsim.modelgen.isolator import isolator_mjcf
@@ -11,6 +10,7 @@ from satsim.modelgen.plate import plate_mjcf
 from satsim.modelgen.plate_isolator import plate_isolator_mjcf
 from satsim.modelgen.rotor import RotorModel, runup_mjcf
 from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm, SpringForceTerm
+from satsim.scenario.models import mount_of
 from satsim.scenario.schema import (
     CubeModel,
     ImbalanceMethod,
@@ -40,23 +40,12 @@ def generate(scenario: Scenario) -> GeneratedModel:
     raise TypeError(f"no generator for model kind {model.kind!r}")  # schema prevents this
 
 
-#: Where a run-up's wheels may be mounted (``model.mount``, or run_runup's ``mount``).
-MOUNTS = tuple(Mount)
-
-
-def mount_of(scenario: Scenario) -> Mount:
-    """``model.mount`` where the schema has it (isolator models), else Mount.ISOLATOR."""
-    return Mount(getattr(scenario.model, "mount", Mount.ISOLATOR))
-
-
 def runup_model(scenario: Scenario, *, mount: str | None = None,
                 balanced: bool = False) -> RotorModel:
     """The MJCF a run-up simulates: the generated model with driven, imbalanced rotors
     (``rotor.runup_mjcf``); ``balanced``: the same without the rotors' imbalance (the model
-    that is linearised). ``mount`` overrides ``model.mount`` (see mount_of)."""
-    mount = mount_of(scenario) if mount is None else mount
-    if mount not in MOUNTS:
-        raise ScenarioError(f"model.mount: {mount!r} is not allowed; allowed: 'isolator', 'rigid'")
+    that is linearised). ``mount`` overrides ``model.mount`` (``scenario.models.mount_of``)."""
+    mount = mount_of(scenario.model, mount)
     imb = scenario.excitation.imbalance
     physical = imb.method is ImbalanceMethod.PHYSICAL and not balanced
     run_up = scenario.analysis.run_up
@@ -67,5 +56,5 @@ def runup_model(scenario: Scenario, *, mount: str | None = None,
                       dynamic_phases=dynamic_phases(scenario))
 
 
-__all__ = ["MOUNTS", "GeneratedModel", "OutputSpec", "SensorTerm", "SpringForceTerm", "generate",
-           "mount_of", "runup_model"]
+__all__ = ["GeneratedModel", "OutputSpec", "SensorTerm", "SpringForceTerm", "generate",
+           "runup_model"]

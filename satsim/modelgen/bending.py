@@ -163,6 +163,84 @@ def _term_rows(rows: sp.csr_matrix, scale: np.ndarray, kind: str, pinned: np.nda
     return terms
 
 
+def _slope_rows(grads: np.ndarray, tangent: np.ndarray, nrm: np.ndarray, height: np.ndarray,
+                normals: np.ndarray, tri_nb: np.ndarray, edge_nb: np.ndarray) -> np.ndarray:
+    """(t x 3 x 12) normal slope rows of each edge, weighted between t and its neighbour."""
+    nt = len(grads)
+    has_nb = tri_nb >= 0
+    tn = np.where(has_nb, tri_nb, 0)
+    en = np.where(has_nb, edge_nb, 0)
+    # Slope rows: on t's own vertices (cols 0-2) and the neighbour's (cols 3 + 3 a + k).
+    s_me = np.einsum("tak,tbk->tab", nrm, grads)  # t x edge a x vertex b: n_a . G_b
+    n_nb = nrm[tn, en]  # neighbour's outward normal on the shared edge
+    s_nb = np.einsum("tak,tabk->tab", n_nb, grads[tn])
+    h_nb = height[tn, en]
+    w_me = np.where(has_nb, h_nb / (height + h_nb), 0.0)
+    w_nb = np.where(has_nb, height / (height + h_nb), 0.0)
+    flip = (np.einsum("tak,tak->ta", np.cross(n_nb, normals[tn]), tangent)
+            / np.einsum("tak,tak->ta", np.cross(nrm, normals[:, None, :]), tangent))
+    S = np.zeros((nt, 3, 12))
+    S[:, :, :3] = w_me[:, :, None] * s_me
+    for a in range(3):
+        S[:, a, 3 + 3 * a:6 + 3 * a] = (w_nb[:, a] * flip[:, a])[:, None] * s_nb[:, a]
+    return S
+
+
+def _tangential_rows(length: np.ndarray) -> np.ndarray:
+    """(t x 3 x 12) tangential slope rows (w_j - w_i) / l on edge a = (a, a + 1)."""
+    Tr = np.zeros((len(length), 3, 12))
+    for a in range(3):
+        Tr[:, a, (a + 1) % 3] = 1.0 / length[:, a]
+        Tr[:, a, a] = -1.0 / length[:, a]
+    return Tr
+
+
+def _curvature_rows(S: np.ndarray, Tr: np.ndarray, t2: np.ndarray, n2: np.ndarray,
+                    length: np.ndarray, area: np.ndarray) -> np.ndarray:
+    """(t x 3 (Voigt) x 12) constant curvature of each triangle from its edges' slope rows."""
+    s = (length / area[:, None])[:, :, None]
+    return np.stack([
+        np.sum(s * (t2[:, :, :1] * n2[:, :, :1] * Tr + n2[:, :, :1] ** 2 * S), axis=1),
+        np.sum(s * (t2[:, :, 1:] * n2[:, :, 1:] * Tr + n2[:, :, 1:] ** 2 * S), axis=1),
+        np.sum(s * ((t2[:, :, :1] * n2[:, :, 1:] + t2[:, :, 1:] * n2[:, :, :1]) * Tr
+                    + 2 * n2[:, :, :1] * n2[:, :, 1:] * S), axis=1),
+    ], axis=1)  # t x 3 (Voigt) x 12
+
+
+def _clamped_mask(tris: np.ndarray, clamped: frozenset[tuple[int, int]]) -> np.ndarray:
+    """(t x 3) bool: whether edge a = (a, a + 1) of triangle t is in ``clamped``."""
+    nt = len(tris)
+    edge_i, edge_j = tris, np.roll(tris, -1, axis=1)
+    is_clamped = np.zeros((nt, 3), bool)
+    if clamped:
+        ck = {(min(i, j), max(i, j)) for i, j in clamped}
+        lo, hi = np.minimum(edge_i, edge_j), np.maximum(edge_i, edge_j)
+        is_clamped = np.array([[(int(lo[t, a]), int(hi[t, a])) in ck for a in range(3)]
+                               for t in range(nt)])
+    return is_clamped
+
+
+def _condensed_stiffness(n2: np.ndarray, length: np.ndarray, area: np.ndarray,
+                         free: np.ndarray, bending: float, poisson: float) -> np.ndarray:
+    """(t x 3 x 3) A_t D of each triangle with its free boundary slopes condensed out."""
+    bt = np.stack([n2[:, :, 0] ** 2, n2[:, :, 1] ** 2, 2 * n2[:, :, 0] * n2[:, :, 1]], axis=1)
+    bt = bt * (length / area[:, None])[:, None, :] * free[:, None, :]  # t x 3 x 3 (cols: edges)
+    dl = area[:, None, None] * plate_d_matrix(bending, poisson)[None]
+    schur = np.einsum("tva,tvw,twb->tab", bt, dl, bt) + np.eye(3)[None] * (~free)[:, :, None]
+    x = np.linalg.solve(schur, np.einsum("tva,tvw->taw", bt, dl))
+    return dl - np.einsum("tvw,twa,tab->tvb", dl, bt, x)
+
+
+def _column_dofs(tris: np.ndarray, normals: np.ndarray, tn: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """(t x 12) vertex and (t x 12 x 3) normal of each element column (own, then neighbours)."""
+    col_vertex = np.concatenate([tris] + [tris[tn[:, a]] for a in range(3)], axis=1)
+    col_normal = np.concatenate([np.repeat(normals[:, None, :], 3, axis=1)]
+                                + [np.repeat(normals[tn[:, a]][:, None, :], 3, axis=1)
+                                   for a in range(3)], axis=1)  # t x 12 x 3
+    return col_vertex, col_normal
+
+
 def curvature_terms(points: np.ndarray, triangles: np.ndarray, normals: np.ndarray, *,
                     bending: float, poisson: float,
                     clamped: frozenset[tuple[int, int]] = frozenset(),
@@ -189,56 +267,18 @@ def curvature_terms(points: np.ndarray, triangles: np.ndarray, normals: np.ndarr
     tri_nb, edge_nb = _neighbours(tris)
     has_nb = tri_nb >= 0
     tn = np.where(has_nb, tri_nb, 0)
-    en = np.where(has_nb, edge_nb, 0)
-    # Slope rows: on t's own vertices (cols 0-2) and the neighbour's (cols 3 + 3 a + k).
-    s_me = np.einsum("tak,tbk->tab", nrm, grads)  # t x edge a x vertex b: n_a . G_b
-    n_nb = nrm[tn, en]  # neighbour's outward normal on the shared edge
-    s_nb = np.einsum("tak,tabk->tab", n_nb, grads[tn])
-    h_nb = height[tn, en]
-    w_me = np.where(has_nb, h_nb / (height + h_nb), 0.0)
-    w_nb = np.where(has_nb, height / (height + h_nb), 0.0)
-    flip = (np.einsum("tak,tak->ta", np.cross(n_nb, normals[tn]), tangent)
-            / np.einsum("tak,tak->ta", np.cross(nrm, normals[:, None, :]), tangent))
-    S = np.zeros((nt, 3, 12))
-    S[:, :, :3] = w_me[:, :, None] * s_me
-    for a in range(3):
-        S[:, a, 3 + 3 * a:6 + 3 * a] = (w_nb[:, a] * flip[:, a])[:, None] * s_nb[:, a]
-    # Tangential rows: (w_j - w_i) / l on edge a = (a, a + 1).
-    Tr = np.zeros((nt, 3, 12))
-    for a in range(3):
-        Tr[:, a, (a + 1) % 3] = 1.0 / length[:, a]
-        Tr[:, a, a] = -1.0 / length[:, a]
+    S = _slope_rows(grads, tangent, nrm, height, normals, tri_nb, edge_nb)
+    Tr = _tangential_rows(length)
     t2 = np.einsum("tak,tck->tac", tangent, basis)  # frame components
     n2 = np.einsum("tak,tck->tac", nrm, basis)
-    s = (length / area[:, None])[:, :, None]
-    kappa = np.stack([
-        np.sum(s * (t2[:, :, :1] * n2[:, :, :1] * Tr + n2[:, :, :1] ** 2 * S), axis=1),
-        np.sum(s * (t2[:, :, 1:] * n2[:, :, 1:] * Tr + n2[:, :, 1:] ** 2 * S), axis=1),
-        np.sum(s * ((t2[:, :, :1] * n2[:, :, 1:] + t2[:, :, 1:] * n2[:, :, :1]) * Tr
-                    + 2 * n2[:, :, :1] * n2[:, :, 1:] * S), axis=1),
-    ], axis=1)  # t x 3 (Voigt) x 12
+    kappa = _curvature_rows(S, Tr, t2, n2, length, area)
     # Free boundary slopes (condensed); clamped ones are zero.
-    edge_i, edge_j = tris, np.roll(tris, -1, axis=1)
-    is_clamped = np.zeros((nt, 3), bool)
-    if clamped:
-        ck = {(min(i, j), max(i, j)) for i, j in clamped}
-        lo, hi = np.minimum(edge_i, edge_j), np.maximum(edge_i, edge_j)
-        is_clamped = np.array([[(int(lo[t, a]), int(hi[t, a])) in ck for a in range(3)]
-                               for t in range(nt)])
-    free = ~has_nb & ~is_clamped
-    bt = np.stack([n2[:, :, 0] ** 2, n2[:, :, 1] ** 2, 2 * n2[:, :, 0] * n2[:, :, 1]], axis=1)
-    bt = bt * (length / area[:, None])[:, None, :] * free[:, None, :]  # t x 3 x 3 (cols: edges)
-    dl = area[:, None, None] * plate_d_matrix(bending, poisson)[None]
-    schur = np.einsum("tva,tvw,twb->tab", bt, dl, bt) + np.eye(3)[None] * (~free)[:, :, None]
-    x = np.linalg.solve(schur, np.einsum("tva,tvw->taw", bt, dl))
-    dl = dl - np.einsum("tvw,twa,tab->tvb", dl, bt, x)
+    free = ~has_nb & ~_clamped_mask(tris, clamped)
+    dl = _condensed_stiffness(n2, length, area, free, bending, poisson)
     lam, vec = np.linalg.eigh(0.5 * (dl + np.swapaxes(dl, 1, 2)))
     coef12 = np.einsum("tvq,tvc->tqc", vec, kappa)  # t x 3 terms x 12 columns
     # Columns -> DOFs: column c is (vertex, normal); DOF 3 v + axis carries normal[axis].
-    col_vertex = np.concatenate([tris] + [tris[tn[:, a]] for a in range(3)], axis=1)
-    col_normal = np.concatenate([np.repeat(normals[:, None, :], 3, axis=1)]
-                                + [np.repeat(normals[tn[:, a]][:, None, :], 3, axis=1)
-                                   for a in range(3)], axis=1)  # t x 12 x 3
+    col_vertex, col_normal = _column_dofs(tris, normals, tn)
     vals = coef12[:, :, :, None] * col_normal[:, None, :, :]  # t x q x 12 x 3
     dof = 3 * col_vertex[:, None, :, None] + np.arange(3)[None, None, None, :]
     dof = np.broadcast_to(dof, vals.shape)

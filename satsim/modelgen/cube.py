@@ -23,14 +23,20 @@ from satsim.modelgen import laminate as lam
 from satsim.modelgen import mindlin
 from satsim.modelgen.bending import BendingTerm, bending_terms, plate_d_matrix
 from satsim.modelgen.box_mesh import FACES, BoxMesh, box_mesh, face_point, point_weights
-from satsim.modelgen.isolator import AXES, add_isolator, isolator_geometry, new_parts
+from satsim.modelgen.isolator import AXES, Parts, add_isolator, isolator_geometry, new_parts
 from satsim.modelgen.mjcf import fmt, to_text
 from satsim.modelgen.payload import BODY as PAYLOAD_BODY
-from satsim.modelgen.payload import Carrier, add_mount_springs, add_payload_body, payload_outputs
+from satsim.modelgen.payload import (
+    Carrier,
+    PayloadGeometry,
+    add_mount_springs,
+    add_payload_body,
+    payload_outputs,
+)
 from satsim.modelgen.plate import damping_coefficient
 from satsim.modelgen.shell import add_bending_tendons, add_membrane_flex
 from satsim.modelgen.types import GeneratedModel, OutputSpec, Report, SensorTerm
-from satsim.scenario.schema import Analysis, BottomJoint, CubeModel
+from satsim.scenario.schema import Analysis, BottomJoint, Cube, CubeModel, Payload
 
 SENSOR_FACES = {"top": "top", "side": "side_x1"}
 _AXIS_VEC = {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1"}
@@ -284,50 +290,66 @@ def vertex_anchor(mesh: BoxMesh, bodies: dict[int, ET.Element], candidates: np.n
     return anchor
 
 
-def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
-              native_bending: bool = False) -> GeneratedModel:
-    """The cube with its wheel units (and a payload on the top plate, if any); input
-    ``all_wheels`` (1 N in x, y and z at every wheel's mass centre at once); outputs
-    accelerations at the top and side plate centres (and the payload's motion, payload.py).
-    ``native_bending``: MuJoCo's flex bending instead of satsim's (comparisons only,
-    :func:`add_box_faces`)."""
-    cube = model.cube
-    L, n = cube.size, cube.cells
+def _cube_shell(cube: Cube) -> lam.EquivalentShell:
+    """The cube laminate's equivalent shell, its plate mass checked against the laminate's."""
+    L = cube.size
     try:
         shell = lam.equivalent_shell(cube.laminate)
         lam.nonstructural_mass_per_area(cube.laminate, cube.plate_mass, L * L)
     except ValueError as err:
         raise ScenarioError(f"model.cube: {err}") from None
-    elastic = cube.bottom_joint == BottomJoint.ELASTIC
-    rho_h = cube.plate_mass / L**2
-    mesh = box_mesh(L, n, rho_h, separate=("bottom",) if elastic else ())
-    parts = new_parts(name, analysis)
-    beta = damping_coefficient(cube.damping.ratio, cube.damping.reference_hz)
-    payload = model.payload
-    carrier = None
-    if payload is not None:
-        top_free = np.setdiff1d(mesh.face_vertices["top"], mesh.face_edge["top"])
-        body, payload_geo = add_payload_body(parts, payload, L)
-        if payload.mounts.rigid:
-            pick = vertex_picker(mesh, top_free)
-            carrier = Carrier(body, payload_geo.com,
-                              frozenset(pick(p) for p in payload_geo.mounts))
-    shear = None
-    if cube.shear == "first_order":
-        if carrier is not None:
-            raise ScenarioError("model.cube.shear: first_order is not offered with a rigid "
-                                "payload (payload.mounts.rigid); use spring mounts")
-        s_r, s_a = lam.transverse_shear_stiffness(cube.laminate)  # along, across the ribbon
-        shear = face_shear(cube.ribbon.model_dump(), s_r, s_a)
-    bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta,
-                           radius=0.5 * lam.thickness(cube.laminate), carrier=carrier,
-                           native_bending=native_bending, shear=shear,
-                           rotary=cube.rotary_inertia_scale * lam.rotary_inertia(cube.laminate))
-    h = mesh.cell
-    if elastic:
-        _elastic_bottom(parts, model, mesh, L)
+    return shell
 
-    # Wheel units on the bottom plate.
+
+def _add_payload(parts: Parts, payload: Payload | None, mesh: BoxMesh, L: float
+                 ) -> tuple[Carrier | None, PayloadGeometry | None]:
+    """The payload body, if any; (its carrier if its mounts are rigid, its geometry)."""
+    if payload is None:
+        return None, None
+    top_free = np.setdiff1d(mesh.face_vertices["top"], mesh.face_edge["top"])
+    body, payload_geo = add_payload_body(parts, payload, L)
+    carrier = None
+    if payload.mounts.rigid:
+        pick = vertex_picker(mesh, top_free)
+        carrier = Carrier(body, payload_geo.com, frozenset(pick(p) for p in payload_geo.mounts))
+    return carrier, payload_geo
+
+
+def _cube_shear(cube: Cube, carrier: Carrier | None
+                ) -> tuple[dict[str, tuple[float, float]] | None, tuple[float, float] | None]:
+    """({face: (S_u, S_v)}, (S along, S across the ribbon)) for ``first_order``, else Nones."""
+    if cube.shear != "first_order":
+        return None, None
+    if carrier is not None:
+        raise ScenarioError("model.cube.shear: first_order is not offered with a rigid "
+                            "payload (payload.mounts.rigid); use spring mounts")
+    s_r, s_a = lam.transverse_shear_stiffness(cube.laminate)  # along, across the ribbon
+    return face_shear(cube.ribbon.model_dump(), s_r, s_a), (s_r, s_a)
+
+
+def _check_wheel_position(model: CubeModel, u: int, reach: float) -> None:
+    """Raise ScenarioError where wheel unit ``u``'s isolator base leaves the bottom plate or
+    overlaps an earlier unit's."""
+    L = model.cube.size
+    unit = model.wheels[u]
+    x, z = unit.position[0] * L, unit.position[1] * L
+    if not (reach < x < L - reach and reach < z < L - reach):
+        raise ScenarioError(
+            f"model.wheels[{u}].position: {unit.position} puts the isolator base (radius "
+            f"{reach:g} m) off the {L:g} m bottom plate")
+    for w in range(u):
+        other = model.wheels[w].position
+        gap = np.hypot((other[0] - unit.position[0]) * L, (other[1] - unit.position[1]) * L)
+        if gap < 2 * reach:
+            raise ScenarioError(
+                f"model.wheels[{u}].position: overlaps wheels[{w}] ({gap:.3g} m apart, "
+                f"need >= {2 * reach:.3g} m)")
+
+
+def _add_wheel_units(parts: Parts, model: CubeModel, mesh: BoxMesh,
+                     bodies: dict[int, ET.Element], elastic: bool) -> dict[str, float]:
+    """Wheel units on the bottom plate, their bases on its vertices; returns the input pattern."""
+    L = model.cube.size
     bottom = mesh.face_vertices["bottom"]
     bottom_free = np.setdiff1d(bottom, mesh.face_edge["bottom"]) if not elastic else bottom
     on_bottom = vertex_anchor(mesh, bodies, bottom_free)
@@ -336,17 +358,7 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
         x, z = unit.position[0] * L, unit.position[1] * L
         geo = isolator_geometry(model.isolator, unit.flywheel)
         reach = float(np.max(np.linalg.norm(geo.base[:, [0, 2]], axis=1)))
-        if not (reach < x < L - reach and reach < z < L - reach):
-            raise ScenarioError(
-                f"model.wheels[{u}].position: {unit.position} puts the isolator base (radius "
-                f"{reach:g} m) off the {L:g} m bottom plate")
-        for w in range(u):
-            other = model.wheels[w].position
-            gap = np.hypot((other[0] - unit.position[0]) * L, (other[1] - unit.position[1]) * L)
-            if gap < 2 * reach:
-                raise ScenarioError(
-                    f"model.wheels[{u}].position: overlaps wheels[{w}] ({gap:.3g} m apart, "
-                    f"need >= {2 * reach:.3g} m)")
+        _check_wheel_position(model, u, reach)
 
         def base_site(i: int, point: np.ndarray, _u=u) -> str:
             sname = f"w{_u}_leg{i}_base"
@@ -357,13 +369,12 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
                      base_site=base_site, prefix=f"w{u}_")
         for axis in AXES:
             inputs[f"w{u}_drive_{axis}"] = 1.0
+    return inputs
 
-    if payload is not None and not payload.mounts.rigid:
-        add_mount_springs(parts, payload_geo, payload.mounts,
-                          plate_point=lambda p, axis: [
-                              (f"v{v}_{axis}", w)
-                              for v, w in sorted(point_weights(mesh, "top", p).items())])
 
+def _add_centre_sensors(parts: Parts, mesh: BoxMesh, bodies: dict[int, ET.Element], L: float
+                        ) -> tuple[list[OutputSpec], list[Report]]:
+    """Accelerometers at the top and side plate centres; their outputs and reports."""
     outputs, reports = [], []
     for sensor, face in SENSOR_FACES.items():
         # The plate centre: its vertex, or the vertices of the triangle holding it with their
@@ -387,20 +398,28 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
         reports += [Report(f"accel_{sensor}_{axis}", "all_wheels", (f"accel_{sensor}_{axis}",),
                            "m/s^2/N", f"{axis} acceleration at the {face} plate centre per N")
                     for axis in AXES]
+    return outputs, reports
+
+
+def _cube_groups(mesh: BoxMesh, model: CubeModel) -> dict[str, tuple[str, ...]]:
+    """Body groups: each face's vertices, the wheel units' platforms and wheels."""
     groups = {face: tuple(vertex_body(int(i)) for i in ids)
               for face, ids in mesh.face_vertices.items()}
     groups["wheel units"] = tuple(f"w{u}_{b}" for u in range(len(model.wheels))
                                   for b in ("platform", "wheel"))
-    if payload is not None:
-        more_outputs, more_reports = payload_outputs("all_wheels")
-        outputs += more_outputs
-        reports += more_reports
-        groups["payload"] = (PAYLOAD_BODY,)
+    return groups
+
+
+def _cube_notes(cube: Cube, mesh: BoxMesh, stiffness: tuple[float, float] | None,
+                payload: Payload | None, carrier: Carrier | None,
+                payload_geo: PayloadGeometry | None) -> dict[str, str]:
+    """The generated model's notes: mesh, joints, shear and payload."""
     notes = {"mesh": f"{len(mesh.points)} vertices, nv = {3 * len(mesh.points)} + wheel units, "
-                     f"segments (x, y, z) {mesh.counts}, mean cell {h:.4g} m",
+                     f"segments (x, y, z) {mesh.counts}, mean cell {mesh.cell:.4g} m",
              "joints": f"bottom edges {cube.bottom_joint}; folds carry moment through the "
                        f"bending model"}
-    if shear is not None:
+    if stiffness is not None:
+        s_r, s_a = stiffness
         axes = ", ".join(f"{f} {a}" for f, a in cube.ribbon.model_dump().items())
         notes["shear"] = (f"first order (Mindlin faces, rotations shared at folds): S = "
                           f"{s_r:.6g} N/m along the ribbon, {s_a:.6g} N/m across; ribbon along "
@@ -412,6 +431,47 @@ def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
                 f"mount and axis")
         notes["payload"] = (f"{payload.mass:g} kg, mass centre {fmt(payload_geo.com)} m, "
                             f"{payload.mounts.count} mounts at {payload.mounts.radius:g} m, {kind}")
+    return notes
+
+
+def cube_mjcf(model: CubeModel, analysis: Analysis, *, name: str,
+              native_bending: bool = False) -> GeneratedModel:
+    """The cube with its wheel units (and a payload on the top plate, if any); input
+    ``all_wheels`` (1 N in x, y and z at every wheel's mass centre at once); outputs
+    accelerations at the top and side plate centres (and the payload's motion, payload.py).
+    ``native_bending``: MuJoCo's flex bending instead of satsim's (comparisons only,
+    :func:`add_box_faces`)."""
+    cube = model.cube
+    L, n = cube.size, cube.cells
+    shell = _cube_shell(cube)
+    elastic = cube.bottom_joint == BottomJoint.ELASTIC
+    rho_h = cube.plate_mass / L**2
+    mesh = box_mesh(L, n, rho_h, separate=("bottom",) if elastic else ())
+    parts = new_parts(name, analysis)
+    beta = damping_coefficient(cube.damping.ratio, cube.damping.reference_hz)
+    payload = model.payload
+    carrier, payload_geo = _add_payload(parts, payload, mesh, L)
+    shear, stiffness = _cube_shear(cube, carrier)
+    bodies = add_box_faces(parts, mesh, L, shell=shell, beta=beta,
+                           radius=0.5 * lam.thickness(cube.laminate), carrier=carrier,
+                           native_bending=native_bending, shear=shear,
+                           rotary=cube.rotary_inertia_scale * lam.rotary_inertia(cube.laminate))
+    if elastic:
+        _elastic_bottom(parts, model, mesh, L)
+    inputs = _add_wheel_units(parts, model, mesh, bodies, elastic)
+    if payload is not None and not payload.mounts.rigid:
+        add_mount_springs(parts, payload_geo, payload.mounts,
+                          plate_point=lambda p, axis: [
+                              (f"v{v}_{axis}", w)
+                              for v, w in sorted(point_weights(mesh, "top", p).items())])
+    outputs, reports = _add_centre_sensors(parts, mesh, bodies, L)
+    groups = _cube_groups(mesh, model)
+    if payload is not None:
+        more_outputs, more_reports = payload_outputs("all_wheels")
+        outputs += more_outputs
+        reports += more_reports
+        groups["payload"] = (PAYLOAD_BODY,)
+    notes = _cube_notes(cube, mesh, stiffness, payload, carrier, payload_geo)
     return GeneratedModel(name=name, xml=to_text(parts.root), inputs=("all_wheels",),
                           outputs=tuple(outputs), reports=tuple(reports),
                           input_patterns={"all_wheels": inputs}, groups=groups, notes=notes)

@@ -250,64 +250,77 @@ def drive_patch_weights(mesh: PlateMesh, drive: int) -> dict[int, float]:
     return {int(v): float(s) for v, s in zip(ring, share)}
 
 
-def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
-               drive_patch: bool = False, flex_bending: bool = False) -> GeneratedModel:
-    """Build the plate MJCF with a unit +y drive force and its outputs.
+def _moving_vertices(d: PlateDesign) -> list[int]:
+    """Vertices with a body of their own: the unpinned ones and pinned ones with a rotation."""
+    mesh = d.mesh
+    return [int(i) for i in range(len(mesh.vertices))
+            if not mesh.pinned[i] or (d.rotations is not None and d.rotations[i].any())]
 
-    Inputs: ``drive``, 1 N along +y at the vertex nearest ``drive_point`` (default centre),
-    one unit-gain site actuator. With ``drive_patch`` the newton is shared by that vertex and
-    its ring neighbours in proportion to their masses (:func:`drive_patch_weights`; actuators
-    ``drive`` and ``drive_v<i>``, one input pattern): the same load as h -> 0, but it hardly
-    excites the mesh's stiff local modes, which cuts the time-integration error of the
-    driving-point acceleration ~15x (docs/plate.md §8).
-    ``flex_bending`` (comparisons only: tests, bench, docs/flex_bending.md) uses MuJoCo's
-    own flex bending (4.2: CR1) (``elastic2d="both"``, flex damping beta) instead of satsim's tendons.
-    Outputs: ``accel_center`` (y acceleration of the centre vertex, m/s^2 per N), and for the
-    elastic boundary ``transmissibility`` (sum of the plate-normal edge spring-dashpot forces
-    into the ground per newton of drive).
-    """
-    d = design(model, analysis)
-    mesh, shell = d.mesh, d.shell
+
+def _rotary_inertia(model: PlateModel, d: PlateDesign) -> np.ndarray | None:
+    """(n,) rotary inertia of each vertex's section (kg m^2) for ``first_order``, else None."""
+    if d.rotations is None:
+        return None
+    return (model.plate.rotary_inertia_scale * lam.rotary_inertia(model.plate.laminate)
+            * vertex_areas(d.mesh))
+
+
+def _vertex_inertial(mesh: PlateMesh, i: int, rotary: np.ndarray | None
+                     ) -> tuple[float, list[float]]:
+    """(mass, diagonal inertia) of vertex ``i``'s body."""
+    m = float(mesh.mass[i]) if not mesh.pinned[i] else 1e-3 * float(np.max(mesh.mass))
+    # Point mass on slide joints: the rotational inertia never enters (Kirchhoff); keep it
+    # positive. With rotation joints it is the section's rotary inertia about x and z.
+    inertia = [0.4 * m * (0.25 * mesh.cell[0]) ** 2] * 3
+    if rotary is not None:
+        inertia = [float(rotary[i])] * 3  # about y: no joint, any valid value
+    return m, inertia
+
+
+def _add_vertex_joints(body: ET.Element, d: PlateDesign, i: int) -> None:
+    """Slide joints of an unpinned vertex ``i`` and its rotation hinges, if any."""
+    if not d.mesh.pinned[i]:
+        for axis, vec in _AXES.items():
+            ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="slide",
+                          axis=fmt(vec))
+    if d.rotations is not None:
+        # the normal's slopes: turning by q about +z tilts it to slope phi_x = q, about -x
+        # to phi_z = q (so offset sites on the vertex move as the plate does)
+        for k, (axis, vec) in enumerate((("px", (0.0, 0.0, 1.0)), ("pz", (-1.0, 0.0, 0.0)))):
+            if d.rotations[i, k]:
+                ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="hinge",
+                              axis=fmt(vec))
+
+
+def _add_vertex_sites(body: ET.Element, d: PlateDesign, i: int, patch: dict[int, float],
+                      drive_patch: bool) -> None:
+    """Centre, drive and drive-patch sites on vertex ``i``'s body."""
+    mesh = d.mesh
     a, b = mesh.size
-    root = new_mujoco(name)
-    option(root, analysis)
-    world = ET.SubElement(root, "worldbody")
-    ET.SubElement(world, "light", pos=fmt([a / 2, 2.0 * max(a, b), b / 2]), dir="0 -1 0",
-                  directional="true")
-    h = mesh.cell[0]
-    patch = drive_patch_weights(mesh, d.drive) if drive_patch else {d.drive: 1.0}
-    rotary = (model.plate.rotary_inertia_scale * lam.rotary_inertia(model.plate.laminate)
-              * vertex_areas(mesh)) if d.rotations is not None else None
-    moving = [int(i) for i in range(len(mesh.vertices))
-              if not mesh.pinned[i] or (d.rotations is not None and d.rotations[i].any())]
+    if i == mesh.center:
+        ET.SubElement(body, "site", name="center_site", size=fmt(0.01 * max(a, b)))
+    if i == d.drive:
+        ET.SubElement(body, "site", name="drive_site", size=fmt(0.01 * max(a, b)))
+    elif drive_patch and int(i) in patch:
+        ET.SubElement(body, "site", name=f"drive_site_v{i}", size=fmt(0.005 * max(a, b)))
+
+
+def _add_vertex_bodies(world: ET.Element, model: PlateModel, d: PlateDesign,
+                       moving: list[int], patch: dict[int, float], drive_patch: bool) -> None:
+    """One body per moving vertex, with its inertial, joints and sites."""
+    mesh = d.mesh
+    rotary = _rotary_inertia(model, d)
     for i in moving:
         x, z = mesh.vertices[i]
         body = ET.SubElement(world, "body", name=vertex_body(i), pos=fmt([x, 0.0, z]))
-        m = float(mesh.mass[i]) if not mesh.pinned[i] else 1e-3 * float(np.max(mesh.mass))
-        # Point mass on slide joints: the rotational inertia never enters (Kirchhoff); keep it
-        # positive. With rotation joints it is the section's rotary inertia about x and z.
-        inertia = [0.4 * m * (0.25 * h) ** 2] * 3
-        if rotary is not None:
-            inertia = [float(rotary[i])] * 3  # about y: no joint, any valid value
+        m, inertia = _vertex_inertial(mesh, i, rotary)
         ET.SubElement(body, "inertial", pos="0 0 0", mass=fmt(m), diaginertia=fmt(inertia))
-        if not mesh.pinned[i]:
-            for axis, vec in _AXES.items():
-                ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="slide",
-                              axis=fmt(vec))
-        if d.rotations is not None:
-            # the normal's slopes: turning by q about +z tilts it to slope phi_x = q, about -x
-            # to phi_z = q (so offset sites on the vertex move as the plate does)
-            for k, (axis, vec) in enumerate((("px", (0.0, 0.0, 1.0)), ("pz", (-1.0, 0.0, 0.0)))):
-                if d.rotations[i, k]:
-                    ET.SubElement(body, "joint", name=vertex_joint(i, axis), type="hinge",
-                                  axis=fmt(vec))
-        if i == mesh.center:
-            ET.SubElement(body, "site", name="center_site", size=fmt(0.01 * max(a, b)))
-        if i == d.drive:
-            ET.SubElement(body, "site", name="drive_site", size=fmt(0.01 * max(a, b)))
-        elif drive_patch and int(i) in patch:
-            ET.SubElement(body, "site", name=f"drive_site_v{i}", size=fmt(0.005 * max(a, b)))
+        _add_vertex_joints(body, d, i)
+        _add_vertex_sites(body, d, i, patch, drive_patch)
 
+
+def _flex_vertices(mesh: PlateMesh, moving: list[int]) -> tuple[list[str], list[str]]:
+    """(body, local position) of each flex vertex: the world at its place, or its own body."""
     bodies, local = [], []
     has_body = set(moving)
     for i, (x, z) in enumerate(mesh.vertices):
@@ -317,39 +330,43 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         else:
             bodies.append(vertex_body(i))
             local.append("0 0 0")
-    deformable = ET.SubElement(root, "deformable")
-    add_membrane_flex(deformable, _PREFIX, bodies=bodies, vertex=local,
-                      triangles=mesh.triangles, shell=shell,
-                      radius=0.5 * lam.thickness(model.plate.laminate), rgba="0.75 0.72 0.6 1",
-                      flex_bending_beta=d.beta if flex_bending else None)
-    tendons = ET.SubElement(root, "tendon")
-    if not flex_bending:
-        add_bending_tendons(tendons, list(d.bending), joint=vertex_joint, beta=d.beta,
-                            prefix=f"{_PREFIX}_bend")
-    if d.rotations is not None and flex_bending:
-        raise ValueError("flex_bending compares Kirchhoff plates: shear must be kirchhoff")
-    if d.springs:
-        # MuJoCo 4.x rejects joint damping on flex vertex bodies: each edge spring-dashpot is
-        # a fixed tendon over one vertex slide joint (length = joint displacement).
-        for (v, axis), (k, c) in sorted(d.springs.items()):
-            fixed = ET.SubElement(tendons, "fixed", name=spring_tendon(v, axis), stiffness=fmt(k),
-                                  damping=fmt(c), springlength="0")
-            ET.SubElement(fixed, "joint", joint=vertex_joint(v, axis), coef="1")
+    return bodies, local
+
+
+def _add_edge_springs(tendons: ET.Element,
+                      springs: dict[tuple[int, str], tuple[float, float]]) -> None:
+    """One spring-dashpot fixed tendon per elastic-edge vertex joint."""
+    # MuJoCo 4.x rejects joint damping on flex vertex bodies: each edge spring-dashpot is
+    # a fixed tendon over one vertex slide joint (length = joint displacement).
+    for (v, axis), (k, c) in sorted(springs.items()):
+        fixed = ET.SubElement(tendons, "fixed", name=spring_tendon(v, axis), stiffness=fmt(k),
+                              damping=fmt(c), springlength="0")
+        ET.SubElement(fixed, "joint", joint=vertex_joint(v, axis), coef="1")
+
+
+def _add_drive_actuators(root: ET.Element, patch: dict[int, float],
+                         drive: int) -> dict[str, float]:
+    """The drive actuators (one per patch vertex); returns the input pattern {actuator: share}."""
     actuators = ET.SubElement(root, "actuator")
     ET.SubElement(actuators, "general", name="drive", site="drive_site", gear="0 1 0 0 0 0",
                   gainprm="1", biasprm="0 0 0")
-    pattern = {"drive": patch[d.drive]}
+    pattern = {"drive": patch[drive]}
     for v in sorted(patch):
-        if v != d.drive:
+        if v != drive:
             ET.SubElement(actuators, "general", name=f"drive_v{v}", site=f"drive_site_v{v}",
                           gear="0 1 0 0 0 0", gainprm="1", biasprm="0 0 0")
             pattern[f"drive_v{v}"] = patch[v]
+    return pattern
+
+
+def _add_plate_sensors(root: ET.Element, d: PlateDesign) -> list[OutputSpec]:
+    """Accelerometers and edge-spring tendon sensors; returns the outputs built on them."""
     sensors = ET.SubElement(root, "sensor")
     ET.SubElement(sensors, "accelerometer", name="center_acc", site="center_site")
     outputs = [OutputSpec(name="accel_center", unit="m/s^2/N",
                           terms=(SensorTerm("center_acc", 1),),
                           description="plate-normal acceleration at the plate centre")]
-    if d.drive != mesh.center:
+    if d.drive != d.mesh.center:
         ET.SubElement(sensors, "accelerometer", name="drive_acc", site="drive_site")
         outputs.append(OutputSpec(name="accel_drive", unit="m/s^2/N",
                                   terms=(SensorTerm("drive_acc", 1),),
@@ -365,7 +382,12 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
                         for v in d.normal_springs),
             description="plate-normal force into the ground through the edge springs per "
                         "newton of drive"))
+    return outputs
 
+
+def _plate_notes(model: PlateModel, d: PlateDesign) -> dict[str, str]:
+    """The generated model's notes: shell, mass, mesh, bending, damping, known errors."""
+    mesh, shell = d.mesh, d.shell
     notes = {
         "shell": (f"E_eq = {shell.young:.6g} Pa, nu = {shell.poisson:.4f}, t_eq = "
                   f"{shell.thickness:.6g} m, D = {shell.bending:.6g} N m, A = "
@@ -392,6 +414,52 @@ def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
         notes["known_errors"] = ("the explicit step is set by the rotations' damped mesh "
                                  "modes, several times finer than the Kirchhoff plate's "
                                  "(docs/plate.md section 5)")
+    return notes
+
+
+def plate_mjcf(model: PlateModel, analysis: Analysis, *, name: str,
+               drive_patch: bool = False, flex_bending: bool = False) -> GeneratedModel:
+    """Build the plate MJCF with a unit +y drive force and its outputs.
+
+    Inputs: ``drive``, 1 N along +y at the vertex nearest ``drive_point`` (default centre),
+    one unit-gain site actuator. With ``drive_patch`` the newton is shared by that vertex and
+    its ring neighbours in proportion to their masses (:func:`drive_patch_weights`; actuators
+    ``drive`` and ``drive_v<i>``, one input pattern): the same load as h -> 0, but it hardly
+    excites the mesh's stiff local modes, which cuts the time-integration error of the
+    driving-point acceleration ~15x (docs/plate.md §8).
+    ``flex_bending`` (comparisons only: tests, bench, docs/flex_bending.md) uses MuJoCo's
+    own flex bending (4.2: CR1) (``elastic2d="both"``, flex damping beta) instead of satsim's tendons.
+    Outputs: ``accel_center`` (y acceleration of the centre vertex, m/s^2 per N), and for the
+    elastic boundary ``transmissibility`` (sum of the plate-normal edge spring-dashpot forces
+    into the ground per newton of drive).
+    """
+    d = design(model, analysis)
+    mesh, shell = d.mesh, d.shell
+    a, b = mesh.size
+    root = new_mujoco(name)
+    option(root, analysis)
+    world = ET.SubElement(root, "worldbody")
+    ET.SubElement(world, "light", pos=fmt([a / 2, 2.0 * max(a, b), b / 2]), dir="0 -1 0",
+                  directional="true")
+    patch = drive_patch_weights(mesh, d.drive) if drive_patch else {d.drive: 1.0}
+    moving = _moving_vertices(d)
+    _add_vertex_bodies(world, model, d, moving, patch, drive_patch)
+    bodies, local = _flex_vertices(mesh, moving)
+    deformable = ET.SubElement(root, "deformable")
+    add_membrane_flex(deformable, _PREFIX, bodies=bodies, vertex=local,
+                      triangles=mesh.triangles, shell=shell,
+                      radius=0.5 * lam.thickness(model.plate.laminate), rgba="0.75 0.72 0.6 1",
+                      flex_bending_beta=d.beta if flex_bending else None)
+    tendons = ET.SubElement(root, "tendon")
+    if not flex_bending:
+        add_bending_tendons(tendons, list(d.bending), joint=vertex_joint, beta=d.beta,
+                            prefix=f"{_PREFIX}_bend")
+    if d.rotations is not None and flex_bending:
+        raise ValueError("flex_bending compares Kirchhoff plates: shear must be kirchhoff")
+    if d.springs:
+        _add_edge_springs(tendons, d.springs)
+    pattern = _add_drive_actuators(root, patch, d.drive)
+    outputs = _add_plate_sensors(root, d)
     return GeneratedModel(name=name, xml=to_text(root), inputs=("drive",),
-                          outputs=tuple(outputs), notes=notes,
+                          outputs=tuple(outputs), notes=_plate_notes(model, d),
                           input_patterns={"drive": pattern} if drive_patch else {})

@@ -30,7 +30,7 @@ import numpy as np
 
 from satsim.excitation.imbalance import CHANNELS, principal_axes
 from satsim.modelgen.mjcf import fmt, to_text
-from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm
+from satsim.modelgen.types import GeneratedModel, OutputSpec, SensorTerm, wheel_quantities
 from satsim.scenario.schema import MotorReaction
 
 PLATFORM, WHEEL, HINGE, SITE = "platform", "wheel", "wheel_spin", "wheel_com"
@@ -383,12 +383,12 @@ def runup_mjcf(base: GeneratedModel, *, static: float, dynamic: float, physical:
         # Run-up outputs are absolute (N, m/s^2), not per newton of drive.
         outputs = tuple(OutputSpec(o.name, o.unit.removesuffix("/N") or "1", o.terms,
                                    o.description) for o in base.outputs)
-    # The base model's quantities (resultants such as accel_top, a payload's line of
-    # sight) in the run-up's absolute units, driven by every wheel's loads (no one input);
-    # a rigid mount has its own outputs only.
-    reports = () if rigid else tuple(
-        dataclasses.replace(r, input="", unit=r.unit.removesuffix("/N") or "1")
-        for r in base.report_list())
+    # The quantities of the wheels' loads (resultants such as accel_top, a payload's line of
+    # sight) in the run-up's absolute units (types.wheel_quantities); a rigid mount has its
+    # own outputs only.
+    absolute = () if rigid else tuple(
+        dataclasses.replace(r, unit=r.unit.removesuffix("/N") or "1") for r in base.report_list())
+    reports = wheel_quantities(outputs, absolute)
     generated = GeneratedModel(name=base.name, xml=to_text(root),
                                inputs=tuple(n for w in wheels for n in w.names.loads),
                                outputs=outputs, groups=base.groups, reports=reports,

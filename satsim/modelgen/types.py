@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 
@@ -93,3 +94,54 @@ class GeneratedModel:
             return self.reports
         return tuple(Report(o.name, self.inputs[0], (o.name,), o.unit, o.description)
                      for o in self.outputs)
+
+
+def triples(outputs: tuple[OutputSpec, ...]) -> dict[str, tuple[str, str, str]]:
+    """The outputs that are the x, y, z components of one quantity in one unit, {base name:
+    (x, y, z) names} in output order (``accel_top_x/y/z`` -> ``accel_top``)."""
+    unit = {o.name: o.unit for o in outputs}
+    out = {}
+    for o in outputs:
+        if o.name.endswith("_x"):
+            names = tuple(f"{o.name[:-2]}_{a}" for a in "xyz")
+            if all(n in unit for n in names) and len({unit[n] for n in names}) == 1:
+                out[o.name[:-2]] = names
+    return out
+
+
+def wheel_quantities(outputs: tuple[OutputSpec, ...], base: tuple[Report, ...]
+                     ) -> tuple[Report, ...]:
+    """What a wheel-driven model (run-ups, speed maps) reports, driven by every wheel's loads
+    (no one input), in output order: each x/y/z triple's resultant before its components
+    (unless the base model reports that triple component by component only), every output,
+    then the base model's other multi-component reports (a payload's line of sight). A
+    quantity the base model reports keeps its report; a drive's FRF groups such as an
+    isolator's ``transmissibility_y`` are not quantities of the wheels' loads (the triple
+    ``leg_force`` is)."""
+    unit = {o.name: o.unit for o in outputs}
+    known = {r.name: r for r in base}
+    singles = {r.components[0] for r in base if len(r.components) == 1}
+    covered = {frozenset(r.components) for r in base if len(r.components) > 1}
+    # A triple the base model reports component by component, and never as a whole, keeps
+    # that choice (a payload's angular rate: its rotation is the reported resultant).
+    groups = {b: names for b, names in triples(outputs).items()
+              if not (set(names) <= singles and frozenset(names) not in covered)}
+    first = {names[0]: b for b, names in groups.items()}
+
+    def report(name: str, components: tuple[str, ...], description: str) -> Report:
+        r = known.get(name)
+        if r is not None and r.components == components:
+            return dataclasses.replace(r, input="")
+        return Report(name, "", components, unit[components[0]], description)
+
+    out = []
+    for o in outputs:
+        if o.name in first:
+            b = first[o.name]
+            out.append(report(b, groups[b], f"resultant {b.replace('_', ' ')}"))
+        out.append(report(o.name, (o.name,), o.description))
+    listed = {frozenset(r.components) for r in out}
+    out += [dataclasses.replace(r, input="") for r in base
+            if len(r.components) > 1 and frozenset(r.components) not in listed
+            and all(c in unit for c in r.components)]
+    return tuple(out)

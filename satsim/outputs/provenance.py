@@ -54,7 +54,7 @@ def summary_header(scenario, *, force_amplitude: bool = True) -> dict[str, Any]:
         "description": scenario.description,
         **version_keys(),
         "versions": versions(*RESULT_PACKAGES),
-        "method": a.method.value,
+        "method": a.method,
         "integrator": a.integrator.value,
         "timestep_s": a.timestep_s,
     }
@@ -69,7 +69,7 @@ def simulation_settings(scenario, model: mujoco.MjModel | None) -> dict[str, str
     compiled model, None without one) gives the timestep, integrator and gravity used."""
     a, log = scenario.analysis, scenario.outputs.log
     return {
-        "method": a.method.value,
+        "method": a.method,
         "timestep_s": repr(float(model.opt.timestep if model else a.timestep_s)),
         "integrator": a.integrator.value,
         "mujoco_integrator": (mujoco.mjtIntegrator(model.opt.integrator).name if model else ""),

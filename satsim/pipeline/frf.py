@@ -6,7 +6,7 @@ No files are written here; ``satsim.outputs`` writes what this returns.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -14,7 +14,7 @@ from satsim.analysis.frf import OutputFrf, SweepFrf, relative_change_db, resulta
 from satsim.modelgen import GeneratedModel, generate
 from satsim.progress import SILENT, Progress
 from satsim.scenario.schema import Boundary, IsolatorModel, LumpedModel, Method, Scenario
-from satsim.simulation import dwell, linear, multisine, stability
+from satsim.simulation import dwell, linear, multisine, records, stability
 from satsim.simulation.plant import Plant, compile_plant
 from satsim.theory import paper
 from satsim.theory.chain import chain_response
@@ -29,7 +29,7 @@ class CaseResult:
     generated: GeneratedModel
     frf: SweepFrf
     modes: linear.Modes
-    traces: tuple[dwell.Trace, ...] = ()  # decimated dwell samples, when logs are on
+    traces: tuple[records.Trace, ...] = ()  # decimated dwell samples, when logs are on
     #: input name -> (n_freqs x n_outputs) complex FRF of every output (``generated.outputs``
     #: order) per unit of that input: the run's main result (time domain, else linear).
     components: dict[str, np.ndarray] = field(default_factory=dict)
@@ -37,12 +37,20 @@ class CaseResult:
     plant: Plant | None = None
 
 
-def build(scenario: Scenario, plant: Plant | None = None
-          ) -> tuple[GeneratedModel, Plant, linear.LinearModel]:
+class Built(NamedTuple):
+    """What a method's check built for its run: the generated model, its compiled plant and
+    (when made) the linearisation, whose time step the check has then checked."""
+
+    generated: GeneratedModel
+    plant: Plant
+    linear: linear.LinearModel | None = None
+
+
+def build(scenario: Scenario, plant: Plant | None = None) -> Built:
     """Generate, compile and linearise the scenario's model (``plant``: compiled already)."""
     if plant is None:
         plant = compile_plant(generate(scenario))
-    return plant.source, plant, linear.linearize(plant)
+    return Built(plant.source, plant, linear.linearize(plant))
 
 
 def lumped_references(scenario: Scenario, freqs_hz: np.ndarray
@@ -92,77 +100,66 @@ def _resultant(h: np.ndarray) -> np.ndarray:
 def run_frequencies(scenario: Scenario) -> np.ndarray:
     """The frequencies a run reports: the grid, or the multisine lines nearest it."""
     freqs = scenario.analysis.frequencies()
-    if scenario.analysis.method is Method.MULTISINE:
+    if scenario.analysis.method == Method.MULTISINE:
         return multisine.design(freqs, scenario.analysis).freqs_hz
     return freqs
 
 
-def run_case(scenario: Scenario, *, study_value: Any = None,
-             progress: Progress = SILENT,
-             built: tuple[GeneratedModel, Plant, linear.LinearModel] | None = None,
-             plant: Plant | None = None) -> CaseResult:
-    """Run one scenario case: linear FRF always, sine dwell unless method is frequency_domain.
+@dataclass
+class _Swept:
+    """Each driven input's FRFs: input -> (linear H, time-domain H or None, the two halves
+    whose change is the residual transient or None); time steps; kept traces."""
 
-    Each drive input that a report uses is swept on its own (one sweep per input).
-    ``progress`` hears the stages: linearising, the linearised FRF (lines), the sine dwells
-    or each input's multisine (simulated seconds). ``built``: ``build(scenario)`` made
-    and its time step checked already (``preflight.prepare``), neither done again;
-    ``plant``: the scenario's model compiled already (not generated and compiled again).
-    """
-    progress.stage("linearising")
-    generated, plant, lin = built or build(scenario, plant)
-    method = scenario.analysis.method
-    if built is None and method in (Method.SINE_DWELL, Method.MULTISINE):
-        stability.check_timestep(lin, scenario.analysis, scenario.model)  # preflight checked what it built
-    freqs = run_frequencies(scenario)
-    reports = generated.report_list()
-    exact = exact_outputs(scenario, freqs)
-    lumped = lumped_references(scenario, freqs)
-    dwell_on = method in (Method.SINE_DWELL, Method.MULTISINE)
-    per_input: dict[str, tuple[np.ndarray, np.ndarray | None, tuple | None]] = {}
-    steps = 0
-    traces: list[dwell.Trace] = []
+    per_input: dict[str, tuple[np.ndarray, np.ndarray | None, tuple | None]] = \
+        field(default_factory=dict)
+    steps: int = 0
+    traces: list[records.Trace] = field(default_factory=list)
+
+
+def _time_domain(scenario: Scenario, built: Built, freqs: np.ndarray, names: list[str],
+                 lin_all: np.ndarray, unit_states: np.ndarray, progress: Progress) -> _Swept:
+    """The sine dwells (every input in one batch over the threads) or each input's
+    multisine, beside the linearised FRF ``lin_all`` (n_freqs x n_outputs x n_inputs)."""
+    plant, lin, a = built.plant, built.linear, scenario.analysis
     log = scenario.outputs.log
-    record = (dwell.Recording(log.frames_per_period, log.periods)
-              if dwell_on and (log.mcap or log.rerun) else None)
-    progress.stage("linearised FRF", len(freqs), "lines")
-    lin_all, unit_states = linear.frf_all(lin, freqs, keep_states=True,
-                                          progress=progress.advance)
-    names = list(dict.fromkeys(r.input for r in reports))
-    dwells = {}
-    if method is Method.SINE_DWELL:  # every input's dwells in one batch over the threads
+    record = records.Recording(log.frames_per_period, log.periods) if log.mcap or log.rerun \
+        else None
+    out = _Swept()
+    if a.method == Method.SINE_DWELL:
         progress.stage("sine dwells, " + (f"{len(names)} inputs x " if len(names) > 1 else "")
-                       + f"{len(freqs)} lines",
-                       len(names) * dwell.simulated_time(freqs, scenario.analysis),
+                       + f"{len(freqs)} lines", len(names) * dwell.simulated_time(freqs, a),
                        "s simulated", resolution=0.1)
-        results = dwell.sine_dwells(plant, lin, freqs, scenario.analysis,
+        results = dwell.sine_dwells(plant, lin, freqs, a,
                                     input_indices=[plant.input_index(n) for n in names],
                                     progress=progress.advance, record=record)
-        dwells = dict(zip(names, results))
+        for name, res in zip(names, results):
+            out.traces.extend(res.traces)
+            out.per_input[name] = (lin_all[:, :, plant.input_index(name)], res.response,
+                                   (res.response + res.residual, res.response))
+            out.steps += int(res.steps.sum())
+        return out
     for name in names:
         j = plant.input_index(name)
-        lin_h = lin_all[:, :, j]
-        if method is Method.MULTISINE:
-            progress.stage(f"multisine {name}, {len(freqs)} lines",
-                           multisine.simulated_time(freqs, scenario.analysis), "s simulated",
-                           resolution=0.1)
-            res = multisine.run_multisine(plant, lin, freqs, scenario.analysis, input_index=j,
-                                          progress=progress.advance, record=record,
-                                          unit_states=unit_states[:, :, j])
-            traces.extend(res.traces)
-            per_input[name] = (lin_h, res.response, res.check)
-            steps += res.steps
-        elif dwell_on:
-            result = dwells[name]
-            traces.extend(result.traces)
-            per_input[name] = (lin_h, result.response,
-                               (result.response + result.residual, result.response))
-            steps += int(result.steps.sum())
-        else:
-            per_input[name] = (lin_h, None, None)
+        progress.stage(f"multisine {name}, {len(freqs)} lines",
+                       multisine.simulated_time(freqs, a), "s simulated", resolution=0.1)
+        res = multisine.run_multisine(plant, lin, freqs, a, input_index=j,
+                                      progress=progress.advance, record=record,
+                                      unit_states=unit_states[:, :, j])
+        out.traces.extend(res.traces)
+        out.per_input[name] = (lin_all[:, :, j], res.response, res.check)
+        out.steps += res.steps
+    return out
+
+
+def _output_frfs(scenario: Scenario, built: Built, freqs: np.ndarray, swept: _Swept
+                 ) -> tuple[OutputFrf, ...]:
+    """Each report's resultant FRF (time domain, else linear) beside its references."""
+    plant, generated = built.plant, built.generated
+    exact = exact_outputs(scenario, freqs)
+    lumped = lumped_references(scenario, freqs)
     outputs = []
-    for rep in reports:
-        lin_h, dwell_h, halves = per_input[rep.input]
+    for rep in generated.report_list():
+        lin_h, dwell_h, halves = swept.per_input[rep.input]
         cols = [plant.output_index(c) for c in rep.components]
         linear_r = _resultant(lin_h[:, cols])
         transient = None
@@ -177,11 +174,40 @@ def run_case(scenario: Scenario, *, study_value: Any = None,
             reference_label=lumped.get(rep.name, (None, None))[1],
             transient_db=transient,
         ))
-    sweep = SweepFrf(freqs_hz=freqs, outputs=tuple(outputs),
-                     method=scenario.analysis.method.value,
-                     extra={"steps": steps, "inputs": len(per_input)})
-    return CaseResult(scenario=scenario, study_value=study_value, generated=generated,
-                      frf=sweep, modes=lin.default_modes, traces=tuple(traces),
+    return tuple(outputs)
+
+
+def run_case(scenario: Scenario, *, study_value: Any = None,
+             progress: Progress = SILENT, built: Built | None = None) -> CaseResult:
+    """Run one scenario case: linear FRF always, sine dwell unless method is frequency_domain.
+
+    Each drive input that a report uses is swept on its own (one sweep per input).
+    ``progress`` hears the stages: linearising, the linearised FRF (lines), the sine dwells
+    or each input's multisine (simulated seconds). ``built``: what the method's check built
+    (``satsim.methods``): its plant is not generated and compiled again, and a linearisation
+    in it (whose time step the check checked) is not made or checked again.
+    """
+    progress.stage("linearising")
+    time_domain = scenario.analysis.rules.time_domain
+    if built is None or built.linear is None:
+        built = build(scenario, built.plant if built is not None else None)
+        if time_domain:
+            stability.check_timestep(built.linear, scenario.analysis, scenario.model)
+    freqs = run_frequencies(scenario)
+    progress.stage("linearised FRF", len(freqs), "lines")
+    lin_all, unit_states = linear.frf_all(built.linear, freqs, keep_states=True,
+                                          progress=progress.advance)
+    names = list(dict.fromkeys(r.input for r in built.generated.report_list()))
+    if time_domain:
+        swept = _time_domain(scenario, built, freqs, names, lin_all, unit_states, progress)
+    else:
+        swept = _Swept({n: (lin_all[:, :, built.plant.input_index(n)], None, None)
+                        for n in names})
+    sweep = SweepFrf(freqs_hz=freqs, outputs=_output_frfs(scenario, built, freqs, swept),
+                     method=scenario.analysis.method,
+                     extra={"steps": swept.steps, "inputs": len(swept.per_input)})
+    return CaseResult(scenario=scenario, study_value=study_value, generated=built.generated,
+                      frf=sweep, modes=built.linear.default_modes, traces=tuple(swept.traces),
                       components={n: (lin_h if h is None else h)
-                                  for n, (lin_h, h, _) in per_input.items()},
-                      plant=plant)
+                                  for n, (lin_h, h, _) in swept.per_input.items()},
+                      plant=built.plant)

@@ -33,9 +33,10 @@ from satsim.excitation.imbalance import (
     split_load_phasors,
     wheel_phases,
 )
-from satsim.excitation.schedule import RPM, speed_schedule
-from satsim.modelgen import MOUNTS, GeneratedModel, mount_of, rotor, runup_model
+from satsim.excitation.schedule import RAD_S_PER_RPM, speed_schedule
+from satsim.modelgen import GeneratedModel, rotor, runup_model
 from satsim.progress import SILENT, Progress, StageClock
+from satsim.scenario.models import mount_of
 from satsim.scenario.schema import (
     ImbalanceMethod,
     InitialState,
@@ -45,11 +46,10 @@ from satsim.scenario.schema import (
     Scenario,
     SpeedControl,
 )
-from satsim.simulation import linear
+from satsim.simulation import linear, spinning
 from satsim.simulation import runup as sim
-from satsim.simulation import spinning as sp
-from satsim.simulation.dwell import divergence_message
-from satsim.simulation.plant import compile_plant
+from satsim.simulation.plant import Plant, compile_plant
+from satsim.simulation.records import divergence_message
 from satsim.simulation.stepping import state_at
 from satsim.simulation.threads import one_thread
 from satsim.theory import spinning_hexapod as sh
@@ -128,15 +128,13 @@ def check_runup(scenario: Scenario, *, mount: str | None = None) -> None:
       ScenarioError: one line per problem, each naming its key path (``mount``: run_runup's
         argument of that name), the bad value and what is allowed.
     """
-    mount = mount_of(scenario) if mount is None else mount
+    mount = mount_of(scenario.model, mount)
     a, model = scenario.analysis, scenario.model
     problems = []
-    if a.method is not Method.RUN_UP:
-        problems.append(f"analysis.method: {a.method.value!r} is not a run-up; allowed: "
+    if a.method != Method.RUN_UP:
+        problems.append(f"analysis.method: {a.method!r} is not a run-up; allowed: "
                         f"'run_up'")
-    if mount not in MOUNTS:
-        problems.append(f"model.mount: {mount!r} is not allowed; allowed: 'isolator', 'rigid'")
-    elif mount == Mount.RIGID and not isinstance(model, IsolatorModel):
+    if mount == Mount.RIGID and not isinstance(model, IsolatorModel):
         problems.append("model.mount: 'rigid' mounts a single wheel on the ground; allowed "
                         "with model.kind: 'isolator' only")
     elif mount == Mount.RIGID and model.plate is not None:
@@ -196,7 +194,7 @@ def _initial_state(plant, lin: linear.LinearModel | None, dist: WheelDisturbance
             dq += X.imag
             qvel += (1j * h * speed * X).imag
     if spin:
-        hinges = sp.hinge_dofs(m)
+        hinges = spinning.hinge_dofs(m)
         qvel[hinges] += speed
         dq[hinges] += phases
     return state_at(m, dq, qvel)
@@ -205,24 +203,23 @@ def _initial_state(plant, lin: linear.LinearModel | None, dist: WheelDisturbance
 def _top_frequency(scenario: Scenario, dist: WheelDisturbance) -> float:
     """Highest tracked or applied order frequency of the run (Hz)."""
     a = scenario.analysis
-    p = a.run_up.profile
-    top = max(p.start_rpm, p.stop_rpm) * RPM
+    top = a.run_up.top_speed_rpm() * RAD_S_PER_RPM
     return max([*a.run_up.orders, *dist.orders(), 1.0]) * top / (2 * np.pi)
 
 
 def sweep_crossings(scenario: Scenario, *, mount: str | None = None) -> tuple[cb.Crossing, ...]:
     """The order-line crossings of a run-up scenario and their quasi-steady measure, from the
     linearised model alone (no time stepping): a check to run before a long sweep."""
-    mount = mount_of(scenario) if mount is None else mount
+    mount = mount_of(scenario.model, mount)
     check_runup(scenario, mount=mount)
     prof = scenario.analysis.run_up.profile
     bplant = compile_plant(runup_model(scenario, mount=mount, balanced=True).generated)
     if bplant.model.nv < 2:
         return ()
-    top = max(prof.start_rpm, prof.stop_rpm) * RPM
+    top = scenario.analysis.run_up.top_speed_rpm() * RAD_S_PER_RPM
     dist = disturbance_model(scenario.excitation.imbalance)
     fmax = cb.CAMPBELL_FMAX_FACTOR * _top_frequency(scenario, dist)
-    camp = cb.campbell(bplant, sp.spinning_linearization(bplant, top), top, fmax)
+    camp = cb.campbell(bplant, spinning.spinning_linearization(bplant, top), top, fmax)
     orders = tuple(float(h) for h in scenario.analysis.run_up.orders)
     return cb.crossings(camp, speed_schedule(prof), orders, prof.kind)
 
@@ -242,7 +239,7 @@ class _Predictions:
 
 
 def _predict(track: ot.OrderTrack, dist: WheelDisturbance, phases: np.ndarray,
-             deltas: np.ndarray, slin: sp.SpinningLinearization | None,
+             deltas: np.ndarray, slin: spinning.SpinningLinearization | None,
              model: rotor.RotorModel, plant, *, spin: bool, oracle: _Oracle | None,
              progress: Callable[[int], None] | None = None) -> _Predictions:
     """Steady-state predictions at every tracked speed and order (the loads' dOmega/dt terms,
@@ -268,9 +265,9 @@ def _predict(track: ot.OrderTrack, dist: WheelDisturbance, phases: np.ndarray,
                 lin_pred[k, j], lin_dyn[k, j] = (_rigid_prediction(model, x) for x in (L, Ld))
             else:
                 loads = np.stack([L, Ld], axis=1)
-                rest = sp.output_response(slin.rest, f, loads)
+                rest = spinning.output_response(slin.rest, f, loads)
                 rest_pred[k, j] = rest[:, 0]
-                both = sp.output_response(lin_k, f, loads) if lin_k is not None else rest
+                both = spinning.output_response(lin_k, f, loads) if lin_k is not None else rest
                 lin_pred[k, j], lin_dyn[k, j] = both.T
             if oracle is not None:  # the loads act at the wheel's mass centre
                 F = oracle.frame @ L[:3]
@@ -283,54 +280,66 @@ def _predict(track: ot.OrderTrack, dist: WheelDisturbance, phases: np.ndarray,
     return _Predictions(lin_pred, lin_dyn, rest_pred, exact)
 
 
-def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True,
-              progress: Progress = SILENT) -> RunUpResult:
-    """Run a ``run_up`` scenario (see the module docstring).
+@dataclass(frozen=True)
+class RunUpBuilt:
+    """What a run-up's check built for its run (``prepare_runup``): the driven, imbalanced
+    model it steps and its plant, the balanced twin's plant (the model that is linearised)
+    and the mount."""
 
-    Args:
-      scenario: validated scenario with analysis.method run_up and excitation.kind imbalance.
-      mount: 'isolator' or 'rigid' (wheel on a rigid mount: the platform is fixed and the
-        outputs are the mount force and torque); default ``model.mount`` (see mount_of).
-      spin: False keeps the wheels at rest while the applied loads follow the profile (no
-        gyroscopic coupling: what a unit-force FRF times U_s Omega^2 describes); predictions
-        then use the model at rest. Needs excitation.imbalance.method: applied.
-      progress: hears the stages (building the model, linearising, time stepping in
-        simulated seconds, linear predictions in windows, modes, waterfalls).
-    Raises:
-      ScenarioError: the scenario cannot be run as a run-up (message names the key path).
-      SimulationDiverged: the time stepping blew up (message names the DOF and the step).
-    """
-    clock = StageClock(progress, "building the model")
-    mount = mount_of(scenario) if mount is None else mount
+    model: rotor.RotorModel
+    plant: Plant
+    balanced: Plant
+    mount: str
+
+    @property
+    def generated(self) -> GeneratedModel:
+        return self.model.generated
+
+
+def prepare_runup(scenario: Scenario, *, mount: str | None = None) -> RunUpBuilt:
+    """Check a run-up (``check_runup``) and build its two models, compiled (MuJoCo's own
+    refusals, e.g. a mass below mjMINVAL, raise here)."""
+    mount = mount_of(scenario.model, mount)
     check_runup(scenario, mount=mount)
-    rigid = mount == Mount.RIGID
-    if not spin and scenario.excitation.imbalance.method is ImbalanceMethod.PHYSICAL:
-        raise ScenarioError("excitation.imbalance.method: 'physical' imbalance needs the wheel "
-                            "to spin (spin=False works with 'applied' only)")
-    a = scenario.analysis
-    imb = scenario.excitation.imbalance
-    prof = a.run_up.profile
-    dist = disturbance_model(imb)
-    phases = wheel_phases(scenario)
-    deltas = dynamic_phases(scenario)
-    physical = imb.method is ImbalanceMethod.PHYSICAL
-    prescribed = prof.control == SpeedControl.PRESCRIBED
     model = runup_model(scenario, mount=mount)
-    plant = compile_plant(model.generated)
-    bplant = compile_plant(runup_model(scenario, mount=mount, balanced=True).generated)
-    schedule = speed_schedule(prof)
-    top = max(prof.start_rpm, prof.stop_rpm) * RPM
-    clock.stage("linearising")
-    slin = sp.spinning_linearization(bplant, top) if plant.model.nv > 1 else None
+    balanced = runup_model(scenario, mount=mount, balanced=True)
+    return RunUpBuilt(model, compile_plant(model.generated), compile_plant(balanced.generated),
+                      mount)
+
+
+@dataclass(frozen=True)
+class _Loads:
+    """The disturbance model, each wheel's angle and dynamic-imbalance phase at t = 0."""
+
+    dist: WheelDisturbance
+    phases: np.ndarray
+    deltas: np.ndarray
+
+
+def _loads(scenario: Scenario) -> _Loads:
+    return _Loads(disturbance_model(scenario.excitation.imbalance), wheel_phases(scenario),
+                  dynamic_phases(scenario))
+
+
+def _step(scenario: Scenario, built: RunUpBuilt, slin: spinning.SpinningLinearization | None,
+          loads: _Loads, schedule, *, spin: bool, clock: StageClock,
+          progress: Progress) -> sim.RunUpRecord:
+    """The time stepping: the wheels on the schedule from the linearised steady state at the
+    start speed, decimated to SAMPLES_PER_PERIOD of the top frequency; the log frames."""
+    a = scenario.analysis
+    plant, dist = built.plant, loads.dist
+    physical = scenario.excitation.imbalance.method is ImbalanceMethod.PHYSICAL
     orders = tuple(float(h) for h in a.run_up.orders)
     load_orders = dist.orders()
     applied = dist if not physical else (dist.without_imbalance()
                                          if len(dist.without_imbalance().orders()) else None)
-    drive = _drive(model, applied, phases, deltas, rigid=rigid, spin=spin)
+    drive = _drive(built.model, applied, loads.phases, loads.deltas,
+                   rigid=built.mount == Mount.RIGID, spin=spin)
     w0 = schedule(0.0)[1].item()
     lin0 = (slin.at(w0 if spin else 0.0) if slin is not None and
             a.settle.initial_state is InitialState.LINEAR_STEADY_STATE else None)
-    x0 = _initial_state(plant, lin0, dist, w0, load_orders, phases, deltas, spin=spin)
+    x0 = _initial_state(plant, lin0, dist, w0, load_orders, loads.phases, loads.deltas,
+                        spin=spin)
     fmax = _top_frequency(scenario, dist)
     decimation = max(1, int(1.0 / (a.timestep_s * fmax * SAMPLES_PER_PERIOD)))
 
@@ -340,18 +349,68 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     log = scenario.outputs.log
     frames = None
     if log.mcap or log.rerun:  # frames for log.mcap / recording.rrd (outputs.logs.runup)
-        frames = sim.log_steps(schedule, float(plant.model.opt.timestep),
+        frames = sim.log_steps(schedule, a.timestep_s,
                                top_order=max([*orders, *load_orders, 1.0]),
                                frames_per_period=log.frames_per_period, periods=log.periods)
-
     clock.stage("time stepping", schedule.duration, "s simulated", resolution=0.1)
-    record = sim.simulate(plant, drive, schedule, initial_state=x0, decimation=decimation,
-                          keep_frames=frames, progress=progress.advance,
-                          diverged=diverged if slin is not None else None)
+    return sim.simulate(plant, drive, schedule, initial_state=x0, decimation=decimation,
+                        keep_frames=frames, progress=progress.advance,
+                        diverged=diverged if slin is not None else None)
+
+
+def _notes(built: RunUpBuilt, slin: spinning.SpinningLinearization | None, camp, *,
+           spin: bool, prescribed: bool) -> dict[str, str]:
+    """The run's settings in words (summary.json ``notes``)."""
+    wheels = len(built.model.wheels)
+    return {"mount": "rigid" if built.mount == Mount.RIGID else "isolator",
+            "spin": str(spin).lower(), "wheels": str(wheels),
+            "servo_hz": f"{rotor.SERVO_BANDWIDTH_HZ:g}" if prescribed else "none",
+            "linearisation_interpolation_error": f"{slin.interpolation_error:.3g}"
+            if slin is not None else "n/a",
+            "campbell": cb.campbell_note(camp, built.plant.model.nv, wheels)}
+
+
+def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True,
+              progress: Progress = SILENT, built: RunUpBuilt | None = None) -> RunUpResult:
+    """Run a ``run_up`` scenario (see the module docstring).
+
+    Args:
+      scenario: validated scenario with analysis.method run_up and excitation.kind imbalance.
+      mount: 'isolator' or 'rigid' (wheel on a rigid mount: the platform is fixed and the
+        outputs are the mount force and torque); default ``model.mount``
+        (``scenario.models.mount_of``).
+      spin: False keeps the wheels at rest while the applied loads follow the profile (no
+        gyroscopic coupling: what a unit-force FRF times U_s Omega^2 describes); predictions
+        then use the model at rest. Needs excitation.imbalance.method: applied.
+      progress: hears the stages (building the model, linearising, time stepping in
+        simulated seconds, linear predictions in windows, modes, waterfalls).
+      built: what ``prepare_runup(scenario, mount=mount)`` returned (checked and compiled
+        already: not done again).
+    Raises:
+      ScenarioError: the scenario cannot be run as a run-up (message names the key path).
+      SimulationDiverged: the time stepping blew up (message names the DOF and the step).
+    """
+    clock = StageClock(progress, "building the model")
+    built = built or prepare_runup(scenario, mount=mount)
+    if not spin and scenario.excitation.imbalance.method is ImbalanceMethod.PHYSICAL:
+        raise ScenarioError("excitation.imbalance.method: 'physical' imbalance needs the wheel "
+                            "to spin (spin=False works with 'applied' only)")
+    a = scenario.analysis
+    prof = a.run_up.profile
+    loads = _loads(scenario)
+    plant, bplant, rigid = built.plant, built.balanced, built.mount == Mount.RIGID
+    schedule = speed_schedule(prof)
+    top = a.run_up.top_speed_rpm() * RAD_S_PER_RPM
+    clock.stage("linearising")
+    slin = spinning.spinning_linearization(bplant, top) if plant.model.nv > 1 else None
+    record = _step(scenario, built, slin, loads, schedule, spin=spin, clock=clock,
+                   progress=progress)
+    fmax = _top_frequency(scenario, loads.dist)
 
     # Order tracking, after the settling time.
     settle_t = ra.settling_time(scenario)
     windows, taper = ra.windows(scenario, record, schedule, settle_t)
+    orders = tuple(float(h) for h in a.run_up.orders)
     track = ot.track_orders(record.time_s, record.angle, record.speed, record.outputs, orders,
                             windows, taper=taper,
                             rates=record.rates if np.any(plant.W1) else None)
@@ -360,8 +419,9 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     # OpenBLAS on a loaded 2-core machine made each factorisation 4-100x slower (measured
     # 0.2-4.8 s instead of 0.045 s on the 8-cell cube).
     with one_thread():
-        pred = _predict(track, dist, phases, deltas, slin, model, plant, spin=spin,
-                        oracle=_oracle(scenario, model), progress=progress.advance)
+        pred = _predict(track, loads.dist, loads.phases, loads.deltas, slin, built.model,
+                        plant, spin=spin, oracle=_oracle(scenario, built.model),
+                        progress=progress.advance)
         clock.stage("modes")
         camp = (cb.campbell(bplant, slin, top, cb.CAMPBELL_FMAX_FACTOR * fmax)
                 if slin is not None and not rigid else None)
@@ -371,23 +431,17 @@ def run_runup(scenario: Scenario, *, mount: str | None = None, spin: bool = True
     transient = ra.sweep_transients(track, crossings)
     clock.stage("waterfalls")
     waterfalls = ra.waterfalls(record, schedule, plant.output_names,
-                             min(prof.start_rpm, prof.stop_rpm) * RPM, 1.25 * fmax)
+                               min(prof.start_rpm, prof.stop_rpm) * RAD_S_PER_RPM, 1.25 * fmax)
     clock.done()
-    units = tuple(o.unit for o in model.generated.outputs)
-    notes = {"mount": "rigid" if rigid else "isolator", "spin": str(spin).lower(),
-             "wheels": str(len(model.wheels)),
-             "servo_hz": f"{rotor.SERVO_BANDWIDTH_HZ:g}" if prescribed else "none",
-             "linearisation_interpolation_error": f"{slin.interpolation_error:.3g}"
-             if slin is not None else "n/a",
-             "campbell": cb.campbell_note(camp, plant.model.nv, len(model.wheels))}
-    return RunUpResult(scenario=scenario, generated=model.generated, record=record, track=track,
-                       output_names=plant.output_names, output_units=units, linear=pred.linear,
-                       linear_dynamic=pred.linear_dynamic, at_rest=pred.at_rest,
-                       exact=pred.exact, near_resonance=near, sweep_transient=transient,
-                       campbell=camp, crossings=crossings, waterfalls=waterfalls,
-                       disturbance=dist, phases_rad=phases, dynamic_phases_rad=deltas,
-                       steps=record.steps,
-                       wall_time_s=clock.elapsed(), notes=notes,
+    return RunUpResult(scenario=scenario, generated=built.generated, record=record,
+                       track=track, output_names=plant.output_names,
+                       output_units=tuple(o.unit for o in built.generated.outputs),
+                       linear=pred.linear, linear_dynamic=pred.linear_dynamic,
+                       at_rest=pred.at_rest, exact=pred.exact, near_resonance=near,
+                       sweep_transient=transient, campbell=camp, crossings=crossings,
+                       waterfalls=waterfalls, disturbance=loads.dist, phases_rad=loads.phases,
+                       dynamic_phases_rad=loads.deltas, steps=record.steps,
+                       wall_time_s=clock.elapsed(),
+                       notes=_notes(built, slin, camp, spin=spin,
+                                    prescribed=prof.control == SpeedControl.PRESCRIBED),
                        stage_times_s=clock.times())
-
-

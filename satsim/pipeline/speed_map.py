@@ -34,7 +34,7 @@ from satsim.excitation.imbalance import (
     split_load_phasors,
     wheel_phases,
 )
-from satsim.excitation.schedule import RPM
+from satsim.excitation.schedule import RAD_S_PER_RPM
 from satsim.modelgen import GeneratedModel, rotor, runup_model
 from satsim.progress import SILENT, Progress, StageClock
 from satsim.scenario.schema import Scenario, SpeedControl, wheel_count
@@ -198,7 +198,7 @@ def run_speed_map(scenario: Scenario, *, speeds_rpm: np.ndarray | None = None,
            else np.asarray(speeds_rpm, dtype=float).reshape(-1, n_w))
     groups = speed_groups(rpm)
     group_of = [next(i for i, g in enumerate(groups) if w in g) for w in range(n_w)]
-    speeds = np.column_stack([rpm[:, g[0]] for g in groups]) * RPM
+    speeds = np.column_stack([rpm[:, g[0]] for g in groups]) * RAD_S_PER_RPM
     dist = disturbance_model(scenario.excitation.imbalance)
     orders = tuple(float(h) for h in (sm.orders or dist.orders()))
     phases = wheel_phases(scenario)
@@ -216,7 +216,7 @@ def run_speed_map(scenario: Scenario, *, speeds_rpm: np.ndarray | None = None,
         added = 0
         if speeds_rpm is None and sm.refine_peaks:
             def solve(rows: np.ndarray) -> np.ndarray:
-                at = np.column_stack([rows[:, g[0]] for g in groups]) * RPM
+                at = np.column_stack([rows[:, g[0]] for g in groups]) * RAD_S_PER_RPM
                 return sr.speed_responses(smodel, at, cols, basis=solved.basis).values.reshape(
                     len(rows), n_w, len(orders), 2, -1)
 

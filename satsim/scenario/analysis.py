@@ -7,12 +7,11 @@ from __future__ import annotations
 from typing import Annotated, Any
 
 import numpy as np
-from pydantic import Discriminator, Field, Tag, model_validator
+from pydantic import ConfigDict, Discriminator, Field, Tag, ValidationError, model_validator
 
+from satsim.scenario import methods
 from satsim.scenario.base import (
-    FRF_METHODS,
     MIN_STEPS_PER_PERIOD,
-    TIME_DOMAIN_FRF_METHODS,
     ExcitationKind,
     ImbalanceMethod,
     InitialState,
@@ -257,9 +256,15 @@ class SpeedMap(Strict):
 
 class Analysis(Strict):
     """How the response is computed. ``frequencies_hz`` belongs to the FRF methods (required
-    there); a run-up takes its frequencies from ``run_up`` (wheel speed times order)."""
+    there); a run-up takes its frequencies from ``run_up`` (wheel speed times order).
 
-    method: Method = Method.SINE_DWELL
+    ``method`` is any declared method (``satsim.scenario.methods``); a method that is not
+    built in may have its own section ``analysis.<method name>`` (``settings()``)."""
+
+    # extra keys are allowed only as a declared method's own section (checked below)
+    model_config = ConfigDict(extra="allow", frozen=True, allow_inf_nan=False)
+
+    method: Annotated[str, Field(strict=True)] = Method.SINE_DWELL.value
     frequencies_hz: Frequencies | None = None
     timestep_s: Annotated[float, Field(strict=True, ge=1e-9, le=0.01)] = 1e-4
     integrator: Integrator = Integrator.RK4
@@ -280,14 +285,27 @@ class Analysis(Strict):
         values = f.values() if isinstance(f, FrequencyGrid) else np.asarray(f, dtype=float)
         return np.unique(values)
 
+    @property
+    def rules(self) -> methods.MethodRules:
+        """The declaration of this analysis's method (satsim.scenario.methods)."""
+        return methods.rules_of(self.method)
+
+    def settings(self) -> Any:
+        """The method's own section ``analysis.<method>`` (validated), or None."""
+        return (self.model_extra or {}).get(self.method)
+
     @model_validator(mode="after")
     def _resolvable(self) -> Analysis:
-        if self.method in FRF_METHODS and self.frequencies_hz is None:
+        if self.method not in methods.declared():
+            raise ValueError(f"@method: {self.method!r} is not allowed; allowed: "
+                             f"{methods.allowed_text()}")
+        self._own_sections()
+        if self.rules.frf and self.frequencies_hz is None:
             raise ValueError(
                 f"@frequencies_hz: required field is missing for analysis.method "
-                f"{self.method.value!r}; allowed: a list of frequencies in Hz or a grid "
+                f"{self.method!r}; allowed: a list of frequencies in Hz or a grid "
                 f"{{spacing: linear|log, start_hz, stop_hz, count}}")
-        if self.method not in TIME_DOMAIN_FRF_METHODS:
+        if not self.rules.time_domain:
             return self
         fmax = float(np.max(self.frequencies()))
         limit = 1.0 / (MIN_STEPS_PER_PERIOD * self.timestep_s)
@@ -298,3 +316,21 @@ class Analysis(Strict):
                 f"{limit:g} Hz; lower the frequency or the timestep"
             )
         return self
+
+    def _own_sections(self) -> None:
+        """Each extra key must be a declared method's own section: validated in place."""
+        extra = self.model_extra or {}
+        own = methods.with_settings()
+        problems = []
+        for key, value in extra.items():
+            if key not in own:
+                allowed = ", ".join([*type(self).model_fields, *own])
+                problems.append(f"@{key}: unknown key; allowed keys here: {allowed}")
+                continue
+            try:
+                extra[key] = own[key].settings.model_validate(value)
+            except ValidationError as err:
+                problems += [f"@{'.'.join([key, *map(str, e['loc'])])}: {e['msg']}"
+                             for e in err.errors(include_url=False)]
+        if problems:
+            raise ValueError("\n".join(problems))

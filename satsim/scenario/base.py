@@ -47,21 +47,14 @@ class Integrator(str, enum.Enum):
 
 
 class Method(str, enum.Enum):
-    """How the response is computed."""
+    """The built-in values of ``analysis.method`` (declared in ``schema``; any method declared
+    in ``satsim.scenario.methods`` is allowed)."""
 
     SINE_DWELL = "sine_dwell"
     FREQUENCY_DOMAIN = "frequency_domain"
     MULTISINE = "multisine"  # all lines at once, periodic (analysis.multisine)
     RUN_UP = "run_up"  # wheel speed sweep with imbalance excitation (analysis.run_up)
     SPEED_MAP = "speed_map"  # steady response to the wheels' disturbances vs speed
-
-
-#: Methods that compute an FRF on ``analysis.frequencies_hz`` (a run-up sweeps wheel speed).
-FRF_METHODS = (Method.SINE_DWELL, Method.FREQUENCY_DOMAIN, Method.MULTISINE)
-#: Methods driven by the wheels' disturbance model (excitation.kind: imbalance).
-WHEEL_METHODS = (Method.RUN_UP, Method.SPEED_MAP)
-#: Methods that step MuJoCo through sines of ``analysis.frequencies_hz``.
-TIME_DOMAIN_FRF_METHODS = (Method.SINE_DWELL, Method.MULTISINE)
 
 
 class ExcitationKind(str, enum.Enum):

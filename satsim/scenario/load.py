@@ -12,6 +12,7 @@ import pydantic
 import yaml
 
 from satsim.errors import ScenarioError
+from satsim.scenario.methods import with_settings
 from satsim.scenario.ranges import ALLOW_KEY
 from satsim.scenario.schema import Scenario
 
@@ -179,7 +180,7 @@ def _allowed_keys() -> dict[tuple, list[str]]:
     from satsim.scenario import schema
 
     table: dict[tuple, list[str]] = {(): list(Scenario.model_fields)}
-    table[("analysis",)] = list(schema.Analysis.model_fields)
+    table[("analysis",)] = [*schema.Analysis.model_fields, *with_settings()]
     table[("analysis", "settle")] = list(schema.Settle.model_fields)
     table[("analysis", "dwell")] = list(schema.Dwell.model_fields)
     table[("analysis", "frequencies_hz")] = list(schema.FrequencyGrid.model_fields)

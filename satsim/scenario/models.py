@@ -8,6 +8,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
+from satsim.errors import ScenarioError
 from satsim.scenario.base import (
     MAX_EDGE_POINTS,
     MAX_PLATE_MESH,
@@ -459,3 +460,19 @@ def wheel_count(model: LumpedModel | PlateModel | IsolatorModel | CubeModel) -> 
     if isinstance(model, CubeModel):
         return len(model.wheels)
     return 1 if isinstance(model, IsolatorModel) else 0
+
+
+def mount_of(model: Model, override: str | None = None) -> Mount:
+    """Where a run-up's or speed map's wheels are mounted: ``override`` (a caller's choice,
+    e.g. run_runup's ``mount``), else ``model.mount`` where the model has it (isolator
+    models), else the isolator.
+
+    Raises:
+      ScenarioError: ``override`` is not a mount.
+    """
+    if override is None:
+        return Mount(getattr(model, "mount", Mount.ISOLATOR))
+    if override not in tuple(Mount):
+        raise ScenarioError(f"model.mount: {override!r} is not allowed; allowed: "
+                            f"{', '.join(repr(m.value) for m in Mount)}")
+    return Mount(override)

@@ -28,12 +28,9 @@ from satsim.scenario.analysis import (  # noqa: F401 (the schema's public names)
     SpeedProfile,
 )
 from satsim.scenario.base import (  # noqa: F401 (the schema's public names)
-    FRF_METHODS,
     MAX_PLATE_MESH,
     MAX_TIME_STEPS,
     MIN_STEPS_PER_PERIOD,
-    TIME_DOMAIN_FRF_METHODS,
-    WHEEL_METHODS,
     Axis,
     BottomJoint,
     Boundary,
@@ -52,6 +49,7 @@ from satsim.scenario.base import (  # noqa: F401 (the schema's public names)
     SpeedControl,
     Strict,
 )
+from satsim.scenario.methods import MethodRules, allowed_text, declare, described, where
 from satsim.scenario.models import (  # noqa: F401 (the schema's public names)
     Core,
     Cube,
@@ -71,6 +69,7 @@ from satsim.scenario.models import (  # noqa: F401 (the schema's public names)
     Ply,
     Stage,
     WheelUnit,
+    mount_of,
     wheel_count,
 )
 from satsim.scenario.ranges import Magnification
@@ -138,25 +137,30 @@ class Scenario(Strict):
 def time_steps(a: Analysis) -> tuple[float, str]:
     """Time steps of one run of ``a``'s method (per drive input and multisine run; 0 for the
     frequency domain) and how to shorten it (for messages)."""
-    h = a.timestep_s
-    if a.method is Method.RUN_UP:
-        return (a.run_up.profile.duration_s / h,
-                ("analysis.run_up.profile.duration_s / timestep_s; raise timestep_s or shorten "
-                "duration_s"))
-    if a.method is Method.MULTISINE:
-        ms = a.multisine
-        per_period = max(2.0, round(1.0 / (ms.resolution_hz * h)))
-        return ((ms.settle_periods + ms.periods) * per_period,
-                ("(settle_periods + periods) / (resolution_hz * timestep_s) of "
-                "analysis.multisine; raise timestep_s or resolution_hz, or take fewer periods"))
-    if a.method is Method.SINE_DWELL:
-        f = a.frequencies()
-        settle = np.maximum(a.settle.cycles / f, a.settle.min_time_s)
-        window = np.ceil(np.maximum(a.dwell.cycles, a.dwell.min_time_s * f) - 1e-9) / f
-        return (float(np.sum(settle + window) / h),
-                ("every line's settling and dwell / timestep_s; raise timestep_s, shorten "
-                "analysis.settle or analysis.dwell, or take fewer or higher frequencies"))
-    return 0.0, ""
+    return a.rules.time_steps(a)
+
+
+def _runup_steps(a: Analysis) -> tuple[float, str]:
+    return (a.run_up.profile.duration_s / a.timestep_s,
+            ("analysis.run_up.profile.duration_s / timestep_s; raise timestep_s or shorten "
+             "duration_s"))
+
+
+def _multisine_steps(a: Analysis) -> tuple[float, str]:
+    ms = a.multisine
+    per_period = max(2.0, round(1.0 / (ms.resolution_hz * a.timestep_s)))
+    return ((ms.settle_periods + ms.periods) * per_period,
+            ("(settle_periods + periods) / (resolution_hz * timestep_s) of "
+             "analysis.multisine; raise timestep_s or resolution_hz, or take fewer periods"))
+
+
+def _dwell_steps(a: Analysis) -> tuple[float, str]:
+    f = a.frequencies()
+    settle = np.maximum(a.settle.cycles / f, a.settle.min_time_s)
+    window = np.ceil(np.maximum(a.dwell.cycles, a.dwell.min_time_s * f) - 1e-9) / f
+    return (float(np.sum(settle + window) / a.timestep_s),
+            ("every line's settling and dwell / timestep_s; raise timestep_s, shorten "
+             "analysis.settle or analysis.dwell, or take fewer or higher frequencies"))
 
 
 def step_problems(a: Analysis) -> list[str]:
@@ -165,46 +169,67 @@ def step_problems(a: Analysis) -> list[str]:
     if steps <= MAX_TIME_STEPS:
         return []
     why, fix = what.split("; ", 1)
-    return [(f"analysis.timestep_s: {a.timestep_s:g} s makes the {a.method.value} run "
+    return [(f"analysis.timestep_s: {a.timestep_s:g} s makes the {a.method} run "
             f"{steps:.3g} time steps ({why}); allowed: at most {MAX_TIME_STEPS:.3g}; {fix}")]
 
 
-def method_problems(sc: Scenario) -> list[str]:
-    """Why the scenario's sections do not fit its ``analysis.method``, one "path: message"
-    per problem (empty when they fit): the excitation, model kind, wheel phases, time step
-    and study that the method needs."""
-    a, model, exc = sc.analysis, sc.model, sc.excitation
+def _phase_problems(sc: Scenario) -> list[str]:
+    """The wheels' phase lists against the model's wheel count."""
+    model, imb = sc.model, sc.excitation.imbalance
     problems = []
-    phases = exc.imbalance.phases_deg
     n = wheel_count(model)
-    if phases is not None and len(phases) != n:
+    if imb.phases_deg is not None and len(imb.phases_deg) != n:
         problems.append(
-            f"excitation.imbalance.phases_deg: {len(phases)} angle(s) given for the "
+            f"excitation.imbalance.phases_deg: {len(imb.phases_deg)} angle(s) given for the "
             f"{n} wheel(s) of model.kind {model.kind!r}; allowed: a list of {n} "
             f"angle(s) in degrees, one per wheel in model order")
-    dynamic = exc.imbalance.dynamic_phase_deg
+    dynamic = imb.dynamic_phase_deg
     if isinstance(dynamic, list) and len(dynamic) != n:
         problems.append(
             f"excitation.imbalance.dynamic_phase_deg: {len(dynamic)} angle(s) given for the "
             f"{n} wheel(s) of model.kind {model.kind!r}; allowed: one angle in degrees for "
             f"every wheel, or a list of {n}, one per wheel in model order")
-    problems += step_problems(a)
-    if a.method not in WHEEL_METHODS:
-        if exc.kind is not ExcitationKind.UNIT_FORCE:
-            problems.append(
-                f"excitation.kind: {exc.kind.value!r} drives run-ups and speed maps only; "
-                f"analysis.method {a.method.value!r} drives unit forces; allowed: "
-                f"'unit_force' (or analysis.method: 'run_up' or 'speed_map')")
-        return problems
-    what = "a run-up" if a.method is Method.RUN_UP else "a speed map"
+    return problems
+
+
+def _drive_problems(sc: Scenario) -> list[str]:
+    """The excitation and model kind the method's drive needs (MethodRules.wheels)."""
+    a, model, exc = sc.analysis, sc.model, sc.excitation
+    rules = a.rules
+    if not rules.wheels:
+        if exc.kind is ExcitationKind.UNIT_FORCE:
+            return []
+        return [f"excitation.kind: {exc.kind.value!r} drives run-ups and speed maps only; "
+                f"analysis.method {a.method!r} drives unit forces; allowed: "
+                f"'unit_force' (or analysis.method: {allowed_text(where('wheels'))})"]
+    problems = []
     if exc.kind is not ExcitationKind.IMBALANCE:
-        problems.append(f"excitation.kind: {exc.kind.value!r} cannot drive {what}; "
-                        f"allowed: 'imbalance'")
+        problems.append(f"excitation.kind: {exc.kind.value!r} cannot drive "
+                        f"{described(rules)}; allowed: 'imbalance'")
     if not isinstance(model, IsolatorModel | CubeModel):
-        problems.append(f"model.kind: {a.method.value} needs a flywheel model; allowed: "
+        problems.append(f"model.kind: {a.method} needs a flywheel model; allowed: "
                         f"'isolator', 'cube'; got {model.kind!r}")
-    if a.method is Method.SPEED_MAP:
-        return problems + speed_map_problems(sc)
+    return problems
+
+
+def method_problems(sc: Scenario) -> list[str]:
+    """Why the scenario's sections do not fit its ``analysis.method``, one "path: message"
+    per problem (empty when they fit): the wheel phases, time steps, excitation and model
+    kind that the method needs (its MethodRules), then the method's own rules."""
+    rules = sc.analysis.rules
+    problems = _phase_problems(sc) + step_problems(sc.analysis) + _drive_problems(sc)
+    problems += rules.problems(sc)
+    if sc.study is not None and not rules.own_study:
+        problems.append(f"study: a scenario's own study section is not supported with "
+                        f"analysis.method {sc.analysis.method!r} (one run per scenario); "
+                        f"allowed with {allowed_text(where('own_study'))}")
+    return problems
+
+
+def runup_problems(sc: Scenario) -> list[str]:
+    """What ``analysis.method: run_up`` needs beyond a flywheel model and imbalance."""
+    a, model, exc = sc.analysis, sc.model, sc.excitation
+    problems = []
     rpm = a.run_up.top_speed_rpm()
     if isinstance(model, CubeModel) and a.run_up.motor_reaction == MotorReaction.STRUCTURE:
         speed = rpm * 2 * np.pi / 60.0  # each wheel's momentum: polar inertia m r^2 / 2 x speed
@@ -225,9 +250,6 @@ def method_problems(sc: Scenario) -> list[str]:
             f"timestep_s = {a.timestep_s:g} cannot resolve: allowed frequencies are "
             f"<= 1/({MIN_STEPS_PER_PERIOD} * timestep_s) = {limit:g} Hz; lower the timestep, "
             f"the speed or the orders")
-    if sc.study is not None:
-        problems.append("study: not supported with analysis.method 'run_up' (one run-up per "
-                        "run); allowed with 'sine_dwell', 'frequency_domain', 'multisine'")
     return problems
 
 
@@ -242,7 +264,7 @@ def speed_map_problems(sc: Scenario) -> list[str]:
             f"analysis.speed_map.wheel_ranges_rpm: {len(ranges)} range(s) given for the {n} "
             f"wheel(s) of model.kind {model.kind!r}; allowed: a list of {n} [start_rpm, "
             f"stop_rpm] pairs, one per wheel in model order")
-    if getattr(model, "mount", Mount.ISOLATOR) == Mount.RIGID:
+    if mount_of(model) == Mount.RIGID:
         problems.append("model.mount: 'rigid' has nothing to map (the mount force is the "
                         "wheel's load itself); allowed with analysis.method 'speed_map': "
                         "'isolator'")
@@ -251,8 +273,16 @@ def speed_map_problems(sc: Scenario) -> list[str]:
     if not sc.excitation.imbalance.orders():
         problems.append("excitation.imbalance: static, dynamic and every harmonic are zero: a "
                         "speed map has no load to map; allowed: any of them > 0")
-    if sc.study is not None:
-        problems.append("study: a scenario's own study section is not supported with "
-                        "analysis.method 'speed_map'; allowed with 'sine_dwell', "
-                        "'frequency_domain', 'multisine'")
     return problems
+
+
+# ------------------------------------------------------------------- the built-in methods
+declare(MethodRules(Method.SINE_DWELL.value, frf=True, time_domain=True,
+                    time_steps=_dwell_steps))
+declare(MethodRules(Method.FREQUENCY_DOMAIN.value, frf=True))
+declare(MethodRules(Method.MULTISINE.value, frf=True, time_domain=True,
+                    time_steps=_multisine_steps))
+declare(MethodRules(Method.RUN_UP.value, what="a run-up", wheels=True, own_study=False,
+                    studies=False, problems=runup_problems, time_steps=_runup_steps))
+declare(MethodRules(Method.SPEED_MAP.value, what="a speed map", wheels=True, own_study=False,
+                    problems=speed_map_problems))

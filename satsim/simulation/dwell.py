@@ -11,13 +11,14 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
 from satsim.scenario.schema import Analysis, InitialState
 from satsim.simulation import linear
+from satsim.simulation.drive import drive_fundamental, drive_samples, feedthrough
 from satsim.simulation.harmonic import fit_harmonic
 from satsim.simulation.plant import Plant
+from satsim.simulation.records import Recording, Trace, divergence_message, dwell_trace
 from satsim.simulation.stepping import run_chunked, state_at
 from satsim.simulation.threads import one_thread, thread_count
 
@@ -43,43 +44,13 @@ def plan_dwell(freq_hz: float, analysis: Analysis) -> DwellPlan:
     # Whole periods in the window keep the sin/cos columns orthogonal.
     window_t = max(analysis.dwell.cycles * period, analysis.dwell.min_time_s)
     window_t = math.ceil(window_t / period - 1e-9) * period
-    return DwellPlan(freq_hz, int(round(settle_t / h)), max(int(round(window_t / h)), 4))
+    return DwellPlan(freq_hz, round(settle_t / h), max(round(window_t / h), 4))
 
 
 def simulated_time(freqs_hz: np.ndarray, analysis: Analysis) -> float:
     """Simulated seconds of one input's dwells at ``freqs_hz``, summed (what ``sine_dwells``
     reports progress in)."""
     return sum(plan_dwell(float(f), analysis).total for f in freqs_hz) * analysis.timestep_s
-
-
-@dataclass(frozen=True)
-class Recording:
-    """What to keep of each dwell for logs: the last ``periods`` periods of the window,
-    ``frames_per_period`` samples per period (decimated from the time steps)."""
-
-    frames_per_period: int = 16
-    periods: float = 2.0
-
-
-@dataclass(frozen=True)
-class Trace:
-    """Decimated samples of one dwell (for MCAP / Rerun logs).
-
-    Attributes:
-      freq_hz: drive frequency; input_name: the driven input.
-      time_s: (n,) step start times; drive_n: (n,) ctrl held over that step (N);
-      sensordata: (n x nsensordata) sensors at time_s (computed with that step's ctrl).
-      state_time_s: (n,) time after the step; qpos (n x nq), qvel (n x nv) at state_time_s.
-    """
-
-    freq_hz: float
-    input_name: str
-    time_s: np.ndarray
-    drive_n: np.ndarray
-    sensordata: np.ndarray
-    state_time_s: np.ndarray
-    qpos: np.ndarray
-    qvel: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -104,21 +75,6 @@ class DwellResult:
     traces: tuple[Trace, ...] = ()
 
 
-def drive_samples(omega: np.ndarray, t_start: np.ndarray, h: float) -> np.ndarray:
-    """Control held over each step [t, t+h]: the sine sampled at the step midpoint.
-
-    MuJoCo holds ctrl constant over a step (zero-order hold). Sampling at the midpoint centres
-    each hold on its sample, so the held staircase has no delay; its fundamental is
-    sinc(f h) sin(wt) (see ``drive_fundamental``).
-    """
-    return np.sin(omega * (t_start + 0.5 * h))
-
-
-def drive_fundamental(freq_hz: float, h: float) -> float:
-    """Amplitude of the held drive's fundamental per unit amplitude: sin(pi f h) / (pi f h)."""
-    return float(np.sinc(freq_hz * h))
-
-
 def initial_states(plant: Plant, lin: linear.LinearModel, plans: list[DwellPlan],
                    analysis: Analysis, input_index: int) -> np.ndarray:
     """Full-physics initial state per frequency (n_freqs x nstate).
@@ -137,28 +93,6 @@ def initial_states(plant: Plant, lin: linear.LinearModel, plans: list[DwellPlan]
         else:
             out.append(state_at(plant.model, np.zeros(lin.nv), np.zeros(lin.nv)))
     return np.array(out)
-
-
-def divergence_message(plant: Plant, lin: linear.LinearModel, analysis: Analysis,
-                       context: str, step: int, last_state: np.ndarray) -> str:
-    """Which element, which step, what to change: for a simulation that blew up."""
-    m = plant.model
-    nq = m.nq
-    qvel = last_state[1 + nq: 1 + nq + m.nv]
-    dof = int(np.nanargmax(np.abs(np.nan_to_num(qvel, nan=np.inf))))
-    jnt = int(m.dof_jntid[dof])
-    body = int(m.dof_bodyid[dof])
-    jname = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, jnt) or f"#{jnt}"
-    bname = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, body) or f"#{body}"
-    wmax = linear.max_angular_frequency(lin)
-    h = analysis.timestep_s
-    hint = (f"the highest natural frequency of the model is {wmax / (2 * np.pi):.4g} Hz, so an "
-            f"explicit integrator needs analysis.timestep_s < 2/omega_max = {2 / wmax:.3g} s "
-            f"(now {h:g} s): reduce analysis.timestep_s") if wmax > 0 else "reduce the timestep"
-    return (f"simulation diverged ({context}) at step {step} "
-            f"(t = {step * h:.6g} s): largest velocity in DOF {dof} (joint '{jname}', body "
-            f"'{bname}'); {hint}, or use analysis.integrator: implicitfast where the model "
-            f"allows it")
 
 
 def sine_dwell(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, analysis: Analysis,
@@ -191,11 +125,58 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     Returns:
       one DwellResult per input, in the order of ``input_indices``.
     """
-    m = plant.model
-    h = analysis.timestep_s
     freq_plans = [plan_dwell(float(f), analysis) for f in freqs_hz]
+    batch = _batch(freq_plans, input_indices, analysis)
+    windows, kept = _step_batch(plant, lin, analysis, batch, freq_plans, input_indices,
+                                progress, record)
+    fitted = _fit_batch(plant, lin, analysis, batch, windows)
+    results = []
+    nf, n_out = len(freq_plans), len(plant.output_names)
+    for k, j in enumerate(input_indices):
+        rows = range(k * nf, (k + 1) * nf)
+        response, residual = (np.array([fitted[i][c] for i in rows]).reshape(nf, n_out)
+                              for c in range(2))
+        traces = ()
+        if kept is not None:
+            traces = tuple(dwell_trace(plant.model, batch.plans[i].freq_hz,
+                                       plant.input_names[j], kept[i]) for i in rows)
+        results.append(DwellResult(np.array([p.freq_hz for p in freq_plans]), response,
+                                   residual, np.array([p.total for p in freq_plans]), traces))
+    return results
+
+
+@dataclass(frozen=True)
+class _Batch:
+    """The dwells of one batch: member i drives input ``member_input[i]`` on ``plans[i]``
+    at ``omega[i]`` (rad/s), its held drive's fundamental ``fundamental[i]`` times the
+    sample amplitude."""
+
+    plans: list[DwellPlan]
+    member_input: np.ndarray
+    omega: np.ndarray
+    fundamental: np.ndarray
+    amp: float
+    h: float
+
+
+def _batch(freq_plans: list[DwellPlan], input_indices: list[int], analysis: Analysis) -> _Batch:
+    """Every (input, frequency) of ``sine_dwells`` as one batch of members."""
+    h = analysis.timestep_s
     plans = [p for _ in input_indices for p in freq_plans]  # member = (input, frequency)
-    member_input = np.repeat(np.asarray(input_indices, dtype=int), len(freq_plans))
+    return _Batch(plans=plans,
+                  member_input=np.repeat(np.asarray(input_indices, dtype=int), len(freq_plans)),
+                  omega=2 * np.pi * np.array([p.freq_hz for p in plans]),
+                  fundamental=np.array([drive_fundamental(p.freq_hz, h) for p in plans]),
+                  amp=analysis.force_amplitude_n, h=h)
+
+
+def _step_batch(plant: Plant, lin: linear.LinearModel, analysis: Analysis, batch: _Batch,
+                freq_plans: list[DwellPlan], input_indices: list[int],
+                progress: Callable[[int], None] | None, record: Recording | None
+                ) -> tuple[list[np.ndarray], list[list[tuple]] | None]:
+    """Step every member; its window's [W0 s + offset, W1 s] and (``record``) kept frames."""
+    plans, member_input, omega, amp, h = (batch.plans, batch.member_input, batch.omega,
+                                          batch.amp, batch.h)
     patterns = plant.G[member_input]  # ctrl per unit drive, (members x nu)
     n_out = len(plant.output_names)
     # Per sample: the sensor part W0 s + offset and the rate part W1 s (differentiated after
@@ -203,10 +184,7 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     W = np.vstack([plant.W0, plant.W1])
     offsets = np.concatenate([plant.offsets, np.zeros(n_out)])
     windows = [np.empty((p.window, 2 * n_out)) for p in plans]
-    omega = 2 * np.pi * np.array([p.freq_hz for p in plans])
-    amp = analysis.force_amplitude_n
     feeds = {j: feedthrough(plant, lin, j) for j in input_indices}
-    fundamental = np.array([drive_fundamental(p.freq_hz, h) for p in plans])
     keep = [_record_steps(p, h, record) for p in plans] if record else None
     kept: list[list[tuple]] = [[] for _ in plans]
 
@@ -218,7 +196,7 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
         drive = amp * drive_samples(omega[i], t, h)
         # Sensors read the held sample u_k at t_k; replace it by the drive's fundamental at
         # t_k so direct-feedthrough outputs share the states' timing.
-        u_fund = amp * fundamental[i] * np.sin(omega[i] * t)
+        u_fund = amp * batch.fundamental[i] * np.sin(omega[i] * t)
         y = sens @ W.T + offsets + np.outer(u_fund - drive, feeds[member_input[i]])
         lo = plans[i].settle - step0  # index of the first window sample in this chunk
         take = slice(max(lo, 0), len(t))
@@ -236,63 +214,38 @@ def sine_dwells(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
                                   step, last)
 
     x0 = np.vstack([initial_states(plant, lin, freq_plans, analysis, j) for j in input_indices])
-    run_chunked(m, x0, np.array([p.total for p in plans]), control, on_chunk, timestep=h,
-                nthread=analysis.threads, diverged=diverged,
+    run_chunked(plant.model, x0, np.array([p.total for p in plans]), control, on_chunk,
+                timestep=h, nthread=analysis.threads, diverged=diverged,
                 step_progress=(lambda k: progress(k * h)) if progress else None)
+    return windows, (kept if keep is not None else None)
 
+
+def _fit_batch(plant: Plant, lin: linear.LinearModel, analysis: Analysis, batch: _Batch,
+               windows: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Each member's response and the bound on what its window's unexplained part can have
+    put into it (``residual_bound``)."""
     model_poles = lin.free_decay_poles
 
     def fits(i: int) -> tuple[np.ndarray, np.ndarray]:
-        """Response of dwell i and the bound on what the window's unexplained part can
-        have put into it."""
-        plan = plans[i]
-        t = (plan.settle + np.arange(plan.window)) * h
-        scale = amp * fundamental[i]
+        plan = batch.plans[i]
+        t = (plan.settle + np.arange(plan.window)) * batch.h
+        scale = batch.amp * batch.fundamental[i]
         fit = fit_harmonic(t, windows[i], plan.freq_hz, model_poles)
-        combine = _combiner(plant, plan.freq_hz, scale, int(member_input[i]))
+        combine = _combiner(plant, plan.freq_hz, scale, int(batch.member_input[i]))
         return combine(fit.amplitude), residual_bound(fit.residual_rms, plan.freq_hz, scale)
 
     # The least-squares fits release the GIL: spread them over the same threads as the steps,
     # each with a one-thread BLAS (nested BLAS threads oversubscribe the cores).
     with one_thread(), ThreadPoolExecutor(max_workers=thread_count(analysis.threads)) as pool:
-        fitted = list(pool.map(fits, range(len(plans))))
-    results = []
-    nf = len(freq_plans)
-    for k, j in enumerate(input_indices):
-        rows = range(k * nf, (k + 1) * nf)
-        response, residual = (np.array([fitted[i][c] for i in rows]).reshape(nf, n_out)
-                              for c in range(2))
-        traces = ()
-        if keep is not None:
-            traces = tuple(_trace(m, plans[i].freq_hz, plant.input_names[j], kept[i])
-                           for i in rows)
-        results.append(DwellResult(np.array([p.freq_hz for p in freq_plans]), response,
-                                   residual, np.array([p.total for p in freq_plans]), traces))
-    return results
+        return list(pool.map(fits, range(len(batch.plans))))
 
 
 def _record_steps(plan: DwellPlan, h: float, record: Recording) -> np.ndarray:
     steps_per_period = 1.0 / (plan.freq_hz * h)
-    decim = max(1, int(round(steps_per_period / record.frames_per_period)))
-    count = int(round(record.periods * steps_per_period))
+    decim = max(1, round(steps_per_period / record.frames_per_period))
+    count = round(record.periods * steps_per_period)
     start = max(plan.settle, plan.total - count)
     return np.arange(start, plan.total, decim)
-
-
-def _trace(m: mujoco.MjModel, freq_hz: float, input_name: str, parts: list[tuple]) -> Trace:
-    t, u, s, x = (np.concatenate([p[k] for p in parts]) for k in range(4))
-    nq, nv = m.nq, m.nv
-    return Trace(freq_hz=freq_hz, input_name=input_name, time_s=t, drive_n=u, sensordata=s,
-                 state_time_s=x[:, 0], qpos=x[:, 1:1 + nq], qvel=x[:, 1 + nq:1 + nq + nv])
-
-
-def feedthrough(plant: Plant, lin: linear.LinearModel, input_index: int) -> np.ndarray:
-    """Direct feedthrough of the drive into [W0 s, W1 s], W Sa M^-1 B, (2 n_outputs,).
-
-    Non-zero for accelerations of driven bodies: their sensor reads the force of the same step.
-    """
-    acc = lin.Sa @ np.linalg.solve(lin.M, lin.B[:, input_index])
-    return np.concatenate([plant.W0 @ acc, plant.W1 @ acc])
 
 
 def residual_bound(residual_rms: np.ndarray, freq_hz: float, scale: float) -> np.ndarray:

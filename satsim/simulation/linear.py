@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import functools
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import mujoco
@@ -74,6 +75,13 @@ class LinearModel:
     def free_decay_poles(self) -> np.ndarray:
         """``poles(self)``, computed once: every dwell of every input fits the same decays."""
         return poles(self)
+
+
+def lanczos_start(n: int) -> np.ndarray:
+    """A fixed start vector for ARPACK's Lanczos (n,): its default start is drawn from the
+    operating system's entropy, which moved modes and the speed maps built on them by ~1e-9
+    from one run to the next; a seeded random vector has a part along every mode."""
+    return np.random.default_rng(0).standard_normal(n)
 
 
 @numerical.stage("linearisation")
@@ -189,13 +197,7 @@ def _coloured_jacobians(m: mujoco.MjModel, d: mujoco.MjData, qvel0: np.ndarray):
     from the model (``fixed_tendons``); the rest is differenced on a copy without them. The
     directional check differences the whole model ``m``, so it checks the sum.
     """
-    tendons = fixed_tendons.linear_fixed_tendons(m)
-    rest = fixed_tendons.without(m, tendons) if len(tendons.ids) else m
-    rest_data = d
-    if len(tendons.ids):
-        rest_data = mujoco.MjData(rest)
-        rest_data.ctrl[:] = d.ctrl  # the base controls (a speed servo's set point) and
-        rest_data.act[:] = d.act  # activations the linearisation is about
+    tendons, rest, rest_data = _split_linear_tendons(m, d)
     pat = sparsity.inverse_dynamics_pattern(rest)
     if pat is None or (np.any(qvel0) and _has_angular_momentum_sensor(rest)):
         return None
@@ -252,17 +254,38 @@ def _coloured_jacobians(m: mujoco.MjModel, d: mujoco.MjData, qvel0: np.ndarray):
         K, C = (K + Kt).tocsr(), (C + Ct).tocsr()
     # Directional check: a random direction differenced as a whole, on the whole model, must
     # match the assembly.
+    if not _directional_check(lambda u, kind: centred(u, kind, m, d), nv,
+                              (("q", K, Sq), ("v", C, Sv), ("a", None, Sa))):
+        return None
+    return K, C, Sq, Sv, Sa, n_colours
+
+
+def _split_linear_tendons(m: mujoco.MjModel, d: mujoco.MjData):
+    """(linear fixed tendons of ``m``, the model without them, data for it at ``d``'s controls)."""
+    tendons = fixed_tendons.linear_fixed_tendons(m)
+    rest = fixed_tendons.without(m, tendons) if len(tendons.ids) else m
+    rest_data = d
+    if len(tendons.ids):
+        rest_data = mujoco.MjData(rest)
+        rest_data.ctrl[:] = d.ctrl  # the base controls (a speed servo's set point) and
+        rest_data.act[:] = d.act  # activations the linearisation is about
+    return tendons, rest, rest_data
+
+
+def _directional_check(centred: Callable[[np.ndarray, str], tuple[np.ndarray, np.ndarray]],
+                       nv: int, maps: tuple) -> bool:
+    """True where ``centred`` along a random direction matches each (kind, F, S) of ``maps``."""
     u = np.random.default_rng(0).standard_normal(nv)
-    for kind, F, S in (("q", K, Sq), ("v", C, Sv), ("a", None, Sa)):
-        df, ds = centred(u, kind, m, d)
+    for kind, F, S in maps:
+        df, ds = centred(u, kind)
         for A, got in ((F, df), (S, ds)):
             if A is None:
                 continue
             want = A @ u
             scale = abs(A) @ np.abs(u)
             if np.any(np.abs(got - want) > COLOUR_CHECK_RTOL * scale.max(initial=0.0) + 1e-12):
-                return None
-    return K, C, Sq, Sv, Sa, n_colours
+                return False
+    return True
 
 
 def _has_angular_momentum_sensor(m: mujoco.MjModel) -> bool:
@@ -466,7 +489,8 @@ def modes(lin: LinearModel, count: int | None = None) -> Modes:
         # and, being small, leaves the cluster at zero well separated from the first flexible
         # modes (a large shift merged them and Lanczos lost some of the zero modes).
         sigma = -SHIFT_RAD_S**2
-        lam, phi = scipy.sparse.linalg.eigsh(Ks, k=n, M=Ms, sigma=sigma, which="LM")
+        lam, phi = scipy.sparse.linalg.eigsh(Ks, k=n, M=Ms, sigma=sigma, which="LM",
+                                             v0=lanczos_start(Ks.shape[0]))
         order = np.argsort(lam)
         lam, phi = lam[order], phi[:, order]
         w = np.sqrt(np.clip(lam, 0.0, None))

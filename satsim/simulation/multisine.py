@@ -26,15 +26,10 @@ import scipy.sparse.linalg
 from satsim import numerical
 from satsim.scenario.schema import Analysis, InitialState, Integrator, MultisinePhases
 from satsim.simulation import krylov, linear, transient
-from satsim.simulation.dwell import (
-    Recording,
-    Trace,
-    divergence_message,
-    drive_fundamental,
-    feedthrough,
-)
+from satsim.simulation.drive import drive_fundamental, feedthrough
 from satsim.simulation.krylov import apply_basis, extend_basis, pencil_residuals, pencil_solve
 from satsim.simulation.plant import Plant
+from satsim.simulation.records import Recording, Trace, divergence_message
 from satsim.simulation.stepping import run_chunked, state_at
 from satsim.simulation.threads import thread_count
 
@@ -159,7 +154,128 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     re-solving them for the initial state when the caller has them already. ``progress`` is
     called with the simulated seconds stepped since the last call (``simulated_time`` in all).
     """
-    ms = analysis.multisine
+    setup = _setup(plant, lin, freqs_hz, analysis, input_index, progress, record)
+    runs = run_count(analysis)
+    # The joins' check knows positions and velocities: a model with actuator activations
+    # steps whole periods instead (at least two runs, so it still has a check).
+    if splits_period(analysis) and plant.model.na == 0:
+        return _split_period(setup, min(runs, setup.N), unit_states)
+    if splits_period(analysis):  # counted for a split period: whole periods need two
+        runs = max(runs, 2)
+    return _whole_periods(setup, runs, unit_states)
+
+
+@dataclass(frozen=True)
+class _Setup:
+    """What both multisine algorithms share: the design, one period of the drive, the
+    output maps and the recording settings.
+
+    Attributes:
+      w: (K,) line frequencies (rad/s).
+      held: (N,) one period of the held drive (sampled at step midpoints).
+      fund: (N,) one period of the drive's fundamentals (sinc-corrected) at the steps.
+      drive: (K x 1) complex drive per line (amplitude, sinc and phase).
+      pattern: (nu,) ctrl per unit drive of the input.
+      W, offsets: the sensor and rate maps stacked (2 n_outputs x nsensordata) and their
+        offsets; feed: (n_outputs,) the input's direct feedthrough.
+      decim: record every decim-th step of the kept period (1 without a Recording).
+    """
+
+    plant: Plant
+    lin: linear.LinearModel
+    analysis: Analysis
+    des: MultisineDesign
+    input_index: int
+    amp: float
+    w: np.ndarray
+    held: np.ndarray
+    fund: np.ndarray
+    drive: np.ndarray
+    pattern: np.ndarray
+    W: np.ndarray
+    offsets: np.ndarray
+    feed: np.ndarray
+    decim: int
+    record: Recording | None
+    progress: Callable[[float], None] | None
+
+    @property
+    def h(self) -> float:
+        """Time step (s)."""
+        return self.analysis.timestep_s
+
+    @property
+    def N(self) -> int:
+        """Steps per period."""
+        return self.des.steps_per_period
+
+    @property
+    def n_out(self) -> int:
+        """Number of outputs."""
+        return len(self.plant.output_names)
+
+    def starts(self, runs: int) -> np.ndarray:
+        """First step of each of ``runs`` runs, evenly spaced over the period."""
+        return np.array([round(r * self.N / runs) for r in range(runs)])
+
+    def initial_states(self, start: np.ndarray, unit_states: np.ndarray | None) -> np.ndarray:
+        """Full-physics state of each run at its start step (``_initial_states``)."""
+        return _initial_states(self.plant, self.lin, self.des, self.analysis, self.amp, start,
+                               self.input_index, unit_states)
+
+    def outputs(self, phase: np.ndarray, sens: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The held drive u and the recorded columns y (W s + offsets + feedthrough of the
+        fundamental less the held drive) of a chunk's steps at phases ``phase``."""
+        u = self.held[phase]
+        return u, sens @ self.W.T + self.offsets + np.outer(self.fund[phase] - u, self.feed)
+
+    def step(self, x0: np.ndarray, start: np.ndarray, steps_of: np.ndarray,
+             on_chunk: Callable) -> None:
+        """Step every run (one thread each) from ``x0``, run r from phase ``start[r]`` for
+        ``steps_of[r]`` steps, each chunk to ``on_chunk`` (``stepping.run_chunked``)."""
+        h, N, plant, progress = self.h, self.N, self.plant, self.progress
+
+        def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
+            steps = (np.rint(t / h).astype(int) + start[idx][:, None]) % N
+            return self.held[steps][:, :, None] * self.pattern[None, None, :]
+
+        run_chunked(plant.model, x0, steps_of, control, on_chunk, timestep=h,
+                    nthread=len(start),
+                    diverged=lambda i, k, s: divergence_message(plant, self.lin, self.analysis,
+                                                                "multisine", k, s),
+                    step_progress=(lambda k: progress(k * h)) if progress else None)
+
+    def lines(self, F: np.ndarray) -> np.ndarray:
+        """Outputs per unit drive from the DFT sum_n y_n e^(-i w n h) of the recorded
+        columns over one period (absolute step n)."""
+        n_out = self.n_out
+        Z = 1j * (2.0 / self.N) * F  # Im-convention amplitudes
+        return (Z[:, :n_out] + 1j * self.w[:, None] * Z[:, n_out:]) / self.drive
+
+    def per_period(self, block: np.ndarray, t0: float) -> np.ndarray:
+        """FRF per line of one period of recorded columns starting at absolute time t0."""
+        F = np.fft.rfft(block, axis=0)[self.des.harmonics]  # (K x 2 n_out)
+        return (self.lines(F * np.exp(-1j * self.w * t0)[:, None])
+                + self.plant.Wu[:, self.input_index][None, :])
+
+    def traces(self, kept: list[tuple]) -> tuple[Trace, ...]:
+        """The kept (time, drive, sensors, state) frames in time order as one Trace."""
+        if self.record is None or not kept:
+            return ()
+        t, u, s, x = (np.concatenate([p[k] for p in kept]) for k in range(4))
+        order = np.argsort(t, kind="stable")
+        t, u, s, x = t[order], u[order], s[order], x[order]
+        m = self.plant.model
+        return (Trace(freq_hz=float(self.des.resolution_hz),
+                      input_name=self.plant.input_names[self.input_index],
+                      time_s=t, drive_n=u, sensordata=s, state_time_s=x[:, 0],
+                      qpos=x[:, 1:1 + m.nq], qvel=x[:, 1 + m.nq:1 + m.nq + m.nv]),)
+
+
+def _setup(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray, analysis: Analysis,
+           input_index: int, progress: Callable[[float], None] | None,
+           record: Recording | None) -> _Setup:
+    """Design the multisine and sample one period of its drive (see _Setup)."""
     h = analysis.timestep_s
     des = design(freqs_hz, analysis)
     N = des.steps_per_period
@@ -167,101 +283,83 @@ def run_multisine(plant: Plant, lin: linear.LinearModel, freqs_hz: np.ndarray,
     amp = analysis.force_amplitude_n
     sinc = np.array([drive_fundamental(f, h) for f in des.freqs_hz])
     n_step = np.arange(N)
-    # One period of the held drive (sampled at step midpoints) and of its fundamentals.
-    held = amp * _sum_sines(w, des.phases, (n_step + 0.5) * h)
-    fund = amp * _sum_sines(w, des.phases, n_step * h, sinc)
-    # The joins' check knows positions and velocities: a model with actuator activations
-    # steps whole periods instead (at least two runs, so it still has a check).
-    split = splits_period(analysis) and plant.model.na == 0
-    periods = ms.settle_periods + ms.periods
-    total = periods * N
-    runs = run_count(analysis)
-    if split:
-        runs = min(runs, N)
-    elif splits_period(analysis):  # counted for a split period: whole periods need two
-        runs = max(runs, 2)
-    start = np.array([round(r * N / runs) for r in range(runs)])  # first step of each run
-    # Split: run r steps from its start to the next run's (the last to the period's end).
-    steps_of = np.diff(np.append(start, N)) if split else np.full(runs, total)
-    pattern = plant.G[input_index]
     n_out = len(plant.output_names)
-    W = np.vstack([plant.W0, plant.W1])
-    offsets = np.concatenate([plant.offsets, np.zeros(n_out)])
-    feed = feedthrough(plant, lin, input_index)
-    keep_from = 0 if split else (periods - min(ms.periods, 2)) * N  # the last (up to) two periods
-    # Split: one joined period, indexed by phase; else each run's kept periods.
-    window = (np.empty((N, 2 * n_out)) if split
-              else np.empty((runs, total - keep_from, 2 * n_out)))
     decim = (recording_decimation(N, h, float(des.freqs_hz.max()), record.frames_per_period)
              if record is not None else 1)
+    return _Setup(plant=plant, lin=lin, analysis=analysis, des=des, input_index=input_index,
+                  amp=amp, w=w, held=amp * _sum_sines(w, des.phases, (n_step + 0.5) * h),
+                  fund=amp * _sum_sines(w, des.phases, n_step * h, sinc),
+                  drive=(amp * sinc * np.exp(1j * des.phases))[:, None],
+                  pattern=plant.G[input_index], W=np.vstack([plant.W0, plant.W1]),
+                  offsets=np.concatenate([plant.offsets, np.zeros(n_out)]),
+                  feed=feedthrough(plant, lin, input_index), decim=decim, record=record,
+                  progress=progress)
+
+
+def _split_period(s: _Setup, runs: int, unit_states: np.ndarray | None) -> MultisineResult:
+    """Split one period between the runs (Euler, from its periodic orbit): the joined
+    period's DFT, and the joins' transient check (``junction_states``)."""
+    N, h = s.N, s.h
+    start = s.starts(runs)
+    steps_of = np.diff(np.append(start, N))  # run r steps from its start to the next run's
+    window = np.empty((N, 2 * s.n_out))  # the joined period, indexed by phase
     kept: list[tuple] = []
-    x0 = _initial_states(plant, lin, des, analysis, amp, start, input_index, unit_states)
-    if split:
-        x0[:, 0] = start * h  # the joined period's traces carry absolute times
+    x0 = s.initial_states(start, unit_states)
+    x0[:, 0] = start * h  # the joined period's traces carry absolute times
     ends = np.empty_like(x0)
 
-    def control(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
-        steps = (np.rint(t / h).astype(int) + start[idx][:, None]) % N
-        return held[steps][:, :, None] * pattern[None, None, :]
-
     def on_chunk(i, step0, t, ctrl, state, sens) -> None:
-        steps = np.arange(step0, step0 + len(t))
-        phase = (steps + start[i]) % N
-        u = held[phase]
-        y = sens @ W.T + offsets + np.outer(fund[phase] - u, feed)
-        if split:
-            window[phase] = y
-            rec = phase % decim == 0
-        else:
-            sel = steps >= keep_from
-            window[i, steps[sel] - keep_from] = y[sel]
-            last = steps >= total - N
-            rec = last & ((steps - (total - N)) % decim == 0) if i == 0 else np.zeros_like(last)
-        if record is not None and rec.any():
-            kept.append((phase[rec] * h if split else t[rec], u[rec], sens[rec], state[rec]))
+        phase = (np.arange(step0, step0 + len(t)) + start[i]) % N
+        u, y = s.outputs(phase, sens)
+        window[phase] = y
+        rec = phase % s.decim == 0
+        if s.record is not None and rec.any():
+            kept.append((phase[rec] * h, u[rec], sens[rec], state[rec]))
         if step0 + len(t) == steps_of[i]:
             ends[i] = state[-1]
 
-    run_chunked(plant.model, x0, steps_of, control, on_chunk, timestep=h,
-                nthread=runs,
-                diverged=lambda i, k, s: divergence_message(plant, lin, analysis, "multisine", k, s),
-                step_progress=(lambda k: progress(k * h)) if progress else None)
+    s.step(x0, start, steps_of, on_chunk)
+    response = s.per_period(window, 0.0)
+    # The transient the joins leave: its states' DFT, then the sensors' and outputs'.
+    lin = s.lin
+    jq, jv = _joins(s.plant.model, ends, x0[(np.arange(runs) + 1) % runs])
+    Q, V, A = junction_states(s.plant.model, lin, s.des.freqs_hz, h, start + steps_of, jq, jv)
+    S = Q @ lin.Sq.T + V @ lin.Sv.T + A @ lin.Sa.T
+    return MultisineResult(freqs_hz=s.des.freqs_hz, response=response,
+                           check=(response, response - s.lines(S @ s.W.T)),
+                           steps=int(steps_of.sum()), traces=s.traces(kept), runs=runs)
 
-    drive = (amp * sinc * np.exp(1j * des.phases))[:, None]
 
-    def lines(F: np.ndarray) -> np.ndarray:
-        """Outputs per unit drive from the DFT sum_n y_n e^(-i w n h) of the recorded
-        columns over one period (absolute step n)."""
-        Z = 1j * (2.0 / N) * F  # Im-convention amplitudes
-        return (Z[:, :n_out] + 1j * w[:, None] * Z[:, n_out:]) / drive
+def _whole_periods(s: _Setup, runs: int, unit_states: np.ndarray | None) -> MultisineResult:
+    """Every run steps every period from its own phase: the mean of the runs' last periods,
+    and the transient check of ``_run_check``."""
+    ms = s.analysis.multisine
+    N, h = s.N, s.h
+    periods = ms.settle_periods + ms.periods
+    total = periods * N
+    start = s.starts(runs)
+    steps_of = np.full(runs, total)
+    keep_from = (periods - min(ms.periods, 2)) * N  # the last (up to) two periods
+    window = np.empty((runs, total - keep_from, 2 * s.n_out))  # each run's kept periods
+    kept: list[tuple] = []
+    x0 = s.initial_states(start, unit_states)
 
-    def per_period(block: np.ndarray, t0: float) -> np.ndarray:
-        F = np.fft.rfft(block, axis=0)[des.harmonics]  # (K x 2 n_out)
-        return lines(F * np.exp(-1j * w * t0)[:, None]) + plant.Wu[:, input_index][None, :]
+    def on_chunk(i, step0, t, ctrl, state, sens) -> None:
+        steps = np.arange(step0, step0 + len(t))
+        u, y = s.outputs((steps + start[i]) % N, sens)
+        sel = steps >= keep_from
+        window[i, steps[sel] - keep_from] = y[sel]
+        last = steps >= total - N
+        rec = last & ((steps - (total - N)) % s.decim == 0) if i == 0 else np.zeros_like(last)
+        if s.record is not None and rec.any():
+            kept.append((t[rec], u[rec], sens[rec], state[rec]))
 
-    if split:
-        response = per_period(window, 0.0)
-        # The transient the joins leave: its states' DFT, then the sensors' and outputs'.
-        jq, jv = _joins(plant.model, ends, x0[(np.arange(runs) + 1) % runs])
-        Q, V, A = junction_states(plant.model, lin, des.freqs_hz, h, start + steps_of, jq, jv)
-        S = Q @ lin.Sq.T + V @ lin.Sv.T + A @ lin.Sa.T
-        check = (response, response - lines(S @ W.T))
-    else:
-        # Each run's time origin is its start step: the DFT phase is referred to absolute time.
-        last = [per_period(window[r, -N:], (start[r] + total - N) * h) for r in range(runs)]
-        response = np.mean(last, axis=0)
-        check = _run_check(window, last, per_period, start, keep_from, N, h)
-    traces = ()
-    if record is not None and kept:
-        t, u, s, x = (np.concatenate([p[k] for p in kept]) for k in range(4))
-        order = np.argsort(t, kind="stable")
-        t, u, s, x = t[order], u[order], s[order], x[order]
-        m = plant.model
-        traces = (Trace(freq_hz=float(des.resolution_hz), input_name=plant.input_names[input_index],
-                        time_s=t, drive_n=u, sensordata=s, state_time_s=x[:, 0],
-                        qpos=x[:, 1:1 + m.nq], qvel=x[:, 1 + m.nq:1 + m.nq + m.nv]),)
-    return MultisineResult(freqs_hz=des.freqs_hz, response=response, check=check,
-                           steps=int(steps_of.sum()), traces=traces, runs=runs)
+    s.step(x0, start, steps_of, on_chunk)
+    # Each run's time origin is its start step: the DFT phase is referred to absolute time.
+    last = [s.per_period(window[r, -N:], (start[r] + total - N) * h) for r in range(runs)]
+    return MultisineResult(freqs_hz=s.des.freqs_hz, response=np.mean(last, axis=0),
+                           check=_run_check(window, last, s.per_period, start, keep_from, N, h),
+                           steps=int(steps_of.sum()), traces=s.traces(kept), runs=runs)
 
 
 def _run_check(window: np.ndarray, last: list[np.ndarray], per_period, start: np.ndarray,

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -22,8 +22,8 @@ from satsim import numerical
 from satsim.excitation.imbalance import WheelDisturbance, wheel_loads
 from satsim.excitation.schedule import SpeedSchedule
 from satsim.modelgen import rotor
-from satsim.simulation.dwell import Trace
 from satsim.simulation.plant import Plant
+from satsim.simulation.records import Trace
 from satsim.simulation.stepping import run_chunked
 
 #: Most frames a run-up keeps for its logs (log.mcap, recording.rrd); see ``log_steps``.
@@ -244,13 +244,8 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
     cspec = mujoco.mjtState.mjSTATE_CTRL.value
     if drive.load_via_xfrc and drive.applied is not None:
         cspec |= mujoco.mjtState.mjSTATE_XFRC_APPLIED.value
-    D = feedthrough(plant, drive, initial_state) if drive.applied is not None else None
+    kept = _Kept.of(plant, drive, initial_state)
     n_out = len(plant.output_names)
-    # The reference angle phi is the first wheel's measured angle less its starting angle.
-    ref = drive.wheels[0]
-    adr_angle = int(m.sensor(ref.names.angle_sensor).adr[0])
-    adr_speed = int(m.sensor(ref.names.speed_sensor).adr[0])
-    keep_t, keep_a, keep_w, keep_y, keep_r = [], [], [], [], []
     frames = []
     held = {}  # the chunk's controls and load values, from control() to on_chunk()
 
@@ -264,25 +259,8 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
         ctrl, loads = held["ctrl"], held["loads"]
         n = len(t)
         sel = np.flatnonzero((done + np.arange(n)) % decimation == 0)
-        s = sens[sel]
-        y = s @ plant.W0.T + plant.offsets
-        if loads is not None:
-            # Sensors at t_k read the load held over [t_k, t_k + h] (sampled at the
-            # midpoint, hold-compensated); the states see its fundamental, the load at
-            # t_k itself. Direct feedthrough (D, Wu) gets the same: no delay, no gain.
-            phi, om, al = schedule(t[sel])
-            fundamental = _wheel_loads(drive, phi, om, al)
-            y += (fundamental - loads[sel]) @ D.T + fundamental @ plant.Wu.T
-        keep_t.append(t[sel])
-        if drive.spinning:
-            keep_a.append(s[:, adr_angle] - ref.phase)
-            keep_w.append(s[:, adr_speed])
-        else:  # the loads' angle and speed
-            phi_ref, om_ref, _ = schedule(t[sel])
-            keep_a.append(phi_ref)
-            keep_w.append(om_ref)
-        keep_y.append(y)
-        keep_r.append(s @ plant.W1.T)
+        _keep_samples(kept, plant, drive, schedule, t[sel], sens[sel],
+                      None if loads is None else loads[sel])
         if keep_frames is not None:
             lo, hi = np.searchsorted(keep_frames, [done, done + n])
             pick = np.asarray(keep_frames[lo:hi], dtype=int) - done
@@ -300,10 +278,62 @@ def simulate(plant: Plant, drive: WheelDrive, schedule: SpeedSchedule, *,
                 step_progress=(lambda steps: progress(steps * h)) if progress else None)
     cat = np.concatenate
     trace = _trace(m, drive, schedule, frames) if keep_frames is not None else None
-    return RunUpRecord(time_s=cat(keep_t), angle=cat(keep_a), speed=cat(keep_w),
-                       outputs=cat(keep_y).reshape(-1, n_out), rates=cat(keep_r).reshape(-1, n_out),
+    return RunUpRecord(time_s=cat(kept.t), angle=cat(kept.angle), speed=cat(kept.speed),
+                       outputs=cat(kept.outputs).reshape(-1, n_out),
+                       rates=cat(kept.rates).reshape(-1, n_out),
                        output_names=plant.output_names, timestep_s=h, decimation=decimation,
                        steps=total, trace=trace)
+
+
+@dataclass
+class _Kept:
+    """The decimated samples ``simulate`` keeps, chunk by chunk.
+
+    Attributes:
+      D: ``feedthrough`` at the initial state, or None without applied loads.
+      adr_angle, adr_speed: sensordata addresses of the first wheel's angle and speed.
+    """
+
+    D: np.ndarray | None
+    adr_angle: int
+    adr_speed: int
+    t: list[np.ndarray] = field(default_factory=list)
+    angle: list[np.ndarray] = field(default_factory=list)
+    speed: list[np.ndarray] = field(default_factory=list)
+    outputs: list[np.ndarray] = field(default_factory=list)
+    rates: list[np.ndarray] = field(default_factory=list)
+
+    @staticmethod
+    def of(plant: Plant, drive: WheelDrive, initial_state: np.ndarray) -> _Kept:
+        """Nothing kept yet, for ``plant`` driven by ``drive`` from ``initial_state``."""
+        m, ref = plant.model, drive.wheels[0]
+        D = feedthrough(plant, drive, initial_state) if drive.applied is not None else None
+        return _Kept(D, int(m.sensor(ref.names.angle_sensor).adr[0]),
+                     int(m.sensor(ref.names.speed_sensor).adr[0]))
+
+
+def _keep_samples(kept: _Kept, plant: Plant, drive: WheelDrive, schedule: SpeedSchedule,
+                  t: np.ndarray, s: np.ndarray, loads: np.ndarray | None) -> None:
+    """Append the samples at times t (sensors s, held loads) to ``kept``."""
+    y = s @ plant.W0.T + plant.offsets
+    if loads is not None:
+        # Sensors at t_k read the load held over [t_k, t_k + h] (sampled at the
+        # midpoint, hold-compensated); the states see its fundamental, the load at
+        # t_k itself. Direct feedthrough (D, Wu) gets the same: no delay, no gain.
+        phi, om, al = schedule(t)
+        fundamental = _wheel_loads(drive, phi, om, al)
+        y += (fundamental - loads) @ kept.D.T + fundamental @ plant.Wu.T
+    kept.t.append(t)
+    if drive.spinning:
+        # The reference angle phi is the first wheel's measured angle less its starting angle.
+        kept.angle.append(s[:, kept.adr_angle] - drive.wheels[0].phase)
+        kept.speed.append(s[:, kept.adr_speed])
+    else:  # the loads' angle and speed
+        phi_ref, om_ref, _ = schedule(t)
+        kept.angle.append(phi_ref)
+        kept.speed.append(om_ref)
+    kept.outputs.append(y)
+    kept.rates.append(s @ plant.W1.T)
 
 
 def _trace(m: mujoco.MjModel, drive: WheelDrive, schedule: SpeedSchedule,

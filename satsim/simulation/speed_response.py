@@ -31,6 +31,7 @@ import scipy.sparse.linalg
 
 from satsim import numerical
 from satsim.simulation import krylov, spinning
+from satsim.simulation.linear import lanczos_start
 from satsim.simulation.plant import Plant
 from satsim.simulation.threads import single_threaded
 
@@ -135,9 +136,13 @@ class Column:
     order: float
 
 
-def _families(columns: list[Column]) -> dict[tuple[int, float], list[int]]:
+#: Column indices per (group, order).
+_Families = dict[tuple[int, float], list[int]]
+
+
+def _families(columns: list[Column]) -> _Families:
     """Columns sharing a group and an order (one frequency per speed point), in order."""
-    families: dict[tuple[int, float], list[int]] = {}
+    families: _Families = {}
     for j, c in enumerate(columns):
         families.setdefault((c.group, float(c.order)), []).append(j)
     return families
@@ -178,7 +183,7 @@ def _rest_modes(model: SpeedModel, f_cut_hz: float) -> np.ndarray:
     k = min(60, nv - 2)
     while True:
         lam, phi = scipy.sparse.linalg.eigsh(K, k=k, M=M, sigma=-(2 * np.pi * 0.1) ** 2,
-                                             which="LM")
+                                             which="LM", v0=lanczos_start(nv))
         f = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
         if f.max() >= f_cut_hz or k >= nv - 2:
             return phi[:, f <= f_cut_hz]
@@ -289,30 +294,60 @@ def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column]
         checked and the basis extended as always.
     """
     speeds = np.asarray(speeds, dtype=float)
-    n_k = speeds.shape[0]
     U = np.column_stack([c.load for c in columns]).astype(complex)
-    out = np.zeros((n_k, len(columns), model.W0.shape[0]), dtype=complex)
     families = _families(columns)
     direct = model.K0.shape[0] <= DIRECT_MAX_NV if direct is None else direct
     if direct:
-        for k in range(n_k):
-            for (g, h), cols in families.items():
-                w = h * speeds[k, g]
-                u = U[:, cols] * speeds[k, g] ** 2
-                out[k, cols] = _outputs(model, speeds[k], w, _direct(model, speeds[k], w, u), u)
-            if progress:
-                progress(1)
-        return Responses(out, "one sparse factorisation per speed point and (group, order)")
-    f_top = max(h * speeds[:, g].max() for g, h in families) / (2 * np.pi)
+        return Responses(_direct_responses(model, speeds, U, families, progress),
+                         "one sparse factorisation per speed point and (group, order)")
     b_all = model.B @ U
-    if basis is not None:
-        V = basis
-    else:
-        lu = scipy.sparse.linalg.splu((model.K0 + (2 * np.pi * 0.1) ** 2 * model.M).tocsc())
-        static = lu.solve(b_all.real) + 1j * lu.solve(b_all.imag)
-        V = krylov.extend_basis(np.zeros((b_all.shape[0], 0)),
-                                np.hstack([_rest_modes(model, MODE_CUT_FACTOR * f_top),
-                                           static.real, static.imag]))
+    V = basis if basis is not None else _start_basis(model, speeds, families, b_all)
+    solved = _converge(model, speeds, U, families, b_all, V, rtol)
+    if solved is None:
+        return speed_responses(model, speeds, columns, direct=True, progress=progress)
+    V, q_all, exact_solves, top = solved
+    out = _reduced_responses(model, speeds, U, families, V, q_all)
+    if progress:
+        progress(speeds.shape[0])
+    return Responses(out, "reduced basis: modes at rest, quasi-static shapes, exact solves; "
+                          f"every point's residual <= {rtol:g}", V.shape[1], exact_solves, top, V)
+
+
+def _direct_responses(model: SpeedModel, speeds: np.ndarray, U: np.ndarray, families: _Families,
+                      progress: Callable[[int], None] | None) -> np.ndarray:
+    """Responses (n_speeds x n_columns x n_outputs) by one sparse factorisation per speed
+    point and (group, order)."""
+    n_k = speeds.shape[0]
+    out = np.zeros((n_k, U.shape[1], model.W0.shape[0]), dtype=complex)
+    for k in range(n_k):
+        for (g, h), cols in families.items():
+            w = h * speeds[k, g]
+            u = U[:, cols] * speeds[k, g] ** 2
+            out[k, cols] = _outputs(model, speeds[k], w, _direct(model, speeds[k], w, u), u)
+        if progress:
+            progress(1)
+    return out
+
+
+def _start_basis(model: SpeedModel, speeds: np.ndarray, families: _Families,
+                 b_all: np.ndarray) -> np.ndarray:
+    """The first reduced basis: modes at rest below MODE_CUT_FACTOR times the highest drive
+    frequency and every column's quasi-static shape."""
+    f_top = max(h * speeds[:, g].max() for g, h in families) / (2 * np.pi)
+    lu = scipy.sparse.linalg.splu((model.K0 + (2 * np.pi * 0.1) ** 2 * model.M).tocsc())
+    static = lu.solve(b_all.real) + 1j * lu.solve(b_all.imag)
+    return krylov.extend_basis(np.zeros((b_all.shape[0], 0)),
+                               np.hstack([_rest_modes(model, MODE_CUT_FACTOR * f_top),
+                                          static.real, static.imag]))
+
+
+def _converge(model: SpeedModel, speeds: np.ndarray, U: np.ndarray, families: _Families,
+              b_all: np.ndarray, V: np.ndarray, rtol: float
+              ) -> tuple[np.ndarray, dict, int, float] | None:
+    """Extend V by exact solves until every point's residual is below ``rtol``: (V, reduced
+    solutions per family, exact solves added, largest residual), or None after
+    MAX_ADDED_SOLVES."""
+    n_k = speeds.shape[0]
     exact: set[tuple[tuple[int, float], int]] = set()
     psi = np.random.default_rng(0).standard_normal((SKETCH_ROWS, V.shape[0])) / np.sqrt(SKETCH_ROWS)
     final = False  # the pass that checks every point exactly
@@ -340,12 +375,12 @@ def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column]
                       krylov._next_shifts(np.where(open_[fam], res, 0.0), rtol, set())]
         if not worst:
             if final:
-                break
+                return V, q_all, len(exact), top
             final = True
             continue
         final = False
         if len(exact) >= MAX_ADDED_SOLVES:
-            return speed_responses(model, speeds, columns, direct=True, progress=progress)
+            return None
         new = []
         for _, fam, k in sorted(worst, reverse=True)[:4]:
             g, h = fam
@@ -353,6 +388,13 @@ def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column]
             exact.add((fam, k))
         X = np.hstack(new)
         V = krylov.extend_basis(V, np.hstack([X.real, X.imag]))
+
+
+def _reduced_responses(model: SpeedModel, speeds: np.ndarray, U: np.ndarray,
+                       families: _Families, V: np.ndarray, q_all: dict) -> np.ndarray:
+    """Responses (n_speeds x n_columns x n_outputs) of the reduced solutions q_all in V."""
+    n_k = speeds.shape[0]
+    out = np.zeros((n_k, U.shape[1], model.W0.shape[0]), dtype=complex)
     SV = [(A @ V) for A in model.S0]
     dSV = [[A @ V for A in d] for d in model.dS]
     for fam, cols in families.items():
@@ -366,7 +408,4 @@ def speed_responses(model: SpeedModel, speeds: np.ndarray, columns: list[Column]
             s_k = (Sq + 1j * w * Sv - w**2 * Sa) @ (q[k] * scale)
             out[k, cols] = ((model.W0 + 1j * w * model.W1) @ s_k
                             + model.Wu @ (U[:, cols] * scale)).T
-    if progress:
-        progress(n_k)
-    return Responses(out, "reduced basis: modes at rest, quasi-static shapes, exact solves; "
-                          f"every point's residual <= {rtol:g}", V.shape[1], len(exact), top, V)
+    return out

@@ -18,7 +18,7 @@ import scipy.sparse.linalg
 from satsim import numerical
 from satsim.errors import ScenarioError
 from satsim.scenario.schema import Analysis, Integrator
-from satsim.simulation.linear import LinearModel
+from satsim.simulation.linear import LinearModel, lanczos_start
 
 #: Fraction of the computed limit a run may use: the limit holds for the linear model; the
 #: margin covers MuJoCo's explicit tendon damping and round-off near the boundary.
@@ -92,7 +92,7 @@ def _largest(A, M, nv: int) -> float:
     A = 0.5 * (A + A.T)
     M = 0.5 * (M + M.T)
     val = scipy.sparse.linalg.eigsh(A, k=1, M=M, which="LA", tol=1e-6,
-                                    return_eigenvectors=False)
+                                    return_eigenvectors=False, v0=lanczos_start(A.shape[0]))
     return float(val[0]) * (1 + 1e-5)  # Lanczos tolerance, rounded up
 
 
@@ -105,7 +105,8 @@ def _top_vector(A, M, nv: int) -> tuple[float, np.ndarray]:
         Md = np.asarray(M.todense() if hasattr(M, "todense") else M)
         val, vec = scipy.linalg.eigh(Ad, Md, subset_by_index=[nv - 1, nv - 1])
         return float(val[0]), vec[:, 0]
-    val, vec = scipy.sparse.linalg.eigsh(A, k=1, M=M, which="LA", tol=1e-8)
+    val, vec = scipy.sparse.linalg.eigsh(A, k=1, M=M, which="LA", tol=1e-8,
+                                         v0=lanczos_start(A.shape[0]))
     return float(val[0]), vec[:, 0]
 
 

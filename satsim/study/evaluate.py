@@ -1,10 +1,11 @@
-"""One case: parameter values -> scenarios -> runs (FRF or speed map) -> the study's outputs
-(a pure function)."""
+"""One case: parameter values -> scenarios -> runs (each scenario's analysis method) -> the
+study's outputs (a pure function)."""
 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+import importlib
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -12,11 +13,12 @@ import numpy as np
 from satsim.analysis.frf import SweepFrf, band_mean, band_mean_db
 from satsim.analysis.runup import mean_over_speed
 from satsim.errors import SatsimError
+from satsim.methods import method_of
 from satsim.outputs.speed_map.files import map_speed
-from satsim.pipeline.frf import CaseResult, run_case
-from satsim.pipeline.speed_map import SpeedMapResult, run_speed_map
+from satsim.pipeline.frf import CaseResult
+from satsim.pipeline.speed_map import SpeedMapResult
 from satsim.scenario.load import set_path, validate
-from satsim.scenario.schema import LumpedModel, Method, Scenario
+from satsim.scenario.schema import LumpedModel, Scenario
 from satsim.simulation.threads import one_thread
 from satsim.study.spec import CombineHow, MapCombination, OutputDef, OutputKind, OverSpeed
 
@@ -33,15 +35,28 @@ class Evaluator:
       paths: {parameter: {scenario: key path}}.
       outputs: the outputs to collect, in column order.
       keep_frf: also return each FRF scenario's FRF (for overlay plots; a speed map has none).
+      method_modules: the modules of the scenarios' methods (default: found from the
+        scenarios), imported by a worker before it validates a case, so that a method
+        registered by its own module is known in a fresh worker process too.
     """
 
     scenarios: dict[str, dict[str, Any]]
     paths: dict[str, dict[str, str]]
     outputs: tuple[OutputDef, ...]
     keep_frf: bool = False
+    method_modules: tuple[str, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        if not self.method_modules:
+            names = {raw.get("analysis", {}).get("method", "sine_dwell")
+                     for raw in self.scenarios.values()}
+            modules = tuple(sorted({type(method_of(n)).__module__ for n in names}))
+            object.__setattr__(self, "method_modules", modules)
 
     def case_scenarios(self, values: dict[str, Any]) -> dict[str, Scenario]:
         """The validated scenarios of one case."""
+        for module in self.method_modules:
+            importlib.import_module(module)
         return {scen: validate(case_raw(raw, self.paths, values, scen))
                 for scen, raw in self.scenarios.items()}
 
@@ -111,21 +126,20 @@ def speed_map_value(result: SpeedMapResult, quantity: str, combination: MapCombi
     return float(np.max(values))
 
 
-def run(scenario: Scenario) -> CaseResult | SpeedMapResult:
-    """One scenario's run: its speed map (``analysis.method: speed_map``), else its FRF case."""
-    if scenario.analysis.method is Method.SPEED_MAP:
-        return run_speed_map(scenario)
-    return run_case(scenario)
+def run(scenario: Scenario) -> Any:
+    """One scenario's run, as its analysis method runs a study case (``evaluate``)."""
+    return method_of(scenario).evaluate(scenario)
 
 
-def measure(out: OutputDef, scenario: Scenario,
-            case: CaseResult | SpeedMapResult | None) -> float:
+def measure(out: OutputDef, scenario: Scenario, case: Any) -> float:
     """One output of one scenario's run (``case`` None for outputs that need no run)."""
     kind = out.kind
     if kind is OutputKind.SUPPORT_HZ:
         return support_hz(scenario.model, out.stage)
     if kind is OutputKind.SPEED_MAP:
         return speed_map_value(case, out.output, out.combination, out.over_speed)
+    if kind is OutputKind.VALUE:
+        return float(method_of(scenario).values(case)[out.output])
     if kind is OutputKind.MODE_HZ:
         if out.stage is not None:
             return stage_mode_hz(scenario.model, case, out.stage)

@@ -8,11 +8,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from satsim.analysis.speed_map import quantity_units
 from satsim.errors import ScenarioError
-from satsim.modelgen import GeneratedModel
-from satsim.pipeline.frf import run_frequencies
-from satsim.preflight import check
+from satsim.methods import method_of, registered
+from satsim.preflight import prepare
+from satsim.scenario import methods as declarations
 from satsim.scenario.load import (
     format_path,
     load_raw,
@@ -21,10 +20,10 @@ from satsim.scenario.load import (
     validate,
     validate_mapping,
 )
-from satsim.scenario.schema import FRF_METHODS, LumpedModel, Method, Scenario
+from satsim.scenario.schema import LumpedModel, Scenario
 from satsim.study.evaluate import case_raw
 from satsim.study.spec import (
-    FRF_KINDS,
+    KIND_FAMILY,
     LIST_SECTIONS,
     RESERVED_COLUMNS,
     SECTIONS,
@@ -50,9 +49,9 @@ class ScenarioInfo:
     freqs_hz: tuple[float, ...]  # the frequencies its cases report (speed map: none)
 
     @property
-    def speed_map(self) -> bool:
-        """Whether its cases run ``pipeline.speed_map.run_speed_map`` (not an FRF)."""
-        return self.scenario.analysis.method is Method.SPEED_MAP
+    def families(self) -> frozenset[str]:
+        """The kinds of study output its cases serve (``AnalysisMethod.study_outputs``)."""
+        return method_of(self.scenario).study_outputs
 
 
 @dataclass(frozen=True)
@@ -127,31 +126,25 @@ def _base_scenario(where: str, file: Path, settings: dict[str, Any], set_where: 
             return None, [f"{set_where}.{key}: " + p.split(": ", 1)[-1] for p in err.problems]
     method = raw.get("analysis", {}).get("method") if isinstance(raw.get("analysis"), dict) \
         else None
-    if method == Method.RUN_UP.value:  # said first: a run-up's own rules are beside the point
-        return None, [(f"{where}: analysis.method: 'run_up' is not supported in studies; "
-                      "allowed: 'frequency_domain', 'sine_dwell', 'multisine', 'speed_map'")]
+    # said first: the method's own rules are beside the point
+    if method in declarations.declared() and not declarations.rules_of(method).studies:
+        return None, [(f"{where}: analysis.method: {method!r} is not supported in studies; "
+                      f"allowed: {declarations.allowed_text(_study_methods())}")]
     try:
         scenario = validate(raw, source=str(file))
     except ScenarioError as err:
         return None, [f"{where}: {p}" for p in err.problems]
     try:
-        generated = check(scenario)
+        reports = method_of(scenario).reports(scenario, prepare(scenario))
     except ScenarioError as err:
         return None, [f"{where}: {p}" for p in err.problems]
-    units, freqs = _measured(scenario, generated)
-    return ScenarioInfo(raw=raw, scenario=scenario, units=units, freqs_hz=freqs), []
+    return ScenarioInfo(raw=raw, scenario=scenario, units=reports.units,
+                        freqs_hz=reports.freqs_hz), []
 
 
-def _measured(scenario: Scenario, generated: GeneratedModel
-              ) -> tuple[dict[str, str], tuple[float, ...]]:
-    """What a case of ``scenario`` reports: (name -> unit, frequencies in Hz). A speed map
-    reports its quantities (``analysis.speed_map.quantities``: the reports of the balanced
-    run-up model that ``preflight.check`` compiles) at no frequencies; an FRF method its
-    reports at its lines."""
-    units = quantity_units(generated.report_list())
-    if scenario.analysis.method is Method.SPEED_MAP:
-        return units, ()
-    return units, tuple(float(f) for f in run_frequencies(scenario))
+def _study_methods() -> tuple[str, ...]:
+    """The registered methods that run in studies."""
+    return tuple(n for n in declarations.where("studies") if n in registered())
 
 
 def _check_path(where: str, scen: str, info: ScenarioInfo, path: str, value: Any
@@ -181,25 +174,30 @@ def _output_unit(out: OutputDef, info: ScenarioInfo | None, units: dict[str, str
         return units[out.of[0]]
     if out.kind in (OutputKind.BAND_MEAN_DB, OutputKind.PEAK_DB):
         return f"dB re 1 {info.units[out.output]}"
-    if out.kind in (OutputKind.BAND_MEAN, OutputKind.SPEED_MAP):
+    if out.kind in (OutputKind.BAND_MEAN, OutputKind.SPEED_MAP, OutputKind.VALUE):
         return info.units[out.output]
     return "Hz"
 
 
+#: What each family of study output needs, for messages.
+_NEEDS = {"frf": "an FRF scenario", "speed_map": "a speed-map scenario",
+          "value": "a scenario whose method reports values"}
+
+
 def _kind_problem(at: str, out: OutputDef, scen: str, info: ScenarioInfo) -> str | None:
     """Why ``out.kind`` cannot measure scenario ``scen`` (a speed map has no FRF, an FRF
-    scenario no speed map); None when it can."""
-    if info.speed_map and out.kind in FRF_KINDS:
-        methods = ", ".join(m.value for m in FRF_METHODS)
-        return (f"{at}.kind: {out.kind.value!r} needs an FRF scenario (analysis.method: "
-                f"{methods}); scenario {scen} is analysis.method: speed_map; allowed for it: "
-                f"{OutputKind.SPEED_MAP.value}, {OutputKind.COMBINE.value}")
-    if not info.speed_map and out.kind is OutputKind.SPEED_MAP:
-        kinds = ", ".join(k.value for k in OutputKind if k is not OutputKind.SPEED_MAP)
-        return (f"{at}.kind: 'speed_map' needs a speed-map scenario (analysis.method: "
-                f"speed_map); scenario {scen} is analysis.method: "
-                f"{info.scenario.analysis.method.value}; allowed for it: {kinds}")
-    return None
+    scenario no speed map, ...); None when it can."""
+    family = KIND_FAMILY.get(out.kind)
+    if family is None or family in info.families:
+        return None
+    methods = ", ".join(n for n in _study_methods() if family in method_of(n).study_outputs)
+    lumped = isinstance(info.scenario.model, LumpedModel)  # support_hz: a lumped chain's
+    kinds = ", ".join(k.value for k in OutputKind
+                      if (k not in KIND_FAMILY or KIND_FAMILY[k] in info.families)
+                      and (k is not OutputKind.SUPPORT_HZ or lumped))
+    return (f"{at}.kind: {out.kind.value!r} needs {_NEEDS[family]} (analysis.method: "
+            f"{methods or 'none registered'}); scenario {scen} is analysis.method: "
+            f"{info.scenario.analysis.method}; allowed for it: {kinds}")
 
 
 def _check_outputs(where: str, outputs: list[OutputDef], scenarios: dict[str, ScenarioInfo],
@@ -241,7 +239,8 @@ def _check_outputs(where: str, outputs: list[OutputDef], scenarios: dict[str, Sc
             problems.append(bad_kind)
             continue
         if out.output is not None and out.output not in info.units:
-            what = "a speed-map quantity" if info.speed_map else "an output"
+            what = {"speed_map": "a speed-map quantity", "value": "a value"}.get(
+                next(iter(info.families), ""), "an output")
             problems.append(f"{at}.output: {out.output!r} is not {what} of scenario {scen}; "
                             f"allowed: {', '.join(info.units)}")
             continue

@@ -174,12 +174,16 @@ class OutputKind(str, enum.Enum):
     MODE_HZ = "mode_hz"  # natural frequency: mode number (1 = lowest) or the stage's mode
     SUPPORT_HZ = "support_hz"  # sqrt(k_stage / mass carried by the stage) / 2 pi (lumped)
     SPEED_MAP = "speed_map"  # a speed-map quantity's combination, max or mean over speed
+    VALUE = "value"  # one of the scalars the scenario's method reports (``output``: its name)
     COMBINE = "combine"  # mean / max / min / sum of earlier outputs
 
 
-#: Kinds measured on an FRF case (``pipeline.frf.run_case``: its FRF or modes).
-FRF_KINDS = (OutputKind.BAND_MEAN_DB, OutputKind.BAND_MEAN, OutputKind.PEAK_DB,
-             OutputKind.PEAK_HZ, OutputKind.MODE_HZ)
+#: The kind of case each output kind is measured on (``satsim.methods``'s
+#: ``AnalysisMethod.study_outputs``): "frf" an FRF case (its FRF or modes), "speed_map" a
+#: speed map, "value" a method's own scalars. Kinds not listed need no case, or any.
+KIND_FAMILY = {OutputKind.BAND_MEAN_DB: "frf", OutputKind.BAND_MEAN: "frf",
+               OutputKind.PEAK_DB: "frf", OutputKind.PEAK_HZ: "frf", OutputKind.MODE_HZ: "frf",
+               OutputKind.SPEED_MAP: "speed_map", OutputKind.VALUE: "value"}
 
 #: Fields each output kind takes besides name and kind (the first group is required).
 _KIND_FIELDS: dict[OutputKind, tuple[tuple[str, ...], tuple[str, ...]]] = {
@@ -190,6 +194,7 @@ _KIND_FIELDS: dict[OutputKind, tuple[tuple[str, ...], tuple[str, ...]]] = {
     OutputKind.MODE_HZ: ((), ("scenario", "mode", "stage")),
     OutputKind.SUPPORT_HZ: (("stage",), ("scenario",)),
     OutputKind.SPEED_MAP: (("output",), ("scenario", "combination", "over_speed")),
+    OutputKind.VALUE: (("output",), ("scenario",)),
     OutputKind.COMBINE: (("of",), ("how",)),
 }
 
@@ -200,7 +205,8 @@ class OutputDef(Strict):
     name: Identifier
     kind: OutputKind
     scenario: Identifier | None = None  # which scenario (default: the only one)
-    output: str | None = None  # FRF output (transmissibility) or speed-map quantity (accel_top)
+    output: str | None = None  # FRF output (transmissibility), speed-map quantity (accel_top)
+    # or a method's scalar (kind: value)
     band_hz: Annotated[list[PositiveFloat], Field(min_length=2, max_length=2)] | None = None
     mode: Annotated[int, Field(strict=True, ge=1)] | None = None
     stage: str | None = None  # lumped chain stage name, e.g. boundary

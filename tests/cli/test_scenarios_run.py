@@ -28,10 +28,10 @@ def shortened(path):
         extra = ["--set", "model.cube.cells=5"]  # the shipped cells are for the main job
     elif getattr(scenario.model, "plate", None) is not None:  # the shipped 12-24 cells are for the FRFs
         extra = ["--set", "model.plate.cells=6", "--set", "model.plate.mesh=null"]
-    if scenario.analysis.method.value == "run_up":
+    if scenario.analysis.method == "run_up":
         return ["--set", "analysis.run_up.profile.duration_s=0.6",
                 "--set", "analysis.settle.min_time_s=0.1", *extra]
-    if scenario.analysis.method.value == "speed_map":
+    if scenario.analysis.method == "speed_map":
         return ["--set", "analysis.speed_map.count=4", *extra]
     hi = min(150.0, 1.0 / (25 * scenario.analysis.timestep_s))
     # 40 Hz keeps the longest dwell at 0.125 s (the plate scenarios step at 8e-6 s).
@@ -51,7 +51,7 @@ def test_shortened_run(tmp_path, path, capsys):
     assert main(["generate", str(path), "--out", str(generated), *shortened(path)]) == 0
     assert generated.read_bytes() == (out / "model.xml").read_bytes()
     scenario = load_scenario(path)
-    if scenario.analysis.method.value == "run_up":
+    if scenario.analysis.method == "run_up":
         for name in RUNUP_FILES:
             assert (out / name).is_file(), name
         summary = json.loads((out / "summary.json").read_text())
@@ -65,7 +65,7 @@ def test_shortened_run(tmp_path, path, capsys):
         assert (out / "recording.rrd").is_file() == log.rerun
         assert not list(tmp_path.glob(".run.*")), "scratch folder left behind"
         return
-    if scenario.analysis.method.value == "speed_map":
+    if scenario.analysis.method == "speed_map":
         for name in SPEED_MAP_FILES:
             assert (out / name).is_file(), name
         summary = json.loads((out / "summary.json").read_text())

@@ -33,7 +33,7 @@ from satsim.errors import OutputError
 from satsim.modelgen import generate
 from satsim.modelgen.types import SensorTerm
 from satsim.outputs import replay
-from satsim.outputs.frf.uff import FRF_KINDS, FrfKind, dataset_58
+from satsim.outputs.frf.uff import UFF_KINDS_BY_UNIT, FrfKind, dataset_58
 from satsim.outputs.modes import recording as mode_recording
 from satsim.pipeline.frf import build
 from satsim.scenario import load_raw, validate
@@ -130,7 +130,7 @@ def test_frf_uff_reads_back_as_frf_csv(runs, name):
             np.testing.assert_allclose(got, want, rtol=FRF_RTOL, atol=0)
     for (c, out, inp), s in frfs.items():
         unit = next(o.unit for o in generated.outputs if o.name == out)
-        kind = FRF_KINDS[unit]
+        kind = UFF_KINDS_BY_UNIT[unit]
         assert (s["func_type"], s["ord_data_type"], s["abscissa_spec_data_type"]) == (4, 6, 18)
         assert s["ordinate_spec_data_type"] == (12 if unit == "m/s^2/N" else 9)
         assert s["orddenom_spec_data_type"] == 13

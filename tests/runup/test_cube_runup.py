@@ -117,8 +117,12 @@ def independent_order1(scenario, speeds: np.ndarray, phases_rad: np.ndarray,
 
 
 def groups(result):
-    g = resultant_groups(result.output_names, result.output_units)
-    return {s: g[s] for s in SENSORS}
+    """Each sensor's x, y, z output columns, found by name (the run's resultant grouping,
+    analysis.runup.resultant_groups, must agree)."""
+    g = {s: tuple(result.output_names.index(f"{s}_{a}") for a in "xyz") for s in SENSORS}
+    assert {s: resultant_groups(result.generated.report_list(), result.output_names)[s]
+            for s in SENSORS} == g
+    return g
 
 
 def compare(result, want: np.ndarray) -> dict[str, float]:

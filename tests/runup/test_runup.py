@@ -299,7 +299,7 @@ def test_dynamic_phase_spread_equals_brute_force(tmp_path):
     peak = brute.max(axis=1)
     assert entry["peak_db"] == pytest.approx(to_db([peak.min() / peak[0], peak.max() / peak[0]]),
                                              abs=1e-9)
-    assert summary["disturbance"]["dynamic_phases_deg"] == pytest.approx([delta])
+    assert summary["disturbance"]["dynamic_phase_deg"] == pytest.approx([delta])
     table = np.genfromtxt(tmp_path / CSV_FILE, delimiter=",", names=True)
     np.testing.assert_allclose(table["leg_force_linear_max_over_dynamic_phase_amp"],
                                brute.max(axis=0), rtol=1e-8)
@@ -340,8 +340,8 @@ def test_fast_sweep_is_flagged():
       "revolutions after settling; allowed: at least 1; lengthen duration_s, lower "
       "analysis.run_up.profile.steps or shorten analysis.settle")),
     (["study={parameter: model.isolator.leg_damping, values: [50.0, 100.0]}"],
-     ("study: not supported with analysis.method 'run_up' (one run-up per run); allowed with "
-      "'sine_dwell', 'frequency_domain', 'multisine'")),
+     ("study: a scenario's own study section is not supported with analysis.method 'run_up' "
+      "(one run per scenario); allowed with 'sine_dwell', 'frequency_domain' or 'multisine'")),
 ])
 @pytest.mark.parametrize("command", ["validate", "run", "generate"])
 def test_runup_rejects_bad_scenarios(tmp_path, capsys, command, overrides, message):

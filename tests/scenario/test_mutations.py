@@ -114,7 +114,7 @@ def quick(path: Path) -> list[str]:
     multisine of 50 ms periods), a 0.5 s run-up after 0.1 s settling, a 4-cell cube."""
     scenario = load_scenario(path)
     sets = ["model.cube.cells=4"] if scenario.model.kind == "cube" else []
-    if scenario.analysis.method.value == "run_up":
+    if scenario.analysis.method == "run_up":
         sets += ["analysis.run_up.profile.duration_s=0.5", "analysis.settle.min_time_s=0.1"]
     else:
         sets += ["analysis.frequencies_hz=[40.0]",

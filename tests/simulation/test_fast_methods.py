@@ -210,7 +210,7 @@ def test_split_period_log_frames_cover_the_period_in_order():
     one period, each with the state MuJoCo reached after that step."""
     from satsim.pipeline.frf import build
     from satsim.simulation import multisine
-    from satsim.simulation.dwell import Recording
+    from satsim.simulation.records import Recording
 
     scenario = _euler_multisine("lumped_3stage_y", runs=3)
 

@@ -202,7 +202,7 @@ BAD_STUDIES = [
      "100 lines); at least 2 needed")),
     ("study", ("outputs/0/kind", "band_mean_dB"),
      ("outputs[0].kind: 'band_mean_dB' is not allowed; allowed: 'band_mean_db', 'band_mean', "
-     "'peak_db', 'peak_hz', 'mode_hz', 'support_hz', 'speed_map' or 'combine'")),
+     "'peak_db', 'peak_hz', 'mode_hz', 'support_hz', 'speed_map', 'value' or 'combine'")),
     ("study", ("outputs/3/stage", "boundry"),
      ("outputs[3].stage: 'boundry' is not a stage of scenario y; allowed: boundary, plate, "
      "flywheel")),
@@ -219,7 +219,7 @@ BAD_STUDIES = [
      "scenarios.y: {tmp}/nope.yaml: cannot read scenario file (No such file or directory)"),
     ("study", ("set/analysis.method", "run_up"),
      ("scenarios.y: analysis.method: 'run_up' is not supported in studies; allowed: "
-     "'frequency_domain', 'sine_dwell', 'multisine', 'speed_map'")),
+     "'sine_dwell', 'frequency_domain', 'multisine' or 'speed_map'")),
     ("study", ("execution", {"backend": "ray"}),
      "execution.backend: 'ray' is not allowed; allowed: 'local' or 'dask'"),
     ("study", ("execution", {"backend": "local", "address": "tcp://127.0.0.1:8786"}),

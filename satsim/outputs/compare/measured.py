@@ -82,14 +82,21 @@ def _plot(path: Path, pairs: list[tuple[Curve, Curve, dict]], title: str) -> Non
             ax.plot(p["model_hz"], p["model_db"], "v", color="C0", ms=5)
             if p["measured_hz"] is not None:
                 ax.plot(p["measured_hz"], p["measured_db"], "v", color="C1", ms=5)
-        ax.set_xscale("log")
-        ax.set_ylabel("dB")
         ax.set_title(f"{model.label}: FRAC {row['frac']:.3f}, mean |dB diff| "
                      f"{row['mean_abs_db_difference']:.2f} dB", fontsize=9)
+    save_channel_figure(path, fig, axes, title, shown=len(shown), total=len(pairs))
+
+
+def save_channel_figure(path: Path, fig, axes, title: str, *, shown: int, total: int) -> None:
+    """A figure of one FRF panel per channel (dB against log frequency): each panel's grid and
+    legend, the x label, the title saying how many of how many channels it shows; saved, closed."""
+    for ax in axes[:, 0]:
+        ax.set_xscale("log")
+        ax.set_ylabel("dB")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     axes[-1, 0].set_xlabel("frequency (Hz)")
-    more = f" (first {MAX_PLOTTED} of {len(pairs)})" if len(pairs) > MAX_PLOTTED else ""
+    more = f" (first {shown} of {total})" if total > shown else ""
     fig.suptitle(title + more, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

@@ -58,7 +58,7 @@ class FrfKind:
 
 
 #: FRF units satsim writes (per newton of drive), by ``OutputSpec.unit``.
-FRF_KINDS = {
+UFF_KINDS_BY_UNIT = {
     "m/s^2/N": FrfKind("accelerance", "acceleration", "m/s^2", 1, 0, "motion"),
     "m/s/N": FrfKind("mobility", "velocity", "m/s", 1, 0, "motion"),
     "m/N": FrfKind("receptance", "displacement", "m", 1, 0, "motion"),
@@ -97,10 +97,10 @@ def is_even(freqs_hz: np.ndarray) -> bool:
 
 def frf_kind(unit: str, output: str) -> FrfKind:
     try:
-        return FRF_KINDS[unit]
+        return UFF_KINDS_BY_UNIT[unit]
     except KeyError:
         raise OutputError(f"frf.uff: output {output!r} has FRF unit {unit!r}; allowed: "
-                          f"{', '.join(FRF_KINDS)}") from None
+                          f"{', '.join(UFF_KINDS_BY_UNIT)}") from None
 
 
 def dataset_58(freqs_hz: np.ndarray, h: np.ndarray, *, kind: FrfKind, response: Dof,

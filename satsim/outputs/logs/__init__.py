@@ -10,10 +10,11 @@ written, so the physics stays importable without them. Channels, entities and un
 docs/logging.md.
 
 Modules: ``model`` (what the logs draw of a compiled model), ``kinematics`` (poses of the
-frames), ``timeline`` (the traces on one time line), ``common`` (file names, the extension
-interface, shared helpers), ``mcap_writer``, ``rerun_shapes`` and ``rerun_writer`` (the two
-files), ``write`` (``write_logs``, which drives them) and ``runup`` (a run-up's channels and
-``write_runup_logs``; imported from there, so the FRF logs do not load the run-up model).
+frames), ``timeline`` (the traces on one time line), ``common`` (file names, the MCAP channel
+registry, the extension interface, shared helpers), ``mcap_writer``, ``rerun_shapes`` and
+``rerun_writer`` (the two files), ``write`` (``write_logs``, which drives them) and ``runup``
+(a run-up's channels and ``write_runup_logs``; imported from there, so the FRF logs do not
+load the run-up model).
 """
 
 from satsim.outputs.logs.common import MCAP_FILE, RRD_FILE, LogExtension

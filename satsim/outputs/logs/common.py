@@ -1,15 +1,17 @@
-"""What the log modules share: file names, the magnification rule, the extension interface
-through which a caller adds channels and views (a run-up: ``logs.runup``), the import of the
-optional writer packages and Rerun entity paths."""
+"""What the log modules share: file names, the magnification rule, the MCAP channel registry,
+the extension interface through which a caller adds channels and views (a run-up:
+``logs.runup``), the import of the optional writer packages and Rerun entity paths."""
 
 from __future__ import annotations
 
+import json
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from satsim.errors import SatsimError
 
 if TYPE_CHECKING:
-    from satsim.outputs.logs.mcap_writer import Channels
     from satsim.outputs.logs.model import ModelInfo
     from satsim.outputs.logs.timeline import Segment
 
@@ -21,6 +23,34 @@ LOG_PACKAGES = ("mcap", "rerun-sdk")
 #: Automatic magnification: the largest displacement is drawn as this fraction of the model
 #: size (MuJoCo's ``model.stat.extent``), big enough to see, small enough to stay linear.
 AUTO_MAGNIFY_FRACTION = 0.05
+
+
+class Channels:
+    """Registers (topic, schema) pairs once; counts messages per topic."""
+
+    def __init__(self, writer):
+        self.writer = writer
+        self.ids: dict[tuple[str, bytes], int] = {}
+        self.schemas: dict[bytes, int] = {}
+        self.counts: dict[str, int] = {}
+
+    def channel(self, topic: str, title: str, schema: bytes, metadata: dict[str, str]) -> int:
+        key = (topic, schema + json.dumps(metadata, sort_keys=True).encode())
+        if key not in self.ids:
+            if schema not in self.schemas:
+                self.schemas[schema] = self.writer.register_schema(title, "jsonschema", schema)
+            self.ids[key] = self.writer.register_channel(topic, "json", self.schemas[schema],
+                                                         metadata)
+            self.counts.setdefault(topic, 0)
+        return self.ids[key]
+
+    def add(self, channel: int, topic: str, ns: np.ndarray, messages: list[str]) -> None:
+        """Messages (JSON text) stamped with log times ns (n,)."""
+        count = self.counts[topic]
+        add = self.writer.add_message
+        for seq, (t, text) in enumerate(zip(ns.tolist(), messages), start=count):
+            add(channel, t, text.encode(), t, seq)
+        self.counts[topic] = count + len(messages)
 
 
 class LogExtension:

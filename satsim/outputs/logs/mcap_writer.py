@@ -7,12 +7,13 @@ from __future__ import annotations
 
 import base64
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 import satsim
-from satsim.outputs.logs.common import LOG_PACKAGES, LogExtension, require
+from satsim.outputs.logs.common import LOG_PACKAGES, Channels, LogExtension, require
 from satsim.outputs.logs.kinematics import Poses
 from satsim.outputs.logs.model import ModelInfo
 from satsim.outputs.logs.timeline import NS, Segment, frame_freqs, freq_meta, log_ns
@@ -52,34 +53,6 @@ def channel_schema(title: str, description: str, properties: dict) -> bytes:
 
 def _vec(description: str) -> dict:
     return {**_VEC3, "description": description}
-
-
-class Channels:
-    """Registers (topic, schema) pairs once; counts messages per topic."""
-
-    def __init__(self, writer):
-        self.writer = writer
-        self.ids: dict[tuple[str, bytes], int] = {}
-        self.schemas: dict[bytes, int] = {}
-        self.counts: dict[str, int] = {}
-
-    def channel(self, topic: str, title: str, schema: bytes, metadata: dict[str, str]) -> int:
-        key = (topic, schema + json.dumps(metadata, sort_keys=True).encode())
-        if key not in self.ids:
-            if schema not in self.schemas:
-                self.schemas[schema] = self.writer.register_schema(title, "jsonschema", schema)
-            self.ids[key] = self.writer.register_channel(topic, "json", self.schemas[schema],
-                                                         metadata)
-            self.counts.setdefault(topic, 0)
-        return self.ids[key]
-
-    def add(self, channel: int, topic: str, ns: np.ndarray, messages: list[str]) -> None:
-        """Messages (JSON text) stamped with log times ns (n,)."""
-        count = self.counts[topic]
-        add = self.writer.add_message
-        for seq, (t, text) in enumerate(zip(ns.tolist(), messages), start=count):
-            add(channel, t, text.encode(), t, seq)
-        self.counts[topic] = count + len(messages)
 
 
 #: Placeholders in message templates: a float (written as repr, which is what json writes
@@ -178,115 +151,165 @@ def _drive_messages(ch: Channels, info: ModelInfo, seg: Segment, drive: np.ndarr
     ch.add(drive_id, "/drive", ns_sens, _rows(fmt, table, "/drive"))
 
 
-def _segment_messages(ch: Channels, info: ModelInfo, seg: Segment, p: Poses) -> None:
-    """All messages of one dwell, channel by channel."""
+@dataclass(frozen=True)
+class _Frames:
+    """One dwell's frames as the message tables need them (tables end with t_s or ts_s)."""
+
+    ns_sens: np.ndarray  # log times (ns) of the sensor frames
+    ns_state: np.ndarray  # log times (ns) of the state frames
+    t_s: np.ndarray  # (n x 2) sensor frame time (s), frequency (Hz)
+    ts_s: np.ndarray  # (n x 2) state frame time (s), frequency (Hz)
+    sec_nsec: np.ndarray  # (n x 2) state log times as (sec, nsec)
+    common: dict  # the template of the fields every message carries
+    sens: np.ndarray  # sensordata
+    qpos: np.ndarray
+    qvel: np.ndarray
+
+
+def _frames(seg: Segment) -> _Frames:
+    """The time columns, log times and traces of one dwell."""
     tr = seg.trace
     t_s = np.asarray(tr.time_s, dtype=float)
     ts_s = np.asarray(tr.state_time_s, dtype=float)
     ns_sens, ns_state = log_ns(seg.timeline(t_s)), log_ns(seg.timeline(ts_s))
-    # Every table ends with the columns t_s, freq_hz (the frame's time and frequency).
-    common = {"t_s": _F, "freq_hz": _F, "input": tr.input_name, "case": seg.case}
     freq = frame_freqs(tr)
-    t_s, ts_s = np.column_stack([t_s, freq]), np.column_stack([ts_s, freq])
-    sens = np.asarray(tr.sensordata, dtype=float)
-    qpos, qvel = np.asarray(tr.qpos, dtype=float), np.asarray(tr.qvel, dtype=float)
-    xyz = dict.fromkeys("xyz", _F)
-    stamp = {"sec": _I, "nsec": _I}
-    sec_nsec = np.column_stack([ns_state // NS, ns_state % NS])
-    if tr.drive_n is not None:
-        _drive_messages(ch, info, seg, np.asarray(tr.drive_n, dtype=float), ns_sens, t_s,
-                        common)
+    return _Frames(
+        ns_sens=ns_sens, ns_state=ns_state,
+        t_s=np.column_stack([t_s, freq]), ts_s=np.column_stack([ts_s, freq]),
+        sec_nsec=np.column_stack([ns_state // NS, ns_state % NS]),
+        common={"t_s": _F, "freq_hz": _F, "input": tr.input_name, "case": seg.case},
+        sens=np.asarray(tr.sensordata, dtype=float),
+        qpos=np.asarray(tr.qpos, dtype=float), qvel=np.asarray(tr.qvel, dtype=float))
 
+
+def _segment_messages(ch: Channels, info: ModelInfo, seg: Segment, p: Poses) -> None:
+    """All messages of one dwell, channel by channel."""
+    fr = _frames(seg)
+    if seg.trace.drive_n is not None:
+        _drive_messages(ch, info, seg, np.asarray(seg.trace.drive_n, dtype=float), fr.ns_sens,
+                        fr.t_s, fr.common)
+    _accel_messages(ch, info, fr)
+    _output_messages(ch, info, fr)
+    _hinge_messages(ch, info, fr)
+    _body_messages(ch, info, fr, p)
+    _flex_messages(ch, info, fr, p)
+
+
+def _series(ch: Channels, topic: str, schema: str, description: str, fields: dict,
+            metadata: dict, row: dict, ns: np.ndarray, table: np.ndarray) -> None:
+    """One channel (its JSON schema: ``fields``) and its messages: ``table``'s rows in the
+    ``row`` layout at times ``ns``."""
+    cid = ch.channel(topic, schema, channel_schema(schema, description, fields), metadata)
+    ch.add(cid, topic, ns, _rows(_template(row), table, topic))
+
+
+def _accel_messages(ch: Channels, info: ModelInfo, fr: _Frames) -> None:
+    """/accel/<name>: each accelerometer's reading."""
     for name, adr, site in info.accelerometers:
-        topic = f"/accel/{name}"
-        cid = ch.channel(topic, "satsim.Acceleration", channel_schema(
-            "satsim.Acceleration", f"MuJoCo accelerometer '{name}' at site '{site}': linear "
-            "acceleration in the site's frame (m/s^2), at t_s",
-            {"acceleration_m_s2": _vec("acceleration, site frame (m/s^2)")}),
-            {"unit": "m/s^2", "frame": f"site {site}", "sensor": name})
-        fmt = _template({"acceleration_m_s2": xyz, **common})
-        ch.add(cid, topic, ns_sens, _rows(fmt, np.column_stack([sens[:, adr:adr + 3], t_s]),
-                                          topic))
+        _series(ch, f"/accel/{name}", "satsim.Acceleration",
+                f"MuJoCo accelerometer '{name}' at site '{site}': linear acceleration in the "
+                "site's frame (m/s^2), at t_s",
+                {"acceleration_m_s2": _vec("acceleration, site frame (m/s^2)")},
+                {"unit": "m/s^2", "frame": f"site {site}", "sensor": name},
+                {"acceleration_m_s2": dict.fromkeys("xyz", _F), **fr.common}, fr.ns_sens,
+                np.column_stack([fr.sens[:, adr:adr + 3], fr.t_s]))
 
-    if info.output_names:
-        values = sens @ info.W0.T + info.offsets
-        props = {o: {"type": "number", "description": f"{o} (sensor part W0 s + offset), {u}"
-                     + ("" if full else "; the output also has a rate or drive part not "
-                        "included here")}
-                 for o, u, full in zip(info.output_names, info.value_units, info.complete)}
-        cid = ch.channel("/outputs", "satsim.Outputs", channel_schema(
-            "satsim.Outputs", "Each FRF output's sensor part W0 sensordata + offset at t_s, "
-            "for the drive amplitude of the run (not normalised): e.g. the reaction force "
-            "into the base or boundary (N), or an acceleration (m/s^2)",
-            {"values": {"type": "object", "properties": props, "required": list(props)}}),
-            {"units": json.dumps(dict(zip(info.output_names, info.value_units)))})
-        fmt = _template({"values": dict.fromkeys(info.output_names, _F), **common})
-        ch.add(cid, "/outputs", ns_sens, _rows(fmt, np.column_stack([values, t_s]), "/outputs"))
 
+def _output_messages(ch: Channels, info: ModelInfo, fr: _Frames) -> None:
+    """/outputs: each FRF output's sensor part (none without outputs)."""
+    if not info.output_names:
+        return
+    values = fr.sens @ info.W0.T + info.offsets
+    props = {o: {"type": "number", "description": f"{o} (sensor part W0 s + offset), {u}"
+                 + ("" if full else "; the output also has a rate or drive part not "
+                    "included here")}
+             for o, u, full in zip(info.output_names, info.value_units, info.complete)}
+    _series(ch, "/outputs", "satsim.Outputs",
+            "Each FRF output's sensor part W0 sensordata + offset at t_s, for the drive "
+            "amplitude of the run (not normalised): e.g. the reaction force into the base or "
+            "boundary (N), or an acceleration (m/s^2)",
+            {"values": {"type": "object", "properties": props, "required": list(props)}},
+            {"units": json.dumps(dict(zip(info.output_names, info.value_units)))},
+            {"values": dict.fromkeys(info.output_names, _F), **fr.common}, fr.ns_sens,
+            np.column_stack([values, fr.t_s]))
+
+
+def _hinge_messages(ch: Channels, info: ModelInfo, fr: _Frames) -> None:
+    """/hinge/<name>: each hinge joint's angle and speed."""
     for name, qadr, dadr in info.hinges:
-        topic = f"/hinge/{name}"
-        cid = ch.channel(topic, "satsim.Hinge", channel_schema(
-            "satsim.Hinge", f"Hinge joint '{name}' (e.g. a wheel's spin): angle and speed "
-            "after the step, at t_s",
-            {"angle_rad": {"type": "number", "description": "joint angle (rad)"},
-             "speed_rad_s": {"type": "number", "description": "joint speed (rad/s)"}}),
-            {"unit": "rad, rad/s", "joint": name})
-        fmt = _template({"angle_rad": _F, "speed_rad_s": _F, **common})
-        table = np.column_stack([qpos[:, qadr], qvel[:, dadr], ts_s])
-        ch.add(cid, topic, ns_state, _rows(fmt, table, topic))
+        _series(ch, f"/hinge/{name}", "satsim.Hinge",
+                f"Hinge joint '{name}' (e.g. a wheel's spin): angle and speed after the step, "
+                "at t_s",
+                {"angle_rad": {"type": "number", "description": "joint angle (rad)"},
+                 "speed_rad_s": {"type": "number", "description": "joint speed (rad/s)"}},
+                {"unit": "rad, rad/s", "joint": name},
+                {"angle_rad": _F, "speed_rad_s": _F, **fr.common}, fr.ns_state,
+                np.column_stack([fr.qpos[:, qadr], fr.qvel[:, dadr], fr.ts_s]))
 
-    if len(info.bodies):
-        cid = ch.channel("/bodies", "foxglove.PosesInFrame", channel_schema(
-            "foxglove.PosesInFrame", "World poses of the bodies (true, not magnified) after "
-            "the step, at t_s: position (m), orientation quaternion; poses[i] is body "
-            "names[i] of the channel metadata 'bodies' (" + ", ".join(info.body_names) + ")",
-            {"timestamp": {**_TIME, "description": "log time"},
-             "frame_id": {"type": "string", "description": "always 'world'"},
-             "poses": {"type": "array", "items": {
-                 "title": "foxglove.Pose", "type": "object",
-                 "properties": {"position": _vec("body origin, world (m)"),
-                                "orientation": {**_QUAT, "description": "world"}},
-                 "required": ["position", "orientation"]}}}),
-            {"bodies": json.dumps(list(info.body_names)), "unit": "m", "frame": "world"})
-        pose = {"position": xyz, "orientation": dict.fromkeys("xyzw", _F)}
-        fmt = _template({"timestamp": stamp, "frame_id": "world",
-                         "poses": [pose] * len(info.bodies), **common})
-        quat_xyzw = np.concatenate([p.xquat[..., 1:], p.xquat[..., :1]], axis=-1)
-        per_body = np.concatenate([p.xpos, quat_xyzw], axis=-1).reshape(len(ts_s), -1)
-        ch.add(cid, "/bodies", ns_state,
-               _rows(fmt, np.column_stack([sec_nsec, per_body, ts_s]), "/bodies"))
 
+def _body_messages(ch: Channels, info: ModelInfo, fr: _Frames, p: Poses) -> None:
+    """/bodies: the world poses of the bodies (none without bodies)."""
+    if not len(info.bodies):
+        return
+    cid = ch.channel("/bodies", "foxglove.PosesInFrame", channel_schema(
+        "foxglove.PosesInFrame", "World poses of the bodies (true, not magnified) after "
+        "the step, at t_s: position (m), orientation quaternion; poses[i] is body "
+        "names[i] of the channel metadata 'bodies' (" + ", ".join(info.body_names) + ")",
+        {"timestamp": {**_TIME, "description": "log time"},
+         "frame_id": {"type": "string", "description": "always 'world'"},
+         "poses": {"type": "array", "items": {
+             "title": "foxglove.Pose", "type": "object",
+             "properties": {"position": _vec("body origin, world (m)"),
+                            "orientation": {**_QUAT, "description": "world"}},
+             "required": ["position", "orientation"]}}}),
+        {"bodies": json.dumps(list(info.body_names)), "unit": "m", "frame": "world"})
+    pose = {"position": dict.fromkeys("xyz", _F), "orientation": dict.fromkeys("xyzw", _F)}
+    fmt = _template({"timestamp": {"sec": _I, "nsec": _I}, "frame_id": "world",
+                     "poses": [pose] * len(info.bodies), **fr.common})
+    quat_xyzw = np.concatenate([p.xquat[..., 1:], p.xquat[..., :1]], axis=-1)
+    per_body = np.concatenate([p.xpos, quat_xyzw], axis=-1).reshape(len(fr.ts_s), -1)
+    ch.add(cid, "/bodies", fr.ns_state,
+           _rows(fmt, np.column_stack([fr.sec_nsec, per_body, fr.ts_s]), "/bodies"))
+
+
+def _flex_schema(f) -> bytes:
+    """The foxglove.PointCloud schema of flex ``f``'s channel."""
+    return channel_schema(
+        "foxglove.PointCloud", f"Vertex positions of flex '{f.name}' (world, m, true, not "
+        "magnified) after the step, at t_s: float64 x, y, z per vertex in 'data' (base64, "
+        "little-endian); triangles in metadata record 'flex/<name>/case<k>'",
+        {"timestamp": {**_TIME, "description": "log time"},
+         "frame_id": {"type": "string"},
+         "pose": {"type": "object", "properties": {"position": _VEC3,
+                                                   "orientation": _QUAT}},
+         "point_stride": {"type": "integer", "description": "bytes per point (24)"},
+         "fields": {"type": "array", "items": {"type": "object", "properties": {
+             "name": {"type": "string"}, "offset": {"type": "integer"},
+             "type": {"type": "integer", "description": "foxglove.NumericType, 8 = "
+                      "FLOAT64"}}}},
+         "data": {"type": "string", "contentEncoding": "base64",
+                  "description": "vertex positions (m)"}})
+
+
+def _flex_messages(ch: Channels, info: ModelInfo, fr: _Frames, p: Poses) -> None:
+    """/flex/<name>: each flex's vertex positions (a point cloud)."""
     for f in info.flexes:
         topic = f"/flex/{f.name}"
-        cid = ch.channel(topic, "foxglove.PointCloud", channel_schema(
-            "foxglove.PointCloud", f"Vertex positions of flex '{f.name}' (world, m, true, not "
-            "magnified) after the step, at t_s: float64 x, y, z per vertex in 'data' (base64, "
-            "little-endian); triangles in metadata record 'flex/<name>/case<k>'",
-            {"timestamp": {**_TIME, "description": "log time"},
-             "frame_id": {"type": "string"},
-             "pose": {"type": "object", "properties": {"position": _VEC3,
-                                                       "orientation": _QUAT}},
-             "point_stride": {"type": "integer", "description": "bytes per point (24)"},
-             "fields": {"type": "array", "items": {"type": "object", "properties": {
-                 "name": {"type": "string"}, "offset": {"type": "integer"},
-                 "type": {"type": "integer", "description": "foxglove.NumericType, 8 = "
-                          "FLOAT64"}}}},
-             "data": {"type": "string", "contentEncoding": "base64",
-                      "description": "vertex positions (m)"}}),
-            {"unit": "m", "frame": "world", "vertex_count": str(f.vertnum)})
+        cid = ch.channel(topic, "foxglove.PointCloud", _flex_schema(f),
+                         {"unit": "m", "frame": "world", "vertex_count": str(f.vertnum)})
         fmt = _template({
-            "timestamp": stamp, "frame_id": "world",
+            "timestamp": {"sec": _I, "nsec": _I}, "frame_id": "world",
             "pose": {"position": dict.fromkeys("xyz", 0.0),
                      "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
             "point_stride": 24,
             "fields": [{"name": a, "offset": 8 * i, "type": _FLOAT64} for i, a in enumerate("xyz")],
-            "data": _S, **common})
+            "data": _S, **fr.common})
         v = np.ascontiguousarray(p.flexvert[:, f.vertadr:f.vertadr + f.vertnum], dtype="<f8")
         if not np.isfinite(v).all():
             raise ValueError(f"{topic}: non-finite values in the trace; the simulation diverged")
-        ch.add(cid, topic, ns_state, [
+        ch.add(cid, topic, fr.ns_state, [
             fmt % (sec, nsec, base64.b64encode(v[k].tobytes()).decode(), *tail)
-            for k, ((sec, nsec), tail) in enumerate(zip(sec_nsec.tolist(), ts_s.tolist()))])
+            for k, ((sec, nsec), tail) in enumerate(zip(fr.sec_nsec.tolist(), fr.ts_s.tolist()))])
 
 
 def read_flex_points(message: dict) -> np.ndarray:

@@ -160,7 +160,6 @@ def _output_path(name: str, unit: str) -> str:
 
 def _rrd_case(rr, rec, info: ModelInfo, segs, magnify: float, arrow: float) -> None:
     """Time-varying data of one case: poses, mesh, legs, drive arrows, scalar series."""
-    m = info.model
     cat = np.concatenate
     t_sens = cat([s.timeline(s.trace.time_s) for s, _ in segs])
     t_state = cat([s.timeline(s.trace.state_time_s) for s, _ in segs])
@@ -173,11 +172,30 @@ def _rrd_case(rr, rec, info: ModelInfo, segs, magnify: float, arrow: float) -> N
     ends = np.cumsum([len(s.trace.time_s) for s, _ in segs])
     bounds = list(zip(np.concatenate([[0], ends[:-1]]), ends))  # frames of each dwell
 
+    _rrd_bodies(rr, rec, info, vis, state_idx)
+    _rrd_flexes(rr, rec, info, segs, bounds, magnify, state_idx, n)
+    if info.tendons:
+        _rrd_legs(rr, rec, info, vis, state_idx, n, float(t_state[0]))
+    drive = None
+    if all(s.trace.drive_n is not None for s, _ in segs):  # dwells (a run-up has none)
+        drive = cat([np.asarray(s.trace.drive_n, dtype=float) for s, _ in segs])
+        _rrd_drive(rr, rec, info, segs, bounds, drive, vis, sens_idx, float(t_sens[0]), arrow)
+    _rrd_case_series(rr, rec, info, segs, qpos, drive, sens_idx, state_idx)
+
+
+def _rrd_bodies(rr, rec, info: ModelInfo, vis: Poses, state_idx) -> None:
+    """Body transforms at the (magnified) poses ``vis``."""
     for i, bname in enumerate(info.body_names):
         quat = np.column_stack([vis.xquat[:, i, 1:], vis.xquat[:, i, :1]])
         rec.send_columns(entity_path("world/bodies", bname), indexes=state_idx,
                          columns=rr.Transform3D.columns(translation=vis.xpos[:, i],
                                                         quaternion=quat))
+
+
+def _rrd_flexes(rr, rec, info: ModelInfo, segs, bounds, magnify: float, state_idx,
+                n: int) -> None:
+    """Flexes: magnified line strips (dim 1) or meshes coloured by displacement."""
+    cat = np.concatenate
     ref = reference_vertices(info) if info.flexes else None
     for f in info.flexes:
         sl = slice(f.vertadr, f.vertadr + f.vertnum)
@@ -197,28 +215,31 @@ def _rrd_case(rr, rec, info: ModelInfo, segs, magnify: float, arrow: float) -> N
             vertex_positions=shown.reshape(-1, 3),
             vertex_normals=vertex_normals(shown, f.cells).reshape(-1, 3),
             vertex_colors=colors.reshape(-1, 4)).partition([f.vertnum] * n))
-    if info.tendons:
-        lengths = {len(sites) for _, sites in info.tendons}
-        if len(lengths) == 1:  # one array: much faster to convert than a list of strips
-            idx = np.array([sites for _, sites in info.tendons])
-            strips = vis.site_xpos[:, idx].reshape(-1, lengths.pop(), 3)
-        else:
-            strips = [vis.site_xpos[k, sites] for k in range(n) for _, sites in info.tendons]
-        rec.send_columns("world/legs", indexes=state_idx, columns=rr.LineStrips3D.columns(
-            strips=strips).partition([len(info.tendons)] * n))
-        rgba = [rgba8(m.tendon_rgba[m.tendon(name).id]) for name, _ in info.tendons]
-        rec.set_time("time", duration=float(t_state[0]))
-        rec.log("world/legs", rr.LineStrips3D.from_fields(
-            colors=rgba, radii=[0.004 * info.extent] * len(rgba),
-            labels=[name for name, _ in info.tendons], show_labels=False))
-        rec.reset_time()
 
-    drive = None
-    if all(s.trace.drive_n is not None for s, _ in segs):  # dwells (a run-up has none)
-        drive = cat([np.asarray(s.trace.drive_n, dtype=float) for s, _ in segs])
-        _rrd_drive(rr, rec, info, segs, bounds, drive, vis, sens_idx, float(t_sens[0]), arrow)
 
-    # Scalar series.
+def _rrd_legs(rr, rec, info: ModelInfo, vis: Poses, state_idx, n: int, t0: float) -> None:
+    """Legs (tendons) as line strips through their (magnified) sites."""
+    m = info.model
+    lengths = {len(sites) for _, sites in info.tendons}
+    if len(lengths) == 1:  # one array: much faster to convert than a list of strips
+        idx = np.array([sites for _, sites in info.tendons])
+        strips = vis.site_xpos[:, idx].reshape(-1, lengths.pop(), 3)
+    else:
+        strips = [vis.site_xpos[k, sites] for k in range(n) for _, sites in info.tendons]
+    rec.send_columns("world/legs", indexes=state_idx, columns=rr.LineStrips3D.columns(
+        strips=strips).partition([len(info.tendons)] * n))
+    rgba = [rgba8(m.tendon_rgba[m.tendon(name).id]) for name, _ in info.tendons]
+    rec.set_time("time", duration=t0)
+    rec.log("world/legs", rr.LineStrips3D.from_fields(
+        colors=rgba, radii=[0.004 * info.extent] * len(rgba),
+        labels=[name for name, _ in info.tendons], show_labels=False))
+    rec.reset_time()
+
+
+def _rrd_case_series(rr, rec, info: ModelInfo, segs, qpos: np.ndarray, drive, sens_idx,
+                     state_idx) -> None:
+    """Scalar series of one case: drive, frequency, accelerometers, outputs, hinges."""
+    cat = np.concatenate
     sens = cat([np.asarray(s.trace.sensordata, dtype=float) for s, _ in segs])
     qvel = cat([np.asarray(s.trace.qvel, dtype=float) for s, _ in segs])
     freq = cat([frame_freqs(s.trace) for s, _ in segs])

@@ -18,34 +18,20 @@ Channels and units: docs/logging.md ("Run-ups").
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
+from satsim.excitation.schedule import RAD_S_PER_RPM
 from satsim.modelgen.rotor import WheelNames
 from satsim.outputs.logs.common import LogExtension, entity_path
 from satsim.outputs.logs.mcap_writer import channel_schema
 from satsim.outputs.logs.model import ModelInfo
 from satsim.outputs.logs.timeline import Segment, frame_freqs, log_ns
-from satsim.outputs.logs.write import LogSummary, write_logs
+from satsim.outputs.logs.write import LoggedCase, LogSummary, write_logs
+from satsim.outputs.runup.settings import runup_settings
 from satsim.simulation import runup as sim
 from satsim.simulation.spinning import wheel_names
-
-#: rpm per rad/s.
-RPM_PER_RAD_S = 60.0 / (2 * np.pi)
-
-
-@dataclass(frozen=True)
-class RunUpCase:
-    """What ``write_logs`` reads of a case: the run-up's model and its one trace, no FRF."""
-
-    generated: Any  # satsim.modelgen.GeneratedModel
-    traces: tuple
-    frf: None = None
-    study_value: None = None
-    plant: None = None  # compiled again by model_info
 
 
 def load_unit(name: str) -> str:
@@ -80,17 +66,16 @@ class RunUpLogs(LogExtension):
     # ---------------------------------------------------------------------------- MCAP
 
     def metadata(self) -> dict[str, dict[str, str]]:
-        r = self.result
-        sc = r.scenario
-        a, log = sc.analysis, sc.outputs.log
+        s = runup_settings(self.result)
+        log = self.result.scenario.outputs.log
         tr = self.trace
         return {"run_up": {
-            "profile": json.dumps(a.run_up.profile.model_dump()),
-            "orders": json.dumps([float(h) for h in r.track.orders]),
-            "motor_reaction": a.run_up.motor_reaction,
-            "imbalance_method": sc.excitation.imbalance.method.value,
-            "wheel_phases_deg": json.dumps(np.degrees(r.phases_rad).tolist()),
-            "dynamic_phases_deg": json.dumps(np.degrees(r.dynamic_phases_rad).tolist()),
+            "profile": json.dumps(s["profile"]),
+            "orders": json.dumps(s["orders"]),
+            "motor_reaction": s["motor_reaction"],
+            "imbalance_method": s["imbalance_method"],
+            "wheel_phases_deg": json.dumps(s["wheel_phases_deg"]),
+            "dynamic_phase_deg": json.dumps(s["dynamic_phase_deg"]),
             "frames": str(len(tr.time_s)),
             "max_frames": str(sim.MAX_LOG_FRAMES),
             "frame_rule": (f"{log.frames_per_period} frames per period of the highest order "
@@ -98,7 +83,7 @@ class RunUpLogs(LogExtension):
                            f"exceeds {sim.MAX_LOG_FRAMES} frames, bursts of "
                            f"{log.periods:g} periods of that order at evenly spaced start "
                            f"times (satsim.simulation.runup.log_steps)"),
-            "windows": str(len(r.track.time_s)),
+            "windows": str(s["windows"]),
         }}
 
     def mcap(self, ch, infos: list[ModelInfo], segments: list[Segment]) -> None:
@@ -112,8 +97,8 @@ class RunUpLogs(LogExtension):
 
         hinges = [w.hinge for w in wheels]
         dofs = [int(m.jnt_dofadr[m.joint(h).id]) for h in hinges]
-        rpm = np.asarray(tr.qvel, dtype=float)[:, dofs] * RPM_PER_RAD_S
-        schedule_rpm = np.asarray(tr.schedule_speed, dtype=float) * RPM_PER_RAD_S
+        rpm = np.asarray(tr.qvel, dtype=float)[:, dofs] / RAD_S_PER_RPM
+        schedule_rpm = np.asarray(tr.schedule_speed, dtype=float) / RAD_S_PER_RPM
         cid = ch.channel("/wheel_speed", "satsim.WheelSpeed", channel_schema(
             "satsim.WheelSpeed", "Wheel speeds after the step, at t_s: each wheel's hinge "
             "speed relative to its housing and the speed profile's, in rpm "
@@ -236,9 +221,9 @@ class RunUpLogs(LogExtension):
         for w in wheels:
             dof = int(m.jnt_dofadr[m.joint(w.hinge).id])
             series(entity_path("series/wheel_speed_rpm", w.hinge), f"{w.hinge} (rpm)",
-                   np.asarray(tr.qvel)[:, dof] * RPM_PER_RAD_S, state_idx)
+                   np.asarray(tr.qvel)[:, dof] / RAD_S_PER_RPM, state_idx)
         series("series/wheel_speed_rpm/schedule", "speed profile (rpm)",
-               np.asarray(tr.schedule_speed) * RPM_PER_RAD_S, state_idx)
+               np.asarray(tr.schedule_speed) / RAD_S_PER_RPM, state_idx)
         if tr.loads is not None:
             for c, name in enumerate(tr.load_names):
                 series(entity_path("series/loads", name), f"{name} ({load_unit(name)})",
@@ -306,5 +291,5 @@ def write_runup_logs(folder: Path, *, scenario_text: str, result) -> LogSummary:
         raise ValueError("write_runup_logs: the run-up kept no frames; run_runup keeps them "
                          "only when outputs.log.mcap or outputs.log.rerun is on")
     return write_logs(folder, scenario_text=scenario_text, scenario=result.scenario,
-                      results=[RunUpCase(result.generated, (result.record.trace,))],
+                      results=[LoggedCase(result.generated, (result.record.trace,))],
                       extension=RunUpLogs(result))

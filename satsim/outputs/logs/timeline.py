@@ -25,7 +25,7 @@ class Segment:
 
     case: int
     input_index: int
-    trace: Any  # satsim.simulation.dwell.Trace
+    trace: Any  # satsim.simulation.records.Trace
     offset_s: float
     t0_s: float
 

@@ -3,17 +3,39 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from satsim.analysis.frf import SweepFrf
+from satsim.modelgen import GeneratedModel
 from satsim.outputs.logs.common import AUTO_MAGNIFY_FRACTION, MCAP_FILE, RRD_FILE, LogExtension
 from satsim.outputs.logs.kinematics import max_displacement, poses
 from satsim.outputs.logs.mcap_writer import write_mcap
 from satsim.outputs.logs.model import model_info
 from satsim.outputs.logs.rerun_writer import write_rrd
 from satsim.outputs.logs.timeline import layout
+from satsim.pipeline.frf import CaseResult
+from satsim.simulation.plant import Plant
+
+
+@dataclass(frozen=True)
+class LoggedCase:
+    """What the logs read of one case: its model (and its compiled plant, when at hand: not
+    compiled again), its traces, its FRF (None: no FRF curves) and its study value."""
+
+    generated: GeneratedModel
+    traces: tuple
+    frf: SweepFrf | None = None
+    study_value: Any = None
+    plant: Plant | None = None
+
+    @classmethod
+    def of(cls, case: CaseResult) -> LoggedCase:
+        return cls(case.generated, case.traces, case.frf, case.study_value, case.plant)
 
 
 @dataclass(frozen=True)
@@ -27,7 +49,8 @@ class LogSummary:
     magnify_auto: bool = True
 
 
-def write_logs(folder: Path, *, scenario_text: str, scenario, results,
+def write_logs(folder: Path, *, scenario_text: str, scenario,
+               results: Sequence[LoggedCase | CaseResult],
                extension: LogExtension | None = None) -> LogSummary:
     """Write ``log.mcap`` and/or ``recording.rrd`` into ``folder``.
 
@@ -35,14 +58,13 @@ def write_logs(folder: Path, *, scenario_text: str, scenario, results,
       folder: the run folder (being written).
       scenario_text: the scenario YAML as run (stored in both files).
       scenario: the validated Scenario; ``scenario.outputs.log`` says what to write.
-      results: list of satsim.pipeline.frf.CaseResult, one per study case, with ``traces``
-        (anything with ``generated``, ``traces``, ``frf`` (None: no FRF curves) and
-        ``study_value``).
+      results: one LoggedCase (or FRF CaseResult) per study case, with its traces.
       extension: more channels and views (see LogExtension), e.g. a run-up's.
     """
     folder = Path(folder)
     if not results:
-        raise ValueError("write_logs: results is empty; give one CaseResult per study case")
+        raise ValueError("write_logs: results is empty; give one LoggedCase per study case")
+    results = [r if isinstance(r, LoggedCase) else LoggedCase.of(r) for r in results]
     log = scenario.outputs.log
     ext = extension or LogExtension()
     infos = [model_info(r.generated, absolute_outputs=ext.absolute_outputs,

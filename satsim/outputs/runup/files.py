@@ -19,6 +19,7 @@ from satsim.analysis.runup import (
 )
 from satsim.outputs.provenance import summary_header
 from satsim.outputs.run_folder import write_columns_csv
+from satsim.outputs.runup.settings import runup_settings
 from satsim.pipeline.runup import RunUpResult
 
 CSV_FILE = "runup.csv"
@@ -65,7 +66,7 @@ def column_units(result: RunUpResult) -> dict[str, str]:
 
 
 def _groups(result: RunUpResult) -> dict[str, tuple[int, ...]]:
-    return resultant_groups(result.output_names, result.output_units)
+    return resultant_groups(result.generated.report_list(), result.output_names)
 
 
 def runup_columns(result: RunUpResult) -> dict[str, np.ndarray]:
@@ -182,91 +183,91 @@ def _max_err(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> float | None:
     return float(np.max(np.abs(to_db(a[mask]) - to_db(b[mask]))))
 
 
-def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> dict[str, Any]:
-    """The summary.json content of a run-up (JSON types only)."""
-    sc = result.scenario
-    a = sc.analysis
-    prof = a.run_up.profile
-    imb = sc.excitation.imbalance
+def _peaks(result: RunUpResult) -> dict[str, Any]:
+    """Per output and order: the tracked amplitude's peak over speed."""
     tr = result.track
-    sig = significant(result.linear, result.output_units)
-    far = ~(result.near_resonance | result.sweep_transient)
-    steady = ~result.sweep_transient
     peaks: dict[str, Any] = {}
-    err_lin: dict[str, Any] = {}
-    err_lin_far: dict[str, Any] = {}
-    err_lin_steady: dict[str, Any] = {}
-    err_exact: dict[str, Any] = {}
     for c, name in enumerate(result.output_names):
         for j, h in enumerate(tr.orders):
-            key = f"{name}@{h:g}"
             amp = np.abs(tr.amplitude[:, j, c])
             k = int(np.argmax(amp))
-            peaks[key] = {"rpm": float(tr.rpm[k]), "frequency_hz": float(tr.frequency_hz[k, j]),
-                          "amplitude": float(amp[k]), "unit": result.output_units[c]}
+            peaks[f"{name}@{h:g}"] = {"rpm": float(tr.rpm[k]),
+                                      "frequency_hz": float(tr.frequency_hz[k, j]),
+                                      "amplitude": float(amp[k]), "unit": result.output_units[c]}
+    return peaks
+
+
+def _errors(result: RunUpResult, far: np.ndarray, steady: np.ndarray) -> dict[str, dict]:
+    """Per significant output and order: the largest dB error of each prediction, by where."""
+    tr = result.track
+    sig = significant(result.linear, result.output_units)
+    err: dict[str, dict] = {"linear": {}, "linear_far": {}, "linear_steady": {}, "exact": {}}
+    every = np.ones(len(tr.time_s), dtype=bool)
+    for c, name in enumerate(result.output_names):
+        for j, h in enumerate(tr.orders):
             if not sig[j, c]:
                 continue
-            every = np.ones(len(tr.time_s), dtype=bool)
-            err_lin[key] = _max_err(tr.amplitude[:, j, c], result.linear[:, j, c], every)
-            err_lin_far[key] = _max_err(tr.amplitude[:, j, c], result.linear[:, j, c], far[:, j])
-            err_lin_steady[key] = _max_err(tr.amplitude[:, j, c], result.linear[:, j, c],
-                                           steady[:, j])
+            key = f"{name}@{h:g}"
+            tracked, lin = tr.amplitude[:, j, c], result.linear[:, j, c]
+            err["linear"][key] = _max_err(tracked, lin, every)
+            err["linear_far"][key] = _max_err(tracked, lin, far[:, j])
+            err["linear_steady"][key] = _max_err(tracked, lin, steady[:, j])
             if _has_exact(result, c):
-                err_exact[key] = _max_err(tr.amplitude[:, j, c], result.exact[:, j, c], every)
-    dist = result.disturbance
-    out: dict[str, Any] = {
-        **summary_header(sc, force_amplitude=False),
-        "run_up": {
-            "profile": prof.model_dump(),
-            "orders": [float(h) for h in tr.orders],
-            "imbalance_method": imb.method.value,
-            "window_revolutions": WINDOW_REVOLUTIONS,
-            "decimation": result.record.decimation,
-            "windows": len(tr.time_s),
-            "motor_reaction": a.run_up.motor_reaction,
-            **result.notes,
-        },
-        "disturbance": {"static_kg_m": dist.static, "dynamic_kg_m2": dist.dynamic,
-                        "harmonics": [x.model_dump() for x in imb.harmonics],
-                        "harmonic_phases_rad": dist.phases.tolist(), "seed": dist.seed,
-                        "wheel_phases_deg": np.degrees(result.phases_rad).tolist(),
-                        "wheel_phases_source": ("excitation.imbalance.phases_deg"
-                                                if imb.phases_deg is not None else
-                                                "default: wheel 0 at 0, others drawn from the "
-                                                "seed (satsim.excitation.imbalance.wheel_phases)"),
-                        "dynamic_phases_deg": np.degrees(result.dynamic_phases_rad).tolist(),
-                        "source": imb.source},
-        "phase_convention": PHASE_CONVENTION,
-        "units": column_units(result),
-        "time_steps": result.steps,
-        "peaks": peaks,
-        "max_abs_error_db_vs_linear": err_lin,
-        "max_abs_error_db_vs_linear_away_from_resonance": err_lin_far,
-        "windows_away_from_resonance": int(far.sum()),
-        "max_abs_error_db_vs_linear_outside_sweep_transients": err_lin_steady,
-        "windows_outside_sweep_transients": int(steady.sum()),
-        "order_resultants": resultant_summary(result),
-        "dynamic_phase_spread": {"varied": PHASE_SPREAD_NOTE,
-                                 "resultants": phase_spread_summary(result)},
-        "quasi_steady": {
-            "criterion": (f"time in the half-power band >= {QUASI_STEADY_MIN_RATIO:g} decay "
-                          "time constants: sweep rate <= 4 pi zeta^2 f^2 / "
-                          f"{QUASI_STEADY_MIN_RATIO:g}"),
-            "all_crossings_quasi_steady": all(c.quasi_steady for c in result.crossings),
-            "crossings": [{"order": c.order, "mode": c.mode, "rpm": c.rpm,
-                           "frequency_hz": c.freq_hz, "damping_ratio": c.damping_ratio,
-                           "whirl": c.whirl, "sweep_rate_hz_s": c.sweep_rate_hz_s,
-                           "ratio": None if not np.isfinite(c.ratio) else c.ratio,
-                           "cycles_in_band": None if not np.isfinite(c.cycles_in_band)
-                           else c.cycles_in_band,
-                           "quasi_steady": c.quasi_steady} for c in result.crossings],
-        },
-        "wall_time_s": round(result.wall_time_s if wall_time_s is None else wall_time_s, 3),
-        "wall_time_s_by_stage": result.stage_times_s,
+                err["exact"][key] = _max_err(tracked, result.exact[:, j, c], every)
+    return err
+
+
+def _run_up_entry(result: RunUpResult, settings: dict[str, Any]) -> dict[str, Any]:
+    """The summary's ``run_up``: the profile, orders and how the run-up was tracked."""
+    return {
+        "profile": settings["profile"],
+        "orders": settings["orders"],
+        "imbalance_method": settings["imbalance_method"],
+        "window_revolutions": WINDOW_REVOLUTIONS,
+        "decimation": result.record.decimation,
+        "windows": settings["windows"],
+        "motor_reaction": settings["motor_reaction"],
+        **result.notes,
     }
-    if err_exact:
-        out["max_abs_error_db_vs_exact"] = err_exact
+
+
+def _disturbance_entry(result: RunUpResult, settings: dict[str, Any]) -> dict[str, Any]:
+    """The summary's ``disturbance``: the imbalance model and the wheels' phases."""
+    imb = result.scenario.excitation.imbalance
+    dist = result.disturbance
+    return {"static_kg_m": dist.static, "dynamic_kg_m2": dist.dynamic,
+            "harmonics": [x.model_dump() for x in imb.harmonics],
+            "harmonic_phases_rad": dist.phases.tolist(), "seed": dist.seed,
+            "wheel_phases_deg": settings["wheel_phases_deg"],
+            "wheel_phases_source": ("excitation.imbalance.phases_deg"
+                                    if imb.phases_deg is not None else
+                                    "default: wheel 0 at 0, others drawn from the "
+                                    "seed (satsim.excitation.imbalance.wheel_phases)"),
+            "dynamic_phase_deg": settings["dynamic_phase_deg"],
+            "source": imb.source}
+
+
+def _quasi_steady_entry(result: RunUpResult) -> dict[str, Any]:
+    """The summary's ``quasi_steady``: the criterion and every resonance crossing."""
+    return {
+        "criterion": (f"time in the half-power band >= {QUASI_STEADY_MIN_RATIO:g} decay "
+                      "time constants: sweep rate <= 4 pi zeta^2 f^2 / "
+                      f"{QUASI_STEADY_MIN_RATIO:g}"),
+        "all_crossings_quasi_steady": all(c.quasi_steady for c in result.crossings),
+        "crossings": [{"order": c.order, "mode": c.mode, "rpm": c.rpm,
+                       "frequency_hz": c.freq_hz, "damping_ratio": c.damping_ratio,
+                       "whirl": c.whirl, "sweep_rate_hz_s": c.sweep_rate_hz_s,
+                       "ratio": None if not np.isfinite(c.ratio) else c.ratio,
+                       "cycles_in_band": None if not np.isfinite(c.cycles_in_band)
+                       else c.cycles_in_band,
+                       "quasi_steady": c.quasi_steady} for c in result.crossings],
+    }
+
+
+def _campbell_entries(result: RunUpResult) -> dict[str, Any]:
+    """The natural frequencies at rest and at top speed (none without a Campbell diagram)."""
     camp = result.campbell
+    out: dict[str, Any] = {}
     if camp is not None:
         out["natural_frequencies_hz_at_rest"] = camp.freqs_hz[0].tolist()
         out["damping_ratios_at_rest"] = camp.damping_ratios[0].tolist()
@@ -274,6 +275,39 @@ def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> d
             out["natural_frequencies_hz_at_top_speed"] = camp.freqs_hz[-1].tolist()
             out["whirl_at_top_speed"] = camp.whirl[-1].tolist()
         out["top_speed_rpm"] = float(camp.rpm[-1])
+    return out
+
+
+def runup_summary(result: RunUpResult, *, wall_time_s: float | None = None) -> dict[str, Any]:
+    """The summary.json content of a run-up (JSON types only)."""
+    sc = result.scenario
+    settings = runup_settings(result)
+    far = ~(result.near_resonance | result.sweep_transient)
+    steady = ~result.sweep_transient
+    err = _errors(result, far, steady)
+    out: dict[str, Any] = {
+        **summary_header(sc, force_amplitude=False),
+        "run_up": _run_up_entry(result, settings),
+        "disturbance": _disturbance_entry(result, settings),
+        "phase_convention": PHASE_CONVENTION,
+        "units": column_units(result),
+        "time_steps": result.steps,
+        "peaks": _peaks(result),
+        "max_abs_error_db_vs_linear": err["linear"],
+        "max_abs_error_db_vs_linear_away_from_resonance": err["linear_far"],
+        "windows_away_from_resonance": int(far.sum()),
+        "max_abs_error_db_vs_linear_outside_sweep_transients": err["linear_steady"],
+        "windows_outside_sweep_transients": int(steady.sum()),
+        "order_resultants": resultant_summary(result),
+        "dynamic_phase_spread": {"varied": PHASE_SPREAD_NOTE,
+                                 "resultants": phase_spread_summary(result)},
+        "quasi_steady": _quasi_steady_entry(result),
+        "wall_time_s": round(result.wall_time_s if wall_time_s is None else wall_time_s, 3),
+        "wall_time_s_by_stage": result.stage_times_s,
+    }
+    if err["exact"]:
+        out["max_abs_error_db_vs_exact"] = err["exact"]
+    out.update(_campbell_entries(result))
     return out
 
 
