@@ -1,4 +1,5 @@
-"""Command line: ``python -m satsim {run,validate,modes,generate,compare,replay,study,optimize}``."""
+"""Command line: ``python -m satsim {run,validate,modes,generate,compare,replay,study,optimize,
+calibrate}``."""
 
 from __future__ import annotations
 
@@ -76,6 +77,25 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("optimize", help="find the parameters of a study file that minimise its "
                        "objective under its constraints")
     _add_study(p)
+    p = sub.add_parser("calibrate", help="fit scenario values to a measured FRF through the "
+                       "linearised model (docs/calibrate.md)")
+    _add_common(p)
+    p.add_argument("measured", type=Path, help="measured FRF file: UFF dataset 58 (.uff/.unv) "
+                   "or a CSV in the frf.csv layout")
+    p.add_argument("--param", dest="params", action="append", default=[], metavar="KEY=LO:HI",
+                   help="a scenario value to fit within LO..HI (key path as --set takes it; "
+                        "fitted in log10 where HI/LO >= 10); repeatable")
+    p.add_argument("--band", metavar="LO:HI", help="fit over LO..HI Hz only (default: every "
+                   "measured line)")
+    p.add_argument("--objective", default="logmag", choices=["logmag", "complex", "frac", "peak"],
+                   help="log-magnitude error (default), complex error, 1 - FRAC, or peak "
+                        "frequencies")
+    p.add_argument("--starts", type=int, default=None, help="Latin-hypercube starts (default "
+                   "2 per parameter, at least 8)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the starts")
+    p.add_argument("--workers", type=int, default=None, help="processes (default all cores)")
+    p.add_argument("--out", type=Path, help="output folder (default runs/calibrate_<name>/)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
 
 
@@ -287,6 +307,30 @@ def cmd_optimize(args) -> int:
     return 0
 
 
+def cmd_calibrate(args) -> int:
+    from satsim.calibrate import calibrate
+
+    out = args.out or Path("runs") / f"calibrate_{args.scenario.stem}"
+    with tqdm(unit="evaluation", disable=args.quiet, desc="calibrate", file=sys.stderr) as bar:
+        summary = calibrate(args.scenario, args.measured, args.params, out, band=args.band,
+                            objective=args.objective, starts=args.starts, seed=args.seed,
+                            workers=args.workers, overrides=args.overrides,
+                            progress=lambda stage, total: bar.update)
+    width = max(len(k) for k in summary["parameters"])
+    for key, row in summary["parameters"].items():
+        ci = row["ci95"]
+        text = f"[{ci[0]:.6g}, {ci[1]:.6g}]" if ci else "n/a"
+        flag = "" if row["identifiable"] else "  NOT IDENTIFIABLE"
+        print(f"{key:<{width}}  {row['initial']:.6g} -> {row['value']:.6g}  95 % {text}{flag}")
+    for item in summary["non_identifiable"]:
+        print(f"not identifiable: {', '.join(item['parameters'])}: {item['why']}")
+    obj = summary["objective"]
+    print(f"objective ({obj['kind']}): {obj['before']:.6g} -> {obj['after']:.6g}")
+    print(f"wrote {out}/ ({summary['search']['evaluations']} evaluations, "
+          f"{summary['wall_time_s']:.1f} s)")
+    return 0
+
+
 def cmd_compare(args) -> int:
     from satsim.outputs.compare.runs import compare_runs
 
@@ -376,7 +420,8 @@ def main(argv: list[str] | None = None) -> int:
     handler = {"run": cmd_run, "validate": cmd_validate, "modes": cmd_modes,
                "generate": cmd_generate, "replay": cmd_replay, "verify": cmd_verify,
                "compare": cmd_compare,
-               "study": cmd_study, "optimize": cmd_optimize}[args.command]
+               "study": cmd_study, "optimize": cmd_optimize,
+               "calibrate": cmd_calibrate}[args.command]
     warned = _collect_mujoco_warnings()
     try:
         try:

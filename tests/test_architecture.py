@@ -13,7 +13,8 @@ PACKAGE = ROOT / "satsim"
 #: The stages in data-flow order (docs/architecture.md); a module may import its own stage or
 #: an earlier one. errors, numerical and progress are the shared vocabulary of every stage.
 STAGES = ("errors", "numerical", "progress", "scenario", "excitation", "modelgen", "simulation", "analysis",
-          "theory", "pipeline", "outputs", "methods", "preflight", "study", "verify", "cli",
+          "theory", "pipeline", "outputs", "methods", "preflight", "study", "calibrate", "verify",
+          "cli",
           "__main__")
 SHARED = ("errors", "numerical", "progress")
 

@@ -1,0 +1,5 @@
+"""``satsim calibrate``: fit scenario values to a measured FRF through the linearised model."""
+
+from satsim.calibrate.run import calibrate
+
+__all__ = ["calibrate"]
