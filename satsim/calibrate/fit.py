@@ -141,7 +141,12 @@ def search(ev: Evaluator, starts: int, seed: int) -> Search:
             cache[key] = ev.one("refine", to_values(u))
         return cache[key]
 
+    jacobians: dict[bytes, np.ndarray] = {}
+
     def jac(u: np.ndarray) -> np.ndarray:
+        key = np.asarray(u, float).tobytes()
+        if key in jacobians:  # the statistics ask again at the optimum
+            return jacobians[key]
         f0 = fun(u)
         steps = [FD_STEP if u[j] + FD_STEP <= 1.0 else -FD_STEP for j in range(len(u))]
         shifted = [u + s * np.eye(len(u))[j] for j, s in enumerate(steps)]
@@ -149,7 +154,8 @@ def search(ev: Evaluator, starts: int, seed: int) -> Search:
         if any(c is None for c in cols):
             raise SatsimError("calibrate: the model failed next to the refinement's point "
                               f"{to_values(u).tolist()}")
-        return np.column_stack([(c - f0) / s for c, s in zip(cols, steps)])
+        jacobians[key] = np.column_stack([(c - f0) / s for c, s in zip(cols, steps)])
+        return jacobians[key]
 
     res = scipy.optimize.least_squares(fun, points[best], jac=jac, bounds=(0.0, 1.0),
                                        method="trf", x_scale=1.0, xtol=XTOL, ftol=FTOL,

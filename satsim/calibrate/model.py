@@ -11,9 +11,10 @@ import numpy as np
 
 from satsim.analysis.correlation import MAX_PEAK_RATIO, PEAK_COUNT, frac, refined_peaks
 from satsim.calibrate.params import Param, with_values
-from satsim.calibrate.targets import Target
-from satsim.pipeline.frf import CaseResult, run_case
+from satsim.calibrate.targets import LinearFrf, Target
+from satsim.pipeline.frf import build
 from satsim.scenario.load import set_path, validate
+from satsim.simulation.linear import frf_all
 from satsim.simulation.threads import one_thread
 
 
@@ -38,6 +39,11 @@ OBJECTIVE_TEXT = {
                               f"(ln {MAX_PEAK_RATIO:g} where none lies within a factor "
                               f"{MAX_PEAK_RATIO:g})",
 }
+
+
+#: Evaluations kept per process (``Problem.case``).
+RECENT_CASES = 4
+_RECENT: dict[tuple[int, bytes], LinearFrf] = {}
 
 
 @dataclass(frozen=True)
@@ -66,12 +72,20 @@ class Problem:
         raw = {k: v for k, v in raw.items() if k != "study"}
         return cls(raw, tuple(params), tuple(targets), np.asarray(freqs_hz), objective)
 
-    def case(self, values: np.ndarray) -> CaseResult:
-        """The linearised FRF at ``values`` (one thread: the evaluations run side by side)."""
-        with one_thread():
-            return run_case(validate(with_values(self.raw, list(self.params), values)))
+    def case(self, values: np.ndarray) -> LinearFrf:
+        """The linearised FRF at ``values`` (generated, compiled and linearised as
+        ``satsim run`` does; one thread: the evaluations run side by side). The last few
+        are kept: the report asks again for the optimum the refinement ended on."""
+        key = (id(self), np.asarray(values, float).tobytes())
+        if key not in _RECENT:
+            with one_thread():
+                built = build(validate(with_values(self.raw, list(self.params), values)))
+                _RECENT[key] = LinearFrf(built.plant, frf_all(built.linear, self.freqs_hz))
+            while len(_RECENT) > RECENT_CASES:
+                _RECENT.pop(next(iter(_RECENT)))
+        return _RECENT[key]
 
-    def curves(self, case: CaseResult) -> list[np.ndarray]:
+    def curves(self, case: LinearFrf) -> list[np.ndarray]:
         """Each target's model curve at its lines."""
         return [t.model_curve(case, np.searchsorted(self.freqs_hz, t.freqs_hz))
                 for t in self.targets]

@@ -13,7 +13,7 @@ import numpy as np
 from satsim.analysis.nodes import channels
 from satsim.errors import DataFileError
 from satsim.outputs.compare.curves import Curve, measured_curves
-from satsim.pipeline.frf import CaseResult
+from satsim.pipeline.frf import report_response
 from satsim.simulation.plant import Plant
 
 #: Fewest measured lines a matched channel needs in the band.
@@ -40,15 +40,31 @@ class Target:
     report: str | None = None
     component: tuple[str, int, int] | None = None
 
-    def model_curve(self, case: CaseResult, index: np.ndarray) -> np.ndarray:
+    def model_curve(self, model: LinearFrf, index: np.ndarray) -> np.ndarray:
         """The model's FRF of this channel at its lines (``index``: where they sit in the
-        case's frequencies); magnitudes where the measurement has none."""
+        evaluated frequencies); magnitudes where the measurement has none."""
         if self.report is not None:
-            h = case.frf.output(self.report).response[index]
+            h = model.report(self.report)[index]
         else:
             inp, k, sign = self.component
-            h = sign * case.components[inp][index, k]
+            h = sign * model.h[index, k, model.plant.input_index(inp)]
         return h if self.has_phase else np.abs(h)
+
+
+@dataclass(frozen=True)
+class LinearFrf:
+    """The linearised FRF of every output per unit of every input at the evaluated lines
+    (``h``: n_freqs x n_outputs x n_inputs) and the plant it belongs to."""
+
+    plant: Plant
+    h: np.ndarray
+
+    def report(self, name: str) -> np.ndarray:
+        """A report's FRF (frf.csv's column: resultant magnitude, phase of its first
+        component), as ``pipeline.frf.run_case`` makes it."""
+        rep = next(r for r in self.plant.source.report_list() if r.name == name)
+        cols = [self.plant.output_index(c) for c in rep.components]
+        return report_response(self.h[:, cols, self.plant.input_index(rep.input)])
 
 
 def _uff_keys(plant: Plant) -> dict[tuple, tuple[str, int, int]]:

@@ -90,8 +90,9 @@ def exact_outputs(scenario: Scenario, freqs_hz: np.ndarray) -> dict[str, np.ndar
     return {}
 
 
-def _resultant(h: np.ndarray) -> np.ndarray:
-    """(n_freqs x n_components) -> (n_freqs,) magnitude ``resultant(h)``, phase of h_0."""
+def report_response(h: np.ndarray) -> np.ndarray:
+    """(n_freqs x n_components) -> (n_freqs,) magnitude ``resultant(h)``, phase of h_0: a
+    report's FRF from its components' (frf.csv's column)."""
     if h.shape[1] == 1:
         return h[:, 0]
     return resultant(h) * np.exp(1j * np.angle(h[:, 0]))
@@ -161,14 +162,14 @@ def _output_frfs(scenario: Scenario, built: Built, freqs: np.ndarray, swept: _Sw
     for rep in generated.report_list():
         lin_h, dwell_h, halves = swept.per_input[rep.input]
         cols = [plant.output_index(c) for c in rep.components]
-        linear_r = _resultant(lin_h[:, cols])
+        linear_r = report_response(lin_h[:, cols])
         transient = None
         if halves is not None:  # the complex change of the components, re the response
             a, b = (x[:, cols] for x in halves)
             transient = relative_change_db(a, b, dwell_h[:, cols])
         outputs.append(OutputFrf(
             name=rep.name, unit=rep.unit,
-            response=linear_r if dwell_h is None else _resultant(dwell_h[:, cols]),
+            response=linear_r if dwell_h is None else report_response(dwell_h[:, cols]),
             linear=linear_r, exact=exact.get(rep.name),
             reference=lumped.get(rep.name, (None, None))[0],
             reference_label=lumped.get(rep.name, (None, None))[1],

@@ -176,3 +176,26 @@ def test_bad_input_is_one_line_exit_2_nothing_written(tmp_path, capsys, what, me
     assert err.startswith(message), err
     assert len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "o").exists()
+
+
+def test_an_evaluation_is_satsim_run_s_frf(tmp_path):
+    """The fit's lean evaluation (build + linearised FRF at the lines) gives frf.csv's
+    columns: the frequency-domain case of the same scenario, to round-off."""
+    from satsim.calibrate.model import Objective, Problem
+    from satsim.calibrate.params import parse_param
+    from satsim.calibrate.targets import lines, match
+    from satsim.modelgen import generate
+    from satsim.scenario import load_raw, validate
+    from satsim.simulation.plant import compile_plant
+
+    meas = measure(LUMPED, [], tmp_path / "m.csv")
+    raw = load_raw(LUMPED)
+    plant = compile_plant(generate(validate(raw)))
+    _, targets, _ = match(meas, plant, [r.name for r in plant.source.report_list()], None)
+    problem = Problem.of(raw, [parse_param("model.chain.0.stiffness=1e5:1e6", raw)], targets,
+                         lines(targets), Objective.LOG_MAGNITUDE)
+    curves = problem.curves(problem.case(np.array([337800.0])))
+    case = run_case(load_scenario(LUMPED, ["analysis.method=frequency_domain"]))
+    for t, h in zip(targets, curves):
+        want = case.frf.output(t.report).response
+        np.testing.assert_allclose(h, want, rtol=1e-9, atol=0)
