@@ -17,6 +17,7 @@ import numpy as np
 
 from satsim.analysis.correlation import frac, mean_abs_db_difference, peak_shifts
 from satsim.analysis.frf import to_db
+from satsim.calibrate import fit
 from satsim.calibrate.fit import Evaluations, Search, Statistics
 from satsim.calibrate.params import Param
 from satsim.calibrate.targets import Target
@@ -58,7 +59,7 @@ def identifiability(params: tuple[Param, ...], st: Statistics) -> list[dict[str,
     out = []
     for a, b, c in st.pairs:
         out.append({"parameters": [a, b], "why": f"estimates correlated {c:+.4f} (beyond "
-                    f"+-{0.95:g}): the data fix a combination of the two, not each"})
+                    f"+-{fit.MAX_CORRELATION:g}): the data fix a combination of the two, not each"})
     scale = {p.path: ("log10 " if p.log else "") for p in params}
     for s, combo in st.combinations:
         text = " ".join(f"{v:+.2f} {scale[n]}{n}" for n, v in combo.items())

@@ -13,7 +13,7 @@ import numpy as np
 import yaml
 
 from satsim.calibrate import fit, report
-from satsim.calibrate.model import OBJECTIVE_TEXT, Objective, Problem
+from satsim.calibrate.model import OBJECTIVE_TEXT, Objective, Problem, residuals
 from satsim.calibrate.params import Param, parse_band, parse_param, with_values
 from satsim.calibrate.targets import lines, match
 from satsim.errors import ScenarioError
@@ -86,7 +86,10 @@ def calibrate(scenario_path: Path, measured: Path, param_texts: list[str], out: 
                                     [r.name for r in plant.source.report_list()], limits)
     _check_objective(obj, targets)
     problem = Problem.of(raw, params, targets, lines(targets), obj)
-    if len(problem.residuals(np.array([p.initial for p in params]))) == 0:
+    initial = np.array([p.initial for p in params])
+    before = problem.curves(problem.case(initial))  # the scenario's own FRF: "before"
+    r0 = residuals(obj, targets, before)
+    if len(r0) == 0:
         raise ScenarioError("--objective peak: the measured channels have no prominent peak "
                             "in the band; allowed: logmag, complex, frac")
     n_starts = starts if starts is not None else max(8, STARTS_PER_PARAMETER * len(params))
@@ -98,10 +101,7 @@ def calibrate(scenario_path: Path, measured: Path, param_texts: list[str], out: 
     finally:
         ev.close()
     st = fit.statistics(found, problem.params)
-    initial = np.array([p.initial for p in params])
-    before = problem.curves(problem.case(initial))
     after = problem.curves(problem.case(found.values))
-    r0 = problem.residuals(initial)
     summary = {
         "scenario": scenario.name, "measured": str(measured), "format": fmt,
         **version_keys(), "versions": versions("scipy"),
