@@ -36,6 +36,10 @@ COMBINATION_ENTRY = 0.3
 XTOL = 1e-4
 FTOL = 1e-6
 MAX_REFINEMENTS = 40
+#: The refinement also stops where the Gauss-Newton step is below this fraction of every
+#: parameter's standard error (``stationary``): the estimate then errs by far less than its
+#: interval (a step of 0.1 standard error widens the spread by 0.5 %).
+STEP_OF_ERROR = 0.1
 
 _PROBLEM: Problem | None = None
 
@@ -45,10 +49,18 @@ def _init(problem: Problem) -> None:
     _PROBLEM = problem
 
 
-def _cost(values: np.ndarray) -> tuple[np.ndarray | None, str]:
-    """(residuals, "") or (None, why) at ``values`` in a worker."""
+def _cost(values: np.ndarray, basis: np.ndarray | None = None
+          ) -> tuple[np.ndarray | None, str]:
+    """(residuals, "") or (None, why) at ``values`` in a worker (``basis``: Problem.case)."""
     try:
-        return _PROBLEM.residuals(values), ""
+        return _PROBLEM.residuals(values, basis), ""
+    except SatsimError as err:
+        return None, str(err).splitlines()[0]
+
+
+def _local(problem: Problem, values: np.ndarray) -> tuple[np.ndarray | None, str]:
+    try:
+        return problem.residuals(values), ""
     except SatsimError as err:
         return None, str(err).splitlines()[0]
 
@@ -70,27 +82,45 @@ class Evaluator:
     def __init__(self, problem: Problem, workers: int, progress: Callable[[int], None]):
         self.problem, self.progress = problem, progress
         self.log = Evaluations()
+        self.failures: dict[bytes, str] = {}
         self._pool = (ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
                                           initializer=_init, initargs=(problem,))
                       if workers > 1 else None)
         if self._pool is None:
             _init(problem)
 
-    def many(self, stage: str, points: list[np.ndarray]) -> list[np.ndarray | None]:
-        results = (self._pool.map(_cost, points) if self._pool is not None
-                   else map(_cost, points))
+    def many(self, stage: str, points: list[np.ndarray], basis: np.ndarray | None = None
+             ) -> list[np.ndarray | None]:
+        """The residuals at every point (None: the model failed there), side by side
+        (``basis``: a nearby evaluation's, ``Problem.case``)."""
+        bases = [basis] * len(points)
+        results = (self._pool.map(_cost, points, bases) if self._pool is not None
+                   else map(_cost, points, bases))
         out = []
-        for x, (r, _) in zip(points, results):
-            self.log.add(stage, x, r)
-            self.progress(1)
+        for x, (r, why) in zip(points, results):
+            self.known(stage, x, r)
+            if r is None:
+                self.failures[_key(x)] = why
             out.append(r)
         return out
 
-    def one(self, stage: str, values: np.ndarray) -> np.ndarray:
-        r = self.problem.residuals(values)
+    def one(self, stage: str, values: np.ndarray) -> np.ndarray | None:
+        """The residuals at ``values``, evaluated in this process (whose last evaluations
+        ``Problem.case`` keeps: the refinement's point and its basis)."""
+        r, why = _local(self.problem, values)
+        self.known(stage, values, r)
+        if r is None:
+            self.failures[_key(values)] = why
+        return r
+
+    def why(self, values: np.ndarray) -> str:
+        """Why the evaluation at ``values`` failed (its error's first line)."""
+        return self.failures.get(_key(values), "not evaluated")
+
+    def known(self, stage: str, values: np.ndarray, r: np.ndarray | None) -> None:
+        """Log (and count) an evaluation made elsewhere."""
         self.log.add(stage, values, r)
         self.progress(1)
-        return r
 
     def close(self) -> None:
         if self._pool is not None:
@@ -105,7 +135,8 @@ def latin_hypercube(count: int, dims: int, seed: int) -> np.ndarray:
 @dataclass(frozen=True)
 class Search:
     """The search's result: the optimum in the unit box and as values, its residuals and
-    Jacobian (d r / d unit-box coordinate), the start it came from."""
+    Jacobian (d r / d unit-box coordinate, by forward differences at the optimum), the start
+    it came from, the refinement's evaluations and why it stopped."""
 
     unit: np.ndarray
     values: np.ndarray
@@ -116,53 +147,119 @@ class Search:
     message: str
 
 
-def search(ev: Evaluator, starts: int, seed: int) -> Search:
+def _key(u: np.ndarray) -> bytes:
+    return np.asarray(u, float).tobytes()
+
+
+def _fd_steps(u: np.ndarray) -> np.ndarray:
+    """Forward-difference steps in the unit box (backward at the upper bound)."""
+    return np.where(u + FD_STEP <= 1.0, FD_STEP, -FD_STEP)
+
+
+class _Refinement:
+    """``fun`` and ``jac`` for least_squares: the residuals at a point (in this process), the
+    forward-difference Jacobian there (its columns side by side), each evaluated once."""
+
+    def __init__(self, ev: Evaluator, to_values: Callable[[np.ndarray], np.ndarray]):
+        self.ev, self.to_values = ev, to_values
+        self.f: dict[bytes, np.ndarray] = {}
+        self.J: dict[bytes, np.ndarray] = {}
+
+    def _failed(self, u: np.ndarray) -> SatsimError:
+        return SatsimError("calibrate: the model failed at or next to the refinement's point "
+                           f"{self.to_values(u).tolist()}: {self.ev.why(self.to_values(u))}")
+
+    def fun(self, u: np.ndarray) -> np.ndarray:
+        key = _key(u)
+        if key not in self.f:
+            r = self.ev.one("refine", self.to_values(u))
+            if r is None:
+                raise self._failed(u)
+            self.f[key] = r
+        return self.f[key]
+
+    def jac(self, u: np.ndarray) -> np.ndarray:
+        key = _key(u)
+        if key not in self.J:
+            f0, steps = self.fun(u), _fd_steps(u)
+            shifted = [u + s * np.eye(len(u))[j] for j, s in enumerate(steps)]
+            # Each column is projected from the point's own Krylov basis: the shifted models
+            # are near it, so most of their lines hold in it and few factorisations remain.
+            basis = self.ev.problem.case(self.to_values(u)).basis
+            cols = self.ev.many("jacobian", [self.to_values(x) for x in shifted], basis)
+            if any(c is None for c in cols):
+                raise self._failed(shifted[[c is None for c in cols].index(True)])
+            self.J[key] = np.column_stack([(c - f0) / s for c, s in zip(cols, steps)])
+        return self.J[key]
+
+    def stop(self, intermediate_result: scipy.optimize.OptimizeResult) -> None:
+        """least_squares' callback (scipy passes the result by this parameter's name):
+        StopIteration once the accepted point is ``stationary``."""
+        x = intermediate_result.x
+        if stationary(self.jac(x), self.fun(x), x):
+            raise StopIteration
+
+
+def stationary(J: np.ndarray, r: np.ndarray, u: np.ndarray) -> bool:
+    """True where the Gauss-Newton step with Jacobian ``J`` moves no parameter by more than
+    STEP_OF_ERROR of its standard error (nor by more than XTOL of the unit box where the
+    residual is zero), parameters pressed against a bound left out: a further step would
+    change the result by less than the data can tell."""
+    m, p = J.shape
+    step = np.linalg.lstsq(J, -r, rcond=None)[0]
+    free = ~(((u <= 1e-9) & (step < 0)) | ((u >= 1 - 1e-9) & (step > 0)))
+    if not free.any():
+        return True
+    Jf = J[:, free]  # the step of the others with those held at their bound
+    step = np.linalg.lstsq(Jf, -r, rcond=None)[0]
+    sigma2 = r @ r / max(m - p, 1)
+    se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(Jf.T @ Jf)) * sigma2, 0.0))
+    return bool(np.all(np.abs(step) <= np.maximum(STEP_OF_ERROR * se, XTOL)))
+
+
+def search(ev: Evaluator, starts: int, seed: int,
+           initial: np.ndarray | None = None) -> Search:
     """The start (the scenario's values and ``starts`` Latin-hypercube points; the best
-    sum of squares wins), then the refinement from it.
+    sum of squares wins), then the refinement from it, which ends where the point is
+    ``stationary`` (or by least_squares' own XTOL, FTOL, MAX_REFINEMENTS). ``initial``: the
+    residuals at the scenario's values, when already evaluated.
 
     Raises:
-      SatsimError: every start failed (the first one's reason).
+      SatsimError: every start failed (the first one's reason), or the model failed during
+        the refinement.
     """
     params = ev.problem.params
-    to_values = lambda u: np.array([p.from_unit(x) for p, x in zip(params, u)])  # noqa: E731
     u0 = np.array([p.to_unit(p.initial) for p in params])
-    points = [u0, *latin_hypercube(starts, len(params), seed)]
-    results = ev.many("start", [to_values(u) for u in points])
+
+    def to_values(u: np.ndarray) -> np.ndarray:
+        # The scenario's own values at its point: the unit-box round trip moves them by an
+        # ulp, which would be another evaluation.
+        if np.array_equal(u, u0):
+            return np.array([p.initial for p in params], dtype=float)
+        return np.array([p.from_unit(x) for p, x in zip(params, u)])
+
+    lhs = list(latin_hypercube(starts, len(params), seed))
+    if initial is None:
+        results = ev.many("start", [to_values(u) for u in [u0, *lhs]])
+    else:
+        ev.known("start", to_values(u0), initial)
+        results = [initial, *ev.many("start", [to_values(u) for u in lhs])]
+    points = [u0, *lhs]
     costs = [r @ r if r is not None else np.inf for r in results]
     best = int(np.argmin(costs))
     if not np.isfinite(costs[best]):
         raise SatsimError(f"calibrate: every start failed; at the scenario's values: "
-                          f"{_cost(to_values(u0))[1]}")
-    cache: dict[bytes, np.ndarray] = {}
-
-    def fun(u: np.ndarray) -> np.ndarray:
-        key = np.asarray(u, float).tobytes()
-        if key not in cache:
-            cache[key] = ev.one("refine", to_values(u))
-        return cache[key]
-
-    jacobians: dict[bytes, np.ndarray] = {}
-
-    def jac(u: np.ndarray) -> np.ndarray:
-        key = np.asarray(u, float).tobytes()
-        if key in jacobians:  # the statistics ask again at the optimum
-            return jacobians[key]
-        f0 = fun(u)
-        steps = [FD_STEP if u[j] + FD_STEP <= 1.0 else -FD_STEP for j in range(len(u))]
-        shifted = [u + s * np.eye(len(u))[j] for j, s in enumerate(steps)]
-        cols = ev.many("jacobian", [to_values(x) for x in shifted])
-        if any(c is None for c in cols):
-            raise SatsimError("calibrate: the model failed next to the refinement's point "
-                              f"{to_values(u).tolist()}")
-        jacobians[key] = np.column_stack([(c - f0) / s for c, s in zip(cols, steps)])
-        return jacobians[key]
-
-    res = scipy.optimize.least_squares(fun, points[best], jac=jac, bounds=(0.0, 1.0),
+                          f"{ev.why(to_values(u0))}")
+    ref = _Refinement(ev, to_values)
+    ref.f[_key(points[best])] = results[best]
+    res = scipy.optimize.least_squares(ref.fun, points[best], jac=ref.jac, bounds=(0.0, 1.0),
                                        method="trf", x_scale=1.0, xtol=XTOL, ftol=FTOL,
-                                       gtol=1e-10, max_nfev=MAX_REFINEMENTS)
-    return Search(unit=res.x, values=to_values(res.x), residuals=fun(res.x), jacobian=jac(res.x),
-                  start=to_values(points[best]), iterations=int(res.nfev),
-                  message=str(res.message))
+                                       gtol=1e-10, max_nfev=MAX_REFINEMENTS, callback=ref.stop)
+    message = (f"stationary: the next Gauss-Newton step is under {STEP_OF_ERROR:g} of every "
+               "parameter's standard error" if res.status == -2 else str(res.message))
+    return Search(unit=res.x, values=to_values(res.x), residuals=ref.fun(res.x),
+                  jacobian=ref.jac(res.x), start=to_values(points[best]),
+                  iterations=int(res.nfev), message=message)
 
 
 @dataclass(frozen=True)

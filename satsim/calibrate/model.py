@@ -12,9 +12,10 @@ import numpy as np
 from satsim.analysis.correlation import MAX_PEAK_RATIO, PEAK_COUNT, frac, refined_peaks
 from satsim.calibrate.params import Param, with_values
 from satsim.calibrate.targets import LinearFrf, Target
-from satsim.pipeline.frf import build
+from satsim.modelgen import generate
 from satsim.scenario.load import set_path, validate
-from satsim.simulation.linear import frf_all
+from satsim.simulation.linear import linearize, outputs_of, projected_states
+from satsim.simulation.plant import compile_plant
 from satsim.simulation.threads import one_thread
 
 
@@ -44,6 +45,12 @@ OBJECTIVE_TEXT = {
 #: Evaluations kept per process (``Problem.case``).
 RECENT_CASES = 4
 _RECENT: dict[tuple[int, bytes], LinearFrf] = {}
+#: Relative residual of the Krylov projection in an evaluation (``krylov.project``; ``satsim
+#: run`` uses krylov.RTOL, 1e-4). Measured on the 12-cell cube's 200 lines against direct
+#: sparse solves: at 1e-4 the outputs err by up to 4 % (60-70 dB below each channel's peak,
+#: 1e-5 of it), which a log-magnitude residual weighs like any line and which made
+#: finite-difference Jacobians noisy; at 1e-6 by 8e-6 at most (13 shifts instead of 7).
+KRYLOV_RTOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -72,15 +79,20 @@ class Problem:
         raw = {k: v for k, v in raw.items() if k != "study"}
         return cls(raw, tuple(params), tuple(targets), np.asarray(freqs_hz), objective)
 
-    def case(self, values: np.ndarray) -> LinearFrf:
+    def case(self, values: np.ndarray, basis: np.ndarray | None = None) -> LinearFrf:
         """The linearised FRF at ``values`` (generated, compiled and linearised as
-        ``satsim run`` does; one thread: the evaluations run side by side). The last few
-        are kept: the report asks again for the optimum the refinement ended on."""
+        ``satsim run`` does; one thread: the evaluations run side by side), projected from
+        ``basis`` where given (a nearby evaluation's: the finite differences about it). The
+        last few are kept: the refinement asks again for the basis of its point."""
         key = (id(self), np.asarray(values, float).tobytes())
         if key not in _RECENT:
             with one_thread():
-                built = build(validate(with_values(self.raw, list(self.params), values)))
-                _RECENT[key] = LinearFrf(built.plant, frf_all(built.linear, self.freqs_hz))
+                scenario = validate(with_values(self.raw, list(self.params), values))
+                plant = compile_plant(generate(scenario))
+                lin = linearize(plant, dense=False)
+                states, used = projected_states(lin, self.freqs_hz, rtol=KRYLOV_RTOL,
+                                                basis=basis)
+                _RECENT[key] = LinearFrf(plant, outputs_of(lin, states, self.freqs_hz), used)
             while len(_RECENT) > RECENT_CASES:
                 _RECENT.pop(next(iter(_RECENT)))
         return _RECENT[key]
@@ -90,9 +102,9 @@ class Problem:
         return [t.model_curve(case, np.searchsorted(self.freqs_hz, t.freqs_hz))
                 for t in self.targets]
 
-    def residuals(self, values: np.ndarray) -> np.ndarray:
-        """The objective's residual vector at ``values``."""
-        return residuals(self.objective, self.targets, self.curves(self.case(values)))
+    def residuals(self, values: np.ndarray, basis: np.ndarray | None = None) -> np.ndarray:
+        """The objective's residual vector at ``values`` (``basis``: as ``case``)."""
+        return residuals(self.objective, self.targets, self.curves(self.case(values, basis)))
 
 
 def residuals(objective: Objective, targets: tuple[Target, ...] | list[Target],

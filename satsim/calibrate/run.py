@@ -97,7 +97,7 @@ def calibrate(scenario_path: Path, measured: Path, param_texts: list[str], out: 
     bar = (progress or (lambda stage, total: (lambda n: None)))("evaluations", None)
     ev = fit.Evaluator(problem, workers, bar)
     try:
-        found = fit.search(ev, n_starts, seed)
+        found = fit.search(ev, n_starts, seed, initial=r0)
     finally:
         ev.close()
     st = fit.statistics(found, problem.params)

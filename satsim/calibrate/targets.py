@@ -54,10 +54,12 @@ class Target:
 @dataclass(frozen=True)
 class LinearFrf:
     """The linearised FRF of every output per unit of every input at the evaluated lines
-    (``h``: n_freqs x n_outputs x n_inputs) and the plant it belongs to."""
+    (``h``: n_freqs x n_outputs x n_inputs) and the plant it belongs to; ``basis``: the
+    Krylov basis it was projected on (None: solved directly), for nearby evaluations."""
 
     plant: Plant
     h: np.ndarray
+    basis: np.ndarray | None = None
 
     def report(self, name: str) -> np.ndarray:
         """A report's FRF (frf.csv's column: resultant magnitude, phase of its first

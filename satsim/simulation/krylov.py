@@ -26,7 +26,11 @@ from satsim.simulation.threads import single_threaded
 #: this, because the last pass re-solves every frequency in the final (larger) basis: on the
 #: 12-cell cube, 1-200 Hz, they agree with direct sparse solves to 4e-7 (8 shifts) at 1e-4 and
 #: to 3e-7 (12 shifts, 1.7x the time) at 1e-6 (the 5-cell elastic cube: 1.5e-5 at 1e-4);
-#: tests/simulation/test_sparse_linear.py holds them to RTOL.
+#: tests/simulation/test_sparse_linear.py holds them to RTOL. An output is as close relative
+#: to its channel's peak (at 1e-4: 9e-5 at most), not relative to itself: at lines 60-70 dB
+#: below the peak it errs by up to 4 % (0.4 dB) at 1e-4, by 8e-6 at 1e-6 (the 12-cell cube's
+#: six outputs, 2026-12-24); ``satsim calibrate``, whose log-magnitude residual weighs every
+#: line alike, projects at 1e-6.
 RTOL = 1e-4
 #: Taylor moments taken at each shift.
 MOMENTS = 12
@@ -159,19 +163,22 @@ def pencil_residuals(KV, MV, CV, B: np.ndarray, q: np.ndarray, mass_coef: np.nda
 @numerical.stage("Krylov reduction")
 @single_threaded
 def project(K, M, C, B: np.ndarray, freqs_hz: np.ndarray, *, rtol: float = RTOL,
-            n_moments: int = MOMENTS, max_shifts: int = MAX_SHIFTS) -> Projection | None:
+            n_moments: int = MOMENTS, max_shifts: int = MAX_SHIFTS,
+            basis: np.ndarray | None = None) -> Projection | None:
     """X(w) at every frequency within ``rtol`` relative residual, or None if ``max_shifts``
-    factorisations do not get there."""
+    factorisations do not get there. ``basis``: orthonormal columns to start from (a nearby
+    system's ``Projection.basis``): shifts are then added only where its residual is above
+    ``rtol``, and none where it already holds."""
     K, M, C = (scipy.sparse.csr_matrix(A) for A in (K, M, C))
     B = np.asarray(B, dtype=float)
     freqs = np.asarray(freqs_hz, dtype=float)
     w = 2 * np.pi * freqs
-    V = np.zeros((K.shape[0], 0))
-    KV = MV = CV = V
+    V = np.zeros((K.shape[0], 0)) if basis is None else np.array(basis, dtype=float)
+    KV, MV, CV = (A @ V for A in (K, M, C))
     shifts: list[int] = []
-    # Start at the two ends and the (log) middle of the band.
+    # Start at the two ends and the (log) middle of the band; from a basis, where it fails.
     start = sorted({0, len(freqs) - 1, int(np.argmin(np.abs(np.log(freqs / np.sqrt(freqs[0] * freqs[-1])))))})
-    queue = start
+    queue = start if basis is None else []
     open_: np.ndarray | None = None
     res = np.zeros(len(w))
     while True:

@@ -86,7 +86,8 @@ def lanczos_start(n: int) -> np.ndarray:
 
 @numerical.stage("linearisation")
 def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
-              ctrl: np.ndarray | None = None, coloured: bool = True) -> LinearModel:
+              ctrl: np.ndarray | None = None, coloured: bool = True,
+              dense: bool = True) -> LinearModel:
     """Linearise about qpos0 with velocity ``qvel`` (default zero) and controls ``ctrl``
     (default zero), e.g. a spinning rotor held by its speed servo. B is the change of the
     actuator force per unit of each input on top of ``ctrl``.
@@ -96,6 +97,10 @@ def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
     (``sparsity``): tens of evaluations instead of 2 nv on meshes. A random directional
     derivative then checks the result; where the model has parts the colouring does not know,
     or the check fails, every DOF is differenced on its own (``mjd_inverseFD``).
+
+    ``dense=False``: where the assembly is sparse and nv is above DENSE_SOLVE_MAX_NV, M, K
+    and C are left as the sparse matrices (3 x 370 MB fewer on the 12-cell cube) for a
+    caller that only solves the frequency response (``projected_states``).
     """
     m = copy.copy(plant.model)
     # Inverse dynamics is integrator-independent except for RK4, which mjd_inverseFD rejects.
@@ -108,8 +113,7 @@ def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
     d.ctrl[:] = base_ctrl
     mujoco.mj_forward(m, d)
     nv = m.nv
-    M = np.zeros((nv, nv))
-    mujoco.mj_fullM(m, d, M)
+    M = _dense_mass(m, d) if dense or nv <= DENSE_SOLVE_MAX_NV else None
     jac = method = sparse_kmc = None
     if coloured:
         jac = _coloured_jacobians(m, d, qvel0)
@@ -122,11 +126,15 @@ def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
         d.ctrl[:] = base_ctrl
         mujoco.mj_forward(m, d)
         K, C, Sq, Sv, Sa = _dense_jacobians(m, d)
+        M = _dense_mass(m, d) if M is None else M  # at the same state as above
         method = "finite differences per DOF (mjd_inverseFD)"
     else:  # assembled sparse: dense nv^2 work was 1.7 s of 3.9 on the 12-cell cube
         Ks, Cs, Sq, Sv, Sa = jac
         sparse_kmc = (Ks.tocsc(), _sparse_mass(m, d).tocsc(), Cs.tocsc())
-        K, C = Ks.toarray(), Cs.toarray()
+        if M is not None:
+            K, C = Ks.toarray(), Cs.toarray()
+        else:
+            K, M, C = sparse_kmc
     # Generalised force per unit of each drive input (actuators are linear in ctrl).
     d.qpos[:] = m.qpos0
     d.qvel[:] = qvel0
@@ -147,6 +155,13 @@ def linearize(plant: Plant, *, qvel: np.ndarray | None = None,
                       translation=rigid_translations(m, d), method=method)
     object.__setattr__(lin, "sparse_kmc", sparse_kmc)  # frozen: set once, here
     return lin
+
+
+def _dense_mass(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
+    """M (nv x nv) by ``mj_fullM`` at ``d`` (after mj_forward)."""
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    return M
 
 
 def _sparse_mass(m: mujoco.MjModel, d: mujoco.MjData) -> scipy.sparse.csr_matrix:
@@ -390,8 +405,6 @@ def frf(lin: LinearModel, freqs_hz: np.ndarray, input_index: int = 0) -> np.ndar
 PROJECTION_MIN_FREQS = 16
 
 
-@numerical.stage("frequency-domain solve")
-@single_threaded
 def frequency_states(lin: LinearModel, freqs_hz: np.ndarray, progress=None) -> np.ndarray:
     """X (n_freqs x nv x n_inputs): displacement amplitudes per unit of every input.
 
@@ -399,21 +412,32 @@ def frequency_states(lin: LinearModel, freqs_hz: np.ndarray, progress=None) -> n
     frequencies: rational Krylov projection with a residual check at every frequency
     (``krylov``), falling back to direct solves if it does not converge.
     """
+    return projected_states(lin, freqs_hz, progress=progress)[0]
+
+
+@numerical.stage("frequency-domain solve")
+@single_threaded
+def projected_states(lin: LinearModel, freqs_hz: np.ndarray, *, rtol: float = krylov.RTOL,
+                     basis: np.ndarray | None = None, progress=None
+                     ) -> tuple[np.ndarray, np.ndarray | None]:
+    """``frequency_states`` with the projection's residual tolerance ``rtol`` and a starting
+    ``basis`` (``krylov.project``); also returns the projection's basis (None where the
+    states were solved directly)."""
     freqs = np.asarray(freqs_hz, dtype=float)
     B = lin.B.astype(complex)
     if lin.nv > DENSE_SOLVE_MAX_NV and len(freqs) >= PROJECTION_MIN_FREQS:
         K, M, C = lin.sparse
-        proj = krylov.project(K, M, C, lin.B, freqs)
+        proj = krylov.project(K, M, C, lin.B, freqs, rtol=rtol, basis=basis)
         if proj is not None:
             if progress:
                 progress(len(freqs))
-            return proj.states
+            return proj.states, proj.basis
     states = np.empty((len(freqs), lin.nv, B.shape[1]), dtype=complex)
     for i, f in enumerate(freqs):
         states[i] = solve_dynamic(lin, f, B)
         if progress:
             progress(1)
-    return states
+    return states, None
 
 
 def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False,
@@ -422,15 +446,19 @@ def frf_all(lin: LinearModel, freqs_hz: np.ndarray, *, keep_states: bool = False
     ``keep_states`` also returns the displacement amplitudes X (n_freqs x nv x n_inputs)
     (e.g. for multisine initial states). ``progress`` is called with the number of
     frequencies done."""
-    freqs = np.asarray(freqs_hz, dtype=float)
-    states = frequency_states(lin, freqs, progress)
-    w = 2 * np.pi * freqs
+    states = frequency_states(lin, freqs_hz, progress)
+    out = outputs_of(lin, states, freqs_hz)
+    return (out, states) if keep_states else out
+
+
+def outputs_of(lin: LinearModel, states: np.ndarray, freqs_hz: np.ndarray) -> np.ndarray:
+    """(n_freqs x n_outputs x n_inputs) outputs of the states X (n_freqs x nv x n_inputs)."""
+    w = 2 * np.pi * np.asarray(freqs_hz, dtype=float)
     # Matrix products broadcast over the frequencies (np.einsum without optimize loops: 2 s
     # on the cube's 200 lines, these take milliseconds).
     s = (lin.Sq @ states + 1j * w[:, None, None] * (lin.Sv @ states)
          - (w**2)[:, None, None] * (lin.Sa @ states))
-    out = lin.W0 @ s + 1j * w[:, None, None] * (lin.W1 @ s) + lin.Wu[None]
-    return (out, states) if keep_states else out
+    return lin.W0 @ s + 1j * w[:, None, None] * (lin.W1 @ s) + lin.Wu[None]
 
 
 @dataclass(frozen=True)

@@ -199,3 +199,28 @@ def test_an_evaluation_is_satsim_run_s_frf(tmp_path):
     for t, h in zip(targets, curves):
         want = case.frf.output(t.report).response
         np.testing.assert_allclose(h, want, rtol=1e-9, atol=0)
+
+
+def test_stationary_is_a_step_under_a_tenth_of_the_standard_error():
+    """On a linear least-squares problem (exact Jacobian A), the refinement's stop holds at
+    the solution and within 0.1 standard error of it, not one standard error away, and
+    leaves out a parameter pressed against its bound."""
+    from satsim.calibrate.fit import STEP_OF_ERROR, stationary
+
+    rng = np.random.default_rng(1)
+    A = rng.standard_normal((200, 3))
+    b = A @ np.array([0.4, 0.5, 0.6]) + 0.1 * rng.standard_normal(200)
+    u = np.linalg.lstsq(A, b, rcond=None)[0]
+    r = A @ u - b
+    se = np.sqrt(np.diag(np.linalg.inv(A.T @ A)) * (r @ r) / (200 - 3))
+    for j in range(3):
+        for size, holds in ((0.5 * STEP_OF_ERROR, True), (2 * STEP_OF_ERROR, False),
+                            (1.0, False)):
+            x = u + size * se[j] * np.eye(3)[j]
+            assert stationary(A, A @ x - b, x) is holds, (j, size)
+    assert stationary(A, A @ u - b, u)
+    # The least-squares point lies below 0 in its first coordinate: at the bound u = 0 the
+    # step pushes outward and is left out, the others being at their optimum given it.
+    b2 = A @ np.array([-0.3, 0.5, 0.6])
+    u_b = np.concatenate([[0.0], np.linalg.lstsq(A[:, 1:], b2, rcond=None)[0]])
+    assert stationary(A, A @ u_b - b2, u_b)

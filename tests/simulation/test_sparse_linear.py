@@ -96,6 +96,55 @@ def test_projection_equals_direct_solves(case):
     assert np.abs(h - ref).max() <= PROJECTION_RTOL * np.abs(ref).max()
 
 
+#: Per-line output error relative to the line itself (not the channel's peak) at the
+#: projection tolerance calibrate uses (calibrate.model.KRYLOV_RTOL = 1e-6): measured 8e-6 on
+#: the 12-cell cube's 200 lines (4e-2 at krylov.RTOL = 1e-4, at lines 60-70 dB below the peak).
+LINE_RTOL = 1e-4
+
+
+def _outputs(lin, states, freqs):
+    return linear.outputs_of(lin, states, freqs)
+
+
+def test_projection_from_a_nearby_basis():
+    """A system 1 % stiffer at its boundary, projected from the first one's basis: as exact
+    as a fresh projection (its own residual check), with fewer factorisations; from its own
+    basis fewer still. Both against direct solves, line by line."""
+    from satsim.calibrate.model import KRYLOV_RTOL
+
+    name, sets = CASES["cube_elastic_5"]
+    a = linear.linearize(plant_of(name, sets))
+    b = linear.linearize(plant_of(name, [*sets, "model.cube.elastic.normal_stiffness=343400"]))
+    freqs = np.arange(1.0, 201.0, 2.0)
+    fresh = krylov.project(*a.sparse, a.B, freqs, rtol=KRYLOV_RTOL)
+    near = krylov.project(*b.sparse, b.B, freqs, rtol=KRYLOV_RTOL, basis=fresh.basis)
+    own = krylov.project(*b.sparse, b.B, freqs, rtol=KRYLOV_RTOL, basis=near.basis)
+    alone = krylov.project(*b.sparse, b.B, freqs, rtol=KRYLOV_RTOL)
+    assert len(near.shifts_hz) < len(alone.shifts_hz)
+    # From its own basis: factorisations only where that basis held a line as a shift, its
+    # residual at round-off (2e-6 at 1 Hz) above the tolerance.
+    assert set(own.shifts_hz) <= set(freqs[near.residual > KRYLOV_RTOL])
+    assert len(own.shifts_hz) < len(near.shifts_hz)
+    direct = np.stack([linear.solve_dynamic(b, f, b.B.astype(complex)) for f in freqs])
+    ref = _outputs(b, direct, freqs)
+    for proj in (near, own):
+        assert proj.residual[~np.isin(freqs, proj.shifts_hz)].max() <= KRYLOV_RTOL
+        h = _outputs(b, proj.states, freqs)
+        assert np.max(np.abs(h - ref) / np.abs(ref)) < LINE_RTOL
+
+
+def test_sparse_linearisation_is_the_dense_one():
+    """linearize(dense=False) leaves M, K, C sparse on a mesh: the same matrices, the same
+    frequency response."""
+    plant = plant_of(*CASES["cube_elastic_5"])
+    full, lean = linear.linearize(plant), linear.linearize(plant, dense=False)
+    assert scipy.sparse.issparse(lean.K) and not scipy.sparse.issparse(full.K)
+    for field in ("M", "K", "C"):
+        np.testing.assert_array_equal(getattr(lean, field).toarray(), getattr(full, field))
+    freqs = np.arange(1.0, 201.0, 5.0)
+    np.testing.assert_array_equal(linear.frf_all(lean, freqs), linear.frf_all(full, freqs))
+
+
 #: About wheels spinning at 800 rad/s the velocity terms are no longer quadratic-free: the
 #: coloured perturbations (several DOFs at once) and the per-DOF ones differ by the centred
 #: difference's third-order term, ~(eps * 800 rad/s)^2 relative (2e-11 measured, 8-cell cube).
