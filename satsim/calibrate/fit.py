@@ -49,20 +49,19 @@ def _init(problem: Problem) -> None:
     _PROBLEM = problem
 
 
+def _evaluate(problem: Problem, values: np.ndarray, basis: np.ndarray | None = None
+              ) -> tuple[np.ndarray | None, str]:
+    """(residuals, "") or (None, why) at ``values`` (``basis``: Problem.case)."""
+    try:
+        return problem.residuals(values, basis), ""
+    except SatsimError as err:
+        return None, str(err).splitlines()[0]
+
+
 def _cost(values: np.ndarray, basis: np.ndarray | None = None
           ) -> tuple[np.ndarray | None, str]:
-    """(residuals, "") or (None, why) at ``values`` in a worker (``basis``: Problem.case)."""
-    try:
-        return _PROBLEM.residuals(values, basis), ""
-    except SatsimError as err:
-        return None, str(err).splitlines()[0]
-
-
-def _local(problem: Problem, values: np.ndarray) -> tuple[np.ndarray | None, str]:
-    try:
-        return problem.residuals(values), ""
-    except SatsimError as err:
-        return None, str(err).splitlines()[0]
+    """``_evaluate`` in a worker, on the problem its initializer was given."""
+    return _evaluate(_PROBLEM, values, basis)
 
 
 @dataclass
@@ -96,31 +95,25 @@ class Evaluator:
         bases = [basis] * len(points)
         results = (self._pool.map(_cost, points, bases) if self._pool is not None
                    else map(_cost, points, bases))
-        out = []
-        for x, (r, why) in zip(points, results):
-            self.known(stage, x, r)
-            if r is None:
-                self.failures[_key(x)] = why
-            out.append(r)
-        return out
+        return [self.known(stage, x, r, why) for x, (r, why) in zip(points, results)]
 
     def one(self, stage: str, values: np.ndarray) -> np.ndarray | None:
         """The residuals at ``values``, evaluated in this process (whose last evaluations
         ``Problem.case`` keeps: the refinement's point and its basis)."""
-        r, why = _local(self.problem, values)
-        self.known(stage, values, r)
-        if r is None:
-            self.failures[_key(values)] = why
-        return r
+        return self.known(stage, values, *_evaluate(self.problem, values))
 
     def why(self, values: np.ndarray) -> str:
         """Why the evaluation at ``values`` failed (its error's first line)."""
         return self.failures.get(_key(values), "not evaluated")
 
-    def known(self, stage: str, values: np.ndarray, r: np.ndarray | None) -> None:
-        """Log (and count) an evaluation made elsewhere."""
+    def known(self, stage: str, values: np.ndarray, r: np.ndarray | None, why: str = ""
+              ) -> np.ndarray | None:
+        """Log and count an evaluation (``why``: its failure); returns ``r``."""
         self.log.add(stage, values, r)
+        if r is None:
+            self.failures[_key(values)] = why
         self.progress(1)
+        return r
 
     def close(self) -> None:
         if self._pool is not None:

@@ -45,12 +45,6 @@ OBJECTIVE_TEXT = {
 #: Evaluations kept per process (``Problem.case``).
 RECENT_CASES = 4
 _RECENT: dict[tuple[int, bytes], LinearFrf] = {}
-#: Relative residual of the Krylov projection in an evaluation (``krylov.project``; ``satsim
-#: run`` uses krylov.RTOL, 1e-4). Measured on the 12-cell cube's 200 lines against direct
-#: sparse solves: at 1e-4 the outputs err by up to 4 % (60-70 dB below each channel's peak,
-#: 1e-5 of it), which a log-magnitude residual weighs like any line and which made
-#: finite-difference Jacobians noisy; at 1e-6 by 8e-6 at most (13 shifts instead of 7).
-KRYLOV_RTOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -90,8 +84,7 @@ class Problem:
                 scenario = validate(with_values(self.raw, list(self.params), values))
                 plant = compile_plant(generate(scenario))
                 lin = linearize(plant, dense=False)
-                states, used = projected_states(lin, self.freqs_hz, rtol=KRYLOV_RTOL,
-                                                basis=basis)
+                states, used = projected_states(lin, self.freqs_hz, basis=basis)
                 _RECENT[key] = LinearFrf(plant, outputs_of(lin, states, self.freqs_hz), used)
             while len(_RECENT) > RECENT_CASES:
                 _RECENT.pop(next(iter(_RECENT)))

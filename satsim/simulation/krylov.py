@@ -22,16 +22,14 @@ import scipy.sparse.linalg
 from satsim import numerical
 from satsim.simulation.threads import single_threaded
 
-#: Relative residual at which a frequency is converged. The states come out closer than
-#: this, because the last pass re-solves every frequency in the final (larger) basis: on the
-#: 12-cell cube, 1-200 Hz, they agree with direct sparse solves to 4e-7 (8 shifts) at 1e-4 and
-#: to 3e-7 (12 shifts, 1.7x the time) at 1e-6 (the 5-cell elastic cube: 1.5e-5 at 1e-4);
-#: tests/simulation/test_sparse_linear.py holds them to RTOL. An output is as close relative
-#: to its channel's peak (at 1e-4: 9e-5 at most), not relative to itself: at lines 60-70 dB
-#: below the peak it errs by up to 4 % (0.4 dB) at 1e-4, by 8e-6 at 1e-6 (the 12-cell cube's
-#: six outputs, 2026-12-24); ``satsim calibrate``, whose log-magnitude residual weighs every
-#: line alike, projects at 1e-6.
-RTOL = 1e-4
+#: Relative residual at which a frequency is converged. An output then errs relative to its
+#: channel's peak by about the residual, not relative to itself: on the 12-cell cube's six
+#: outputs over 200 lines (1-200 Hz) against direct sparse solves, at 1e-4 (7 shifts) lines
+#: 60-70 dB below a peak erred by up to 4 % (0.4 dB; 9e-5 of the peak), at 1e-6 (13 shifts,
+#: twice the time) by 8e-6 of themselves at most (2026-12-24). 1e-6 since then: a fit to
+#: a measurement weighs every line's dB alike (``satsim calibrate``), and a notch's level
+#: is a result too. tests/simulation/test_sparse_linear.py holds states and lines to it.
+RTOL = 1e-6
 #: Taylor moments taken at each shift.
 MOMENTS = 12
 #: Most shifts before the projection gives up (the caller then solves directly).

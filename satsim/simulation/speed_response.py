@@ -162,9 +162,11 @@ def _direct(model: SpeedModel, speeds: np.ndarray, w: float, u: np.ndarray) -> n
     return krylov.factorise(K, model.M, C, w).solve(model.B @ u)
 
 
-#: Relative residual ||Z x - b|| / ||b|| at which a reduced solution is accepted (as the
-#: frequency-domain FRF's Krylov projection, ``krylov.RTOL``).
-RTOL = krylov.RTOL
+#: Relative residual ||Z x - b|| / ||b|| at which a reduced solution is accepted. Kept at
+#: 1e-4 when the FRF's projection went to 1e-6 (``krylov.RTOL``): the speed maps' figures
+#: were measured so and were not re-measured at 1e-6; a line's error relative to the map's
+#: peak is about this residual.
+RTOL = 1e-4
 #: The reduced basis starts from every mode at rest below this factor times the highest
 #: drive frequency of the map (plus each disturbance column's quasi-static shape).
 MODE_CUT_FACTOR = 2.0

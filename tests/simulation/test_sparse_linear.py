@@ -21,9 +21,9 @@ from satsim.simulation.plant import compile_plant
 #: by round-off only: they agree to a few ulp of the largest entry.
 COLOURED_RTOL = 1e-12
 #: Projected FRF against direct solves: the projection accepts a frequency at a relative
-#: residual of krylov.RTOL = 1e-4, and the states' error is of that order or below (measured
-#: 1.5e-5 on the 5-cell elastic cube since its end-corrected edge masses, 4e-7 on the 12-cell
-#: cube; the direct solves carry ~1e-7 round-off). Held to the solver's own tolerance.
+#: residual of krylov.RTOL = 1e-6, and the states' error is of that order or below (at the
+#: former 1e-4: 1.5e-5 on the 5-cell elastic cube, 4e-7 on the 12-cell cube; at 1e-6: 3e-7
+#: on the 12-cell cube). Held to the solver's own tolerance.
 PROJECTION_RTOL = krylov.RTOL
 
 CASES = {
@@ -97,7 +97,7 @@ def test_projection_equals_direct_solves(case):
 
 
 #: Per-line output error relative to the line itself (not the channel's peak) at the
-#: projection tolerance calibrate uses (calibrate.model.KRYLOV_RTOL = 1e-6): measured 8e-6 on
+#: projection tolerance calibrate uses (calibrate.model.krylov.RTOL = 1e-6): measured 8e-6 on
 #: the 12-cell cube's 200 lines (4e-2 at krylov.RTOL = 1e-4, at lines 60-70 dB below the peak).
 LINE_RTOL = 1e-4
 
@@ -110,25 +110,23 @@ def test_projection_from_a_nearby_basis():
     """A system 1 % stiffer at its boundary, projected from the first one's basis: as exact
     as a fresh projection (its own residual check), with fewer factorisations; from its own
     basis fewer still. Both against direct solves, line by line."""
-    from satsim.calibrate.model import KRYLOV_RTOL
-
     name, sets = CASES["cube_elastic_5"]
     a = linear.linearize(plant_of(name, sets))
     b = linear.linearize(plant_of(name, [*sets, "model.cube.elastic.normal_stiffness=343400"]))
     freqs = np.arange(1.0, 201.0, 2.0)
-    fresh = krylov.project(*a.sparse, a.B, freqs, rtol=KRYLOV_RTOL)
-    near = krylov.project(*b.sparse, b.B, freqs, rtol=KRYLOV_RTOL, basis=fresh.basis)
-    own = krylov.project(*b.sparse, b.B, freqs, rtol=KRYLOV_RTOL, basis=near.basis)
-    alone = krylov.project(*b.sparse, b.B, freqs, rtol=KRYLOV_RTOL)
+    fresh = krylov.project(*a.sparse, a.B, freqs, rtol=krylov.RTOL)
+    near = krylov.project(*b.sparse, b.B, freqs, rtol=krylov.RTOL, basis=fresh.basis)
+    own = krylov.project(*b.sparse, b.B, freqs, rtol=krylov.RTOL, basis=near.basis)
+    alone = krylov.project(*b.sparse, b.B, freqs, rtol=krylov.RTOL)
     assert len(near.shifts_hz) < len(alone.shifts_hz)
     # From its own basis: factorisations only where that basis held a line as a shift, its
     # residual at round-off (2e-6 at 1 Hz) above the tolerance.
-    assert set(own.shifts_hz) <= set(freqs[near.residual > KRYLOV_RTOL])
+    assert set(own.shifts_hz) <= set(freqs[near.residual > krylov.RTOL])
     assert len(own.shifts_hz) < len(near.shifts_hz)
     direct = np.stack([linear.solve_dynamic(b, f, b.B.astype(complex)) for f in freqs])
     ref = _outputs(b, direct, freqs)
     for proj in (near, own):
-        assert proj.residual[~np.isin(freqs, proj.shifts_hz)].max() <= KRYLOV_RTOL
+        assert proj.residual[~np.isin(freqs, proj.shifts_hz)].max() <= krylov.RTOL
         h = _outputs(b, proj.states, freqs)
         assert np.max(np.abs(h - ref) / np.abs(ref)) < LINE_RTOL
 
