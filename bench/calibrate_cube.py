@@ -63,7 +63,9 @@ def main() -> int:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         meas, out = Path(tmp) / "measured.csv", Path(tmp) / "cal"
+        t0 = time.perf_counter()
         measurement(meas, args.cells, args.seed)
+        made = time.perf_counter() - t0
         cmd = [sys.executable, "-m", "satsim", "calibrate", str(SCENARIO), str(meas), "--quiet",
                "--out", str(out), "--set", f"model.cube.cells={args.cells}"]
         for k, b in BOUNDS.items():
@@ -74,7 +76,8 @@ def main() -> int:
         summary = json.loads((out / "summary.json").read_text())
     print(f"satsim calibrate, cube {args.cells} cells, 4 parameters: {wall:.1f} s whole "
           f"process ({summary['search']['evaluations']} evaluations); / {TARGET_S:.0f} s "
-          f"target: {wall / TARGET_S:.2f}")
+          f"target: {wall / TARGET_S:.2f}; the measurement (one run_case in this process, "
+          f"a gauge of the machine's pace) {made:.1f} s")
     ok = True
     for k, v in TRUTH.items():
         row = summary["parameters"][k]
