@@ -17,6 +17,7 @@ import scipy.stats
 from scipy.stats import qmc
 
 from satsim.calibrate.model import Problem
+from satsim.calibrate.targets import LinearFrf
 from satsim.errors import SatsimError
 
 #: Forward-difference step of the Jacobian, in the unit box (a decade-wide log range: 0.23 %
@@ -129,7 +130,7 @@ def latin_hypercube(count: int, dims: int, seed: int) -> np.ndarray:
 class Search:
     """The search's result: the optimum in the unit box and as values, its residuals and
     Jacobian (d r / d unit-box coordinate, by forward differences at the optimum), the start
-    it came from, the refinement's evaluations and why it stopped."""
+    it came from, the refinement's evaluations, why it stopped, and the model's FRF there."""
 
     unit: np.ndarray
     values: np.ndarray
@@ -138,6 +139,7 @@ class Search:
     start: np.ndarray
     iterations: int
     message: str
+    case: LinearFrf
 
 
 def _key(u: np.ndarray) -> bytes:
@@ -157,6 +159,9 @@ class _Refinement:
         self.ev, self.to_values = ev, to_values
         self.f: dict[bytes, np.ndarray] = {}
         self.J: dict[bytes, np.ndarray] = {}
+        #: (key, LinearFrf) of the last point a Jacobian was made at (least_squares asks
+        #: only at accepted points; its result is the last of them).
+        self.accepted: tuple[bytes, LinearFrf] | None = None
 
     def _failed(self, u: np.ndarray) -> SatsimError:
         return SatsimError("calibrate: the model failed at or next to the refinement's point "
@@ -178,8 +183,9 @@ class _Refinement:
             shifted = [u + s * np.eye(len(u))[j] for j, s in enumerate(steps)]
             # Each column is projected from the point's own Krylov basis: the shifted models
             # are near it, so most of their lines hold in it and few factorisations remain.
-            basis = self.ev.problem.case(self.to_values(u)).basis
-            cols = self.ev.many("jacobian", [self.to_values(x) for x in shifted], basis)
+            self.accepted = (key, self.ev.problem.case(self.to_values(u)))
+            cols = self.ev.many("jacobian", [self.to_values(x) for x in shifted],
+                                self.accepted[1].basis)
             if any(c is None for c in cols):
                 raise self._failed(shifted[[c is None for c in cols].index(True)])
             self.J[key] = np.column_stack([(c - f0) / s for c, s in zip(cols, steps)])
@@ -244,15 +250,17 @@ def search(ev: Evaluator, starts: int, seed: int,
         raise SatsimError(f"calibrate: every start failed; at the scenario's values: "
                           f"{ev.why(to_values(u0))}")
     ref = _Refinement(ev, to_values)
-    ref.f[_key(points[best])] = results[best]
+    if best == 0:  # evaluated in this process already (else again here, for its basis)
+        ref.f[_key(u0)] = results[0]
     res = scipy.optimize.least_squares(ref.fun, points[best], jac=ref.jac, bounds=(0.0, 1.0),
                                        method="trf", x_scale=1.0, xtol=XTOL, ftol=FTOL,
                                        gtol=1e-10, max_nfev=MAX_REFINEMENTS, callback=ref.stop)
     message = (f"stationary: the next Gauss-Newton step is under {STEP_OF_ERROR:g} of every "
                "parameter's standard error" if res.status == -2 else str(res.message))
-    return Search(unit=res.x, values=to_values(res.x), residuals=ref.fun(res.x),
-                  jacobian=ref.jac(res.x), start=to_values(points[best]),
-                  iterations=int(res.nfev), message=message)
+    J = ref.jac(res.x)
+    return Search(unit=res.x, values=to_values(res.x), residuals=ref.fun(res.x), jacobian=J,
+                  start=to_values(points[best]), iterations=int(res.nfev), message=message,
+                  case=ref.accepted[1])
 
 
 @dataclass(frozen=True)

@@ -101,7 +101,7 @@ def calibrate(scenario_path: Path, measured: Path, param_texts: list[str], out: 
     finally:
         ev.close()
     st = fit.statistics(found, problem.params)
-    after = problem.curves(problem.case(found.values))
+    after = problem.curves(found.case)
     summary = {
         "scenario": scenario.name, "measured": str(measured), "format": fmt,
         **version_keys(), "versions": versions("scipy"),
