@@ -84,6 +84,8 @@ class Problem:
                 scenario = validate(with_values(self.raw, list(self.params), values))
                 plant = compile_plant(generate(scenario))
                 lin = linearize(plant, dense=False)
+                if basis is not None and basis.shape[0] != lin.nv:
+                    basis = None  # a parameter that changes the mesh: start afresh
                 states, used = projected_states(lin, self.freqs_hz, basis=basis)
                 _RECENT[key] = LinearFrf(plant, outputs_of(lin, states, self.freqs_hz), used)
             while len(_RECENT) > RECENT_CASES:

@@ -224,3 +224,26 @@ def test_stationary_is_a_step_under_a_tenth_of_the_standard_error():
     b2 = A @ np.array([-0.3, 0.5, 0.6])
     u_b = np.concatenate([[0.0], np.linalg.lstsq(A[:, 1:], b2, rcond=None)[0]])
     assert stationary(A, A @ u_b - b2, u_b)
+
+
+def test_an_evaluation_from_a_basis_of_another_size_starts_afresh(tmp_path):
+    """A Krylov basis from a model with other DOFs (a parameter that changed the mesh) is
+    not used: the evaluation equals the one made without it."""
+    from satsim.calibrate.model import _RECENT, Objective, Problem
+    from satsim.calibrate.params import parse_param
+    from satsim.calibrate.targets import lines, match
+    from satsim.modelgen import generate
+    from satsim.scenario import load_raw, validate
+    from satsim.simulation.plant import compile_plant
+
+    scen = ROOT / "scenarios" / "plate_elastic.yaml"
+    meas = measure(scen, [], tmp_path / "m.csv")
+    raw = load_raw(scen)
+    plant = compile_plant(generate(validate(raw)))
+    _, targets, _ = match(meas, plant, [r.name for r in plant.source.report_list()], None)
+    problem = Problem.of(raw, [parse_param("model.plate.damping.ratio=0.001:0.05", raw)],
+                         targets, lines(targets), Objective.LOG_MAGNITUDE)
+    fresh = problem.case(np.array([0.005])).h
+    _RECENT.clear()
+    other = np.linalg.qr(np.random.default_rng(0).standard_normal((plant.model.nv + 6, 4)))[0]
+    np.testing.assert_array_equal(problem.case(np.array([0.005]), other).h, fresh)
