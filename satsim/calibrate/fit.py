@@ -41,6 +41,10 @@ MAX_REFINEMENTS = 40
 #: parameter's standard error (``stationary``): the estimate then errs by far less than its
 #: interval (a step of 0.1 standard error widens the spread by 0.5 %).
 STEP_OF_ERROR = 0.1
+#: ... and, where the residual is (nearly) zero and the standard errors with it, below this
+#: in the unit box: a noise-free fit goes on to the truth (XTOL here stopped a noise-free
+#: plate fit 5e-5 short of it, outside its own interval).
+STEP_FLOOR = 1e-9
 
 _PROBLEM: Problem | None = None
 
@@ -201,8 +205,8 @@ class _Refinement:
 
 def stationary(J: np.ndarray, r: np.ndarray, u: np.ndarray) -> bool:
     """True where the Gauss-Newton step with Jacobian ``J`` moves no parameter by more than
-    STEP_OF_ERROR of its standard error (nor by more than XTOL of the unit box where the
-    residual is zero), parameters pressed against a bound left out: a further step would
+    STEP_OF_ERROR of its standard error (nor by more than STEP_FLOOR of the unit box where
+    the residual is zero), parameters pressed against a bound left out: a further step would
     change the result by less than the data can tell."""
     m, p = J.shape
     step = np.linalg.lstsq(J, -r, rcond=None)[0]
@@ -213,7 +217,7 @@ def stationary(J: np.ndarray, r: np.ndarray, u: np.ndarray) -> bool:
     step = np.linalg.lstsq(Jf, -r, rcond=None)[0]
     sigma2 = r @ r / max(m - p, 1)
     se = np.sqrt(np.maximum(np.diag(np.linalg.pinv(Jf.T @ Jf)) * sigma2, 0.0))
-    return bool(np.all(np.abs(step) <= np.maximum(STEP_OF_ERROR * se, XTOL)))
+    return bool(np.all(np.abs(step) <= np.maximum(STEP_OF_ERROR * se, STEP_FLOOR)))
 
 
 def search(ev: Evaluator, starts: int, seed: int,

@@ -247,3 +247,13 @@ def test_an_evaluation_from_a_basis_of_another_size_starts_afresh(tmp_path):
     _RECENT.clear()
     other = np.linalg.qr(np.random.default_rng(0).standard_normal((plant.model.nv + 6, 4)))[0]
     np.testing.assert_array_equal(problem.case(np.array([0.005]), other).h, fresh)
+
+
+def test_a_noise_free_measurement_gives_back_the_truth(tmp_path):
+    """Without noise the fit does not stop short: the perturbed value to 1e-6 (its interval
+    is then as wide as the file's 12 printed digits and least squares' own stop, and is not
+    asked to hold it)."""
+    meas = measure(LUMPED, ["model.chain.0.stiffness=510000"], tmp_path / "m.csv", noise=0.0)
+    summary, _ = calibrate(tmp_path, LUMPED, meas, ["model.chain.0.stiffness=1e5:1e6"])
+    row = summary["parameters"]["model.chain.0.stiffness"]
+    assert row["value"] == pytest.approx(510000.0, rel=1e-6)
